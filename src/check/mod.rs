@@ -1,0 +1,2 @@
+//! Checking: agreement of the derivative paths, and the catalogue's verdicts.
+pub mod agreement;

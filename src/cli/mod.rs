@@ -1,0 +1,78 @@
+//! The command line: `eval`, `verify` (the default), `check`, `normals`, `chart`.
+//! Exit codes: 0 success (a report with failing equations is still a success), 1 the errata
+//! gate found an unlisted failure or a stale entry, 2 bad input.
+
+mod eval;
+
+use crate::error::PointError;
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+
+#[derive(Parser, Debug)]
+#[command(name = "derivcheck", version, about = "Checks the SPH freeze-out normal derivation numerically")]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// The six fields' values and gradients at a point, by each method.
+    Eval {
+        #[arg(long)]
+        scene: PathBuf,
+        /// TAU,X,Y
+        #[arg(long, allow_hyphen_values = true)]
+        at: String,
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+/// Parses `TAU,X,Y` (three finite numbers, TAU > 0).
+pub fn parse_point(s: &str) -> Result<[f64; 3], PointError> {
+    let err = || PointError { input: s.to_string() };
+    let parts: Vec<f64> = s.split(',').map(|p| p.trim().parse::<f64>()).collect::<Result<_, _>>().map_err(|_| err())?;
+    match parts[..] {
+        [t, x, y] if t.is_finite() && x.is_finite() && y.is_finite() && t > 0.0 => Ok([t, x, y]),
+        _ => Err(err()),
+    }
+}
+
+/// A failure the CLI reports: the message, and the exit code.
+pub struct Failure {
+    pub message: String,
+    pub code: i32,
+}
+
+impl<E: std::error::Error> From<E> for Failure {
+    fn from(e: E) -> Self {
+        Failure { message: e.to_string(), code: 2 }
+    }
+}
+
+/// Runs the CLI on `args`; returns the exit code.
+pub fn run<I, T>(args: I) -> i32
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    let cli = match Cli::try_parse_from(args) {
+        Ok(c) => c,
+        Err(e) => {
+            let _ = e.print();
+            return if e.use_stderr() { 2 } else { 0 };
+        }
+    };
+    let result = match cli.command {
+        Some(Command::Eval { scene, at, json }) => eval::run(&scene, &at, json),
+        None => Ok(()),
+    };
+    match result {
+        Ok(()) => 0,
+        Err(f) => {
+            eprintln!("derivcheck: error: {}", f.message);
+            f.code
+        }
+    }
+}

@@ -1,0 +1,169 @@
+//! Finite differences of the f64 field definitions, each with an error estimate:
+//! - `central`: 2-point central stencil at the rounding/truncation balance step ε^{1/3} L;
+//! - `five_point`: the 4th-order 5-point stencil at ε^{1/5} L;
+//! - `richardson`: Ridders' extrapolation of central differences over a shrinking step,
+//!   which returns the error estimate from its own tableau.
+//!
+//! L is the scale on which the fields vary: the kernel length h in x and y; min(τ, h) in τ
+//! (the 1/τ of s = s*/(τγ), and kernel motion at |v| < 1). The a priori estimates of the
+//! fixed stencils assume derivatives of order |f|/L^k; Richardson's is a posteriori.
+
+use super::{Estimated, FieldGradients};
+use crate::error::FieldError;
+use crate::model::{Scene, fields};
+
+const EPS: f64 = f64::EPSILON;
+
+/// Field values (f64 path) at a point, with a rounding scale from the value itself.
+fn eval(scene: &Scene, p: [f64; 3]) -> Result<[f64; 6], FieldError> {
+    fields(scene, p[0], p[1], p[2]).map(|f| f.to_array()).map_err(|e| FieldError::FdDomain(Box::new(e)))
+}
+
+/// Variation scale L per coordinate.
+pub fn scales(scene: &Scene, point: [f64; 3]) -> [f64; 3] {
+    [point[0].min(scene.h), scene.h, scene.h]
+}
+
+/// Makes `x + step` exactly representable relative to `x`, so the stencil spacing is exact.
+fn exact_step(x: f64, step: f64) -> f64 {
+    (x + step) - x
+}
+
+fn shifted(p: [f64; 3], k: usize, by: f64) -> [f64; 3] {
+    let mut q = p;
+    q[k] += by;
+    q
+}
+
+/// Rounding in one value, relative: the field evaluation is a few dozen roundings deep.
+const VALUE_ROUNDING_ULPS: f64 = 32.0;
+
+/// The fixed stencils share this shape: per coordinate, a combination of shifted values.
+fn stencil(
+    scene: &Scene,
+    point: [f64; 3],
+    step_exponent: f64,
+    taps: &[(f64, f64)],
+    divisor: f64,
+    truncation: impl Fn(f64, f64) -> f64,
+) -> Result<Estimated, FieldError> {
+    let base = eval(scene, point)?;
+    let l = scales(scene, point);
+    let mut grads = [[0.0; 3]; 6];
+    let mut error = [[0.0; 3]; 6];
+    for k in 0..3 {
+        let h = exact_step(point[k], EPS.powf(step_exponent) * l[k]);
+        let mut acc = [0.0; 6];
+        let mut abs = [0.0; 6];
+        for &(offset, weight) in taps {
+            let v = eval(scene, shifted(point, k, offset * h))?;
+            for f in 0..6 {
+                acc[f] += weight * v[f];
+                abs[f] += (weight * v[f]).abs();
+            }
+        }
+        for f in 0..6 {
+            grads[f][k] = acc[f] / (divisor * h);
+            let rounding = VALUE_ROUNDING_ULPS * EPS * abs[f] / (divisor * h);
+            error[f][k] = rounding + truncation(base[f].abs().max(abs[f] / taps.len() as f64), h / l[k]) / l[k];
+        }
+    }
+    Ok(Estimated { result: FieldGradients { values: base, grads }, error })
+}
+
+/// Central difference (f(x+h) − f(x−h))/(2h). Truncation h²f'''/6 ≈ |f| (h/L)²/6 / L.
+pub fn central(scene: &Scene, point: [f64; 3]) -> Result<Estimated, FieldError> {
+    stencil(scene, point, 1.0 / 3.0, &[(1.0, 1.0), (-1.0, -1.0)], 2.0, |f, hl| f * hl * hl / 6.0)
+}
+
+/// (−f(x+2h) + 8f(x+h) − 8f(x−h) + f(x−2h))/(12h). Truncation h⁴f⁽⁵⁾/30 ≈ |f| (h/L)⁴/30 / L.
+pub fn five_point(scene: &Scene, point: [f64; 3]) -> Result<Estimated, FieldError> {
+    stencil(
+        scene,
+        point,
+        1.0 / 5.0,
+        &[(2.0, -1.0), (1.0, 8.0), (-1.0, -8.0), (-2.0, 1.0)],
+        12.0,
+        |f, hl| f * hl.powi(4) / 30.0,
+    )
+}
+
+/// Ridders: step shrink factor and tableau depth (Numerical Recipes' choice).
+const RIDDERS_SHRINK: f64 = 1.4;
+const RIDDERS_DEPTH: usize = 10;
+/// Initial step as a fraction of L: large enough for the tableau to have room to shrink.
+const RIDDERS_FIRST_STEP: f64 = 0.1;
+
+/// Central differences at a given step, with their rounding error.
+fn central_at(scene: &Scene, point: [f64; 3], k: usize, h: f64) -> Result<([f64; 6], [f64; 6]), FieldError> {
+    let up = eval(scene, shifted(point, k, h))?;
+    let down = eval(scene, shifted(point, k, -h))?;
+    Ok((
+        std::array::from_fn(|f| (up[f] - down[f]) / (2.0 * h)),
+        std::array::from_fn(|f| VALUE_ROUNDING_ULPS * EPS * (up[f].abs() + down[f].abs()) / (2.0 * h)),
+    ))
+}
+
+/// Ridders' extrapolation to step 0 of central differences, per field and coordinate,
+/// with the tableau's own error estimate (plus the rounding at the step it was taken from).
+/// The whole tableau is built and its best-estimated entry kept: stopping at the first
+/// growth of the diagonal is fooled where the kernel is only C² (knots inside the stencil).
+pub fn richardson(scene: &Scene, point: [f64; 3]) -> Result<Estimated, FieldError> {
+    let base = eval(scene, point)?;
+    let l = scales(scene, point);
+    let mut grads = [[0.0; 3]; 6];
+    let mut error = [[f64::INFINITY; 3]; 6];
+    for k in 0..3 {
+        let mut h = exact_step(point[k], RIDDERS_FIRST_STEP * l[k]);
+        // tableau[i][j]: extrapolation of order j from steps i−j..=i; one per field.
+        let mut table = vec![[[0.0f64; 6]; RIDDERS_DEPTH]; RIDDERS_DEPTH];
+        let mut rounding = [0.0; 6];
+        let (d0, r0) = central_at(scene, point, k, h)?;
+        table[0][0] = d0;
+        rounding.copy_from_slice(&r0);
+        for i in 1..RIDDERS_DEPTH {
+            h = exact_step(point[k], h / RIDDERS_SHRINK);
+            let (di, ri) = central_at(scene, point, k, h)?;
+            table[i][0] = di;
+            let mut fac = RIDDERS_SHRINK * RIDDERS_SHRINK;
+            for j in 1..=i {
+                for f in 0..6 {
+                    table[i][j][f] = (table[i][j - 1][f] * fac - table[i - 1][j - 1][f]) / (fac - 1.0);
+                }
+                fac *= RIDDERS_SHRINK * RIDDERS_SHRINK;
+                for f in 0..6 {
+                    let e = (table[i][j][f] - table[i][j - 1][f])
+                        .abs()
+                        .max((table[i][j][f] - table[i - 1][j - 1][f]).abs());
+                    if e <= error[f][k] {
+                        error[f][k] = e;
+                        grads[f][k] = table[i][j][f];
+                        rounding[f] = ri[f];
+                    }
+                }
+            }
+        }
+        for f in 0..6 {
+            error[f][k] += rounding[f];
+        }
+    }
+    Ok(Estimated { result: FieldGradients { values: base, grads }, error })
+}
+
+/// The fd V curve: central (or 5-point) difference of T at an explicit step, for charts.
+pub fn temperature_derivative_at_step(scene: &Scene, point: [f64; 3], k: usize, h: f64, five_point: bool) -> Result<f64, FieldError> {
+    let t = |p| eval(scene, p).map(|v| v[0]);
+    Ok(if five_point {
+        (-t(shifted(point, k, 2.0 * h))? + 8.0 * t(shifted(point, k, h))? - 8.0 * t(shifted(point, k, -h))?
+            + t(shifted(point, k, -2.0 * h))?)
+            / (12.0 * h)
+    } else {
+        (t(shifted(point, k, h))? - t(shifted(point, k, -h))?) / (2.0 * h)
+    })
+}
+
+/// The step the fixed stencils choose for coordinate k.
+pub fn chosen_step(scene: &Scene, point: [f64; 3], k: usize, five_point: bool) -> f64 {
+    let e = if five_point { 1.0 / 5.0 } else { 1.0 / 3.0 };
+    exact_step(point[k], EPS.powf(e) * scales(scene, point)[k])
+}

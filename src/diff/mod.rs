@@ -1,0 +1,76 @@
+//! Three independent ways to (∂τ, ∂x, ∂y) of every field: hand-derived closed forms
+//! (`analytic`), the generic definitions evaluated on a 3-direction dual (`dual`, the
+//! reference), and finite differences with error estimates (`fd`).
+
+pub mod analytic;
+pub mod dual;
+pub mod fd;
+
+use crate::model::FIELD_NAMES;
+
+/// Values and gradients (∂τ, ∂x, ∂y) of the six fields, in `FIELD_NAMES` order.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FieldGradients {
+    pub values: [f64; 6],
+    pub grads: [[f64; 3]; 6],
+}
+
+impl FieldGradients {
+    pub fn field(&self, name: &str) -> (f64, [f64; 3]) {
+        let k = field_index(name);
+        (self.values[k], self.grads[k])
+    }
+    #[allow(non_snake_case)]
+    pub fn grad_T(&self) -> [f64; 3] {
+        self.grads[0]
+    }
+}
+
+pub fn field_index(name: &str) -> usize {
+    FIELD_NAMES.iter().position(|n| *n == name).unwrap_or_else(|| panic!("no field {name}"))
+}
+
+/// A result together with a bound on its error, per field and component: for `analytic`
+/// the rounding scale (sum of absolute values of the terms, propagated), for `fd` the
+/// method's own error estimate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Estimated {
+    pub result: FieldGradients,
+    pub error: [[f64; 3]; 6],
+}
+
+/// The ways to differentiate, as named on the command line and in reports.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, clap::ValueEnum)]
+pub enum Method {
+    Analytic,
+    Dual,
+    #[value(name = "fd")]
+    FdRichardson,
+    #[value(name = "fd-central")]
+    FdCentral,
+    #[value(name = "fd-5point")]
+    FdFivePoint,
+}
+
+impl Method {
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Analytic => "analytic",
+            Method::Dual => "dual",
+            Method::FdRichardson => "fd",
+            Method::FdCentral => "fd-central",
+            Method::FdFivePoint => "fd-5point",
+        }
+    }
+
+    /// Gradients by this method at `point` = (τ, x, y).
+    pub fn gradients(self, scene: &crate::model::Scene, point: [f64; 3]) -> Result<FieldGradients, crate::error::FieldError> {
+        Ok(match self {
+            Method::Analytic => analytic::gradients(scene, point)?.result,
+            Method::Dual => dual::gradients(scene, point)?,
+            Method::FdRichardson => fd::richardson(scene, point)?.result,
+            Method::FdCentral => fd::central(scene, point)?.result,
+            Method::FdFivePoint => fd::five_point(scene, point)?.result,
+        })
+    }
+}

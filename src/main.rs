@@ -1,0 +1,3 @@
+fn main() {
+    std::process::exit(derivcheck::cli::run(std::env::args_os()));
+}

@@ -1,0 +1,44 @@
+//! Equations of state T(s). DESIGN.md fixes the conformal one, s = κ T³.
+
+use super::DualF64;
+
+/// An equation of state gives T as a function of the entropy density s. Generic over dual
+/// numbers so the dual path differentiates it; `dtemperature_ds` is the analytic path's.
+pub trait EquationOfState {
+    fn temperature<D: DualF64>(&self, s: D) -> D;
+    fn dtemperature_ds(&self, s: f64) -> f64;
+}
+
+/// s = κ T³, so T = (s/κ)^{1/3} and dT/ds = T/(3s).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Conformal {
+    pub kappa: f64,
+}
+
+impl EquationOfState for Conformal {
+    fn temperature<D: DualF64>(&self, s: D) -> D {
+        (s / self.kappa).cbrt()
+    }
+    fn dtemperature_ds(&self, s: f64) -> f64 {
+        self.temperature(s) / (3.0 * s)
+    }
+}
+
+/// The EOS kinds a scene file can name. A new EOS is a new variant and a trait impl.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Eos {
+    Conformal(Conformal),
+}
+
+impl EquationOfState for Eos {
+    fn temperature<D: DualF64>(&self, s: D) -> D {
+        match self {
+            Eos::Conformal(e) => e.temperature(s),
+        }
+    }
+    fn dtemperature_ds(&self, s: f64) -> f64 {
+        match self {
+            Eos::Conformal(e) => e.dtemperature_ds(s),
+        }
+    }
+}

@@ -1,0 +1,325 @@
+//! The scene of DESIGN.md: SPH particles on known quadratic trajectories, τ0, h and an EOS,
+//! loaded from TOML or JSON and validated on load.
+
+use super::eos::{Conformal, Eos};
+use super::kernel::CubicSpline2D;
+use super::neighbours::{CellList, PLAIN_SUM_LIMIT};
+use crate::error::{FieldError, Location, SceneError};
+use super::DualF64;
+use std::path::Path;
+
+/// One SPH particle, described at τ0.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Particle {
+    pub position: [f64; 2],
+    pub velocity: [f64; 2],
+    pub acceleration: [f64; 2],
+    /// SPH weight ν_i, constant in time (Eq. 312).
+    pub nu: f64,
+    pub s_over_sigma: f64,
+    pub s_over_sigma_rate: f64,
+}
+
+impl Particle {
+    /// An ideal-fluid particle ((s/σ) = 1, no rate) with no acceleration.
+    pub fn new(position: [f64; 2], velocity: [f64; 2], nu: f64) -> Self {
+        Self { position, velocity, acceleration: [0.0; 2], nu, s_over_sigma: 1.0, s_over_sigma_rate: 0.0 }
+    }
+
+    /// r_i(τ) = p_i + v_i Δ + a_i Δ²/2, Δ = τ − τ0.
+    pub fn position_at<D: DualF64>(&self, dt: D) -> [D; 2] {
+        let half_dt2 = dt * dt * 0.5;
+        [0, 1].map(|k| dt * self.velocity[k] + half_dt2 * self.acceleration[k] + self.position[k])
+    }
+
+    /// v_i(τ) = v_i + a_i Δ.
+    pub fn velocity_at<D: DualF64>(&self, dt: D) -> [D; 2] {
+        [0, 1].map(|k| dt * self.acceleration[k] + self.velocity[k])
+    }
+
+    /// |v_i(τ)|. At rest it is 0 with zero derivative if a_i = 0; with a_i ≠ 0 it has a kink.
+    pub fn speed_at<D: DualF64>(&self, dt: D, index: usize) -> Result<D, FieldError> {
+        let v = self.velocity_at(dt);
+        let v2 = v[0] * v[0] + v[1] * v[1];
+        if v2.re() > 0.0 {
+            Ok(v2.sqrt())
+        } else if self.acceleration == [0.0; 2] {
+            Ok(D::zero())
+        } else {
+            Err(FieldError::SpeedKink { particle: index, tau: dt.re() })
+        }
+    }
+
+    /// (s/σ)_i(τ) = (s/σ)_i + (s/σ)'_i Δ.
+    pub fn s_over_sigma_at<D: DualF64>(&self, dt: D) -> D {
+        dt * self.s_over_sigma_rate + self.s_over_sigma
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct Scene {
+    pub tau0: f64,
+    pub h: f64,
+    pub eos: Eos,
+    pub particles: Vec<Particle>,
+    kernel: CubicSpline2D,
+    cells: Option<CellList>,
+}
+
+impl PartialEq for Scene {
+    fn eq(&self, o: &Self) -> bool {
+        self.tau0 == o.tau0 && self.h == o.h && self.eos == o.eos && self.particles == o.particles
+    }
+}
+
+const TOP_KEYS: [&str; 4] = ["tau0", "h", "eos", "particles"];
+const EOS_KEYS: [&str; 2] = ["kind", "kappa"];
+const PARTICLE_KEYS: [&str; 9] =
+    ["x", "y", "vx", "vy", "ax", "ay", "nu", "s_over_sigma", "s_over_sigma_rate"];
+
+/// A parsed document, TOML or JSON, reduced to what a scene file may contain.
+enum Raw {
+    Num(f64),
+    Str(String),
+    Table(Vec<(String, Raw)>),
+    Array(Vec<Raw>),
+    Other,
+}
+
+impl From<toml::Value> for Raw {
+    fn from(v: toml::Value) -> Self {
+        match v {
+            toml::Value::Integer(i) => Raw::Num(i as f64),
+            toml::Value::Float(f) => Raw::Num(f),
+            toml::Value::String(s) => Raw::Str(s),
+            toml::Value::Array(a) => Raw::Array(a.into_iter().map(Raw::from).collect()),
+            toml::Value::Table(t) => Raw::Table(t.into_iter().map(|(k, v)| (k, Raw::from(v))).collect()),
+            _ => Raw::Other,
+        }
+    }
+}
+
+impl From<serde_json::Value> for Raw {
+    fn from(v: serde_json::Value) -> Self {
+        match v {
+            serde_json::Value::Number(n) => n.as_f64().map_or(Raw::Other, Raw::Num),
+            serde_json::Value::String(s) => Raw::Str(s),
+            serde_json::Value::Array(a) => Raw::Array(a.into_iter().map(Raw::from).collect()),
+            serde_json::Value::Object(t) => Raw::Table(t.into_iter().map(|(k, v)| (k, Raw::from(v))).collect()),
+            _ => Raw::Other,
+        }
+    }
+}
+
+struct Reader<'a> {
+    file: &'a str,
+}
+
+impl Reader<'_> {
+    fn at(&self, particle: Option<usize>, key: &str) -> Location {
+        Location { file: self.file.to_string(), particle, key: Some(key.to_string()) }
+    }
+
+    fn table<'t>(&self, raw: &'t Raw, allowed: &[&str], particle: Option<usize>, ctx: &str) -> Result<&'t [(String, Raw)], SceneError> {
+        let Raw::Table(t) = raw else {
+            return Err(SceneError::WrongType { at: self.at(particle, ctx), expected: "a table" });
+        };
+        if let Some((k, _)) = t.iter().find(|(k, _)| !allowed.contains(&k.as_str())) {
+            let key = if ctx.is_empty() { k.clone() } else { format!("{ctx}.{k}") };
+            return Err(SceneError::UnknownKey { at: self.at(particle, &key) });
+        }
+        Ok(t)
+    }
+
+    fn number(&self, t: &[(String, Raw)], key: &str, default: Option<f64>, particle: Option<usize>) -> Result<f64, SceneError> {
+        match t.iter().find(|(k, _)| k == key) {
+            None => default.ok_or_else(|| SceneError::MissingKey { at: self.at(particle, key) }),
+            Some((_, Raw::Num(x))) if x.is_finite() => Ok(*x),
+            Some((_, Raw::Num(_))) => Err(SceneError::NonFinite { at: self.at(particle, key) }),
+            Some(_) => Err(SceneError::WrongType { at: self.at(particle, key), expected: "a number" }),
+        }
+    }
+
+    fn positive(&self, t: &[(String, Raw)], key: &str, default: Option<f64>, particle: Option<usize>) -> Result<f64, SceneError> {
+        let x = self.number(t, key, default, particle)?;
+        if x > 0.0 { Ok(x) } else { Err(SceneError::NotPositive { at: self.at(particle, key), value: x }) }
+    }
+}
+
+impl Scene {
+    /// A validated scene. Use the loaders for files; this checks the same rules.
+    pub fn new(tau0: f64, h: f64, eos: Eos, particles: Vec<Particle>) -> Result<Self, SceneError> {
+        // Validation lives in one place, the file reader: round-trip through it.
+        let scene = Scene { tau0, h, eos, particles, kernel: CubicSpline2D::new(h), cells: None };
+        let text = scene.to_toml();
+        let mut checked = Scene::from_toml_str(&text, "<scene>")?;
+        // to_toml prints shortest round-trip floats, so the values are bit-identical.
+        checked.particles = scene.particles;
+        checked.build_cells();
+        Ok(checked)
+    }
+
+    pub fn load(path: &Path) -> Result<Self, SceneError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| SceneError::Unreadable { file: file.clone(), message: e.to_string() })?;
+        let is_json = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"))
+            || text.trim_start().starts_with('{');
+        if is_json { Self::from_json_str(&text, &file) } else { Self::from_toml_str(&text, &file) }
+    }
+
+    pub fn from_toml_str(text: &str, file: &str) -> Result<Self, SceneError> {
+        let table: toml::Table = toml::from_str(text)
+            .map_err(|e| SceneError::Malformed { file: file.to_string(), message: e.to_string() })?;
+        Self::from_raw(Raw::from(toml::Value::Table(table)), file)
+    }
+
+    pub fn from_json_str(text: &str, file: &str) -> Result<Self, SceneError> {
+        let value: serde_json::Value = serde_json::from_str(text)
+            .map_err(|e| SceneError::Malformed { file: file.to_string(), message: e.to_string() })?;
+        Self::from_raw(Raw::from(value), file)
+    }
+
+    fn from_raw(raw: Raw, file: &str) -> Result<Self, SceneError> {
+        let r = Reader { file };
+        let top = r.table(&raw, &TOP_KEYS, None, "")?;
+        let tau0 = r.positive(top, "tau0", None, None)?;
+        let h = r.positive(top, "h", None, None)?;
+        let eos_raw = top
+            .iter()
+            .find(|(k, _)| k == "eos")
+            .map(|(_, v)| v)
+            .ok_or_else(|| SceneError::MissingKey { at: r.at(None, "eos") })?;
+        let eos_t = r.table(eos_raw, &EOS_KEYS, None, "eos")?;
+        let kind = match eos_t.iter().find(|(k, _)| k == "kind") {
+            None => return Err(SceneError::MissingKey { at: r.at(None, "eos.kind") }),
+            Some((_, Raw::Str(s))) => s.clone(),
+            Some(_) => return Err(SceneError::WrongType { at: r.at(None, "eos.kind"), expected: "a string" }),
+        };
+        let eos = match kind.as_str() {
+            "conformal" => {
+                let kappa = r.number(eos_t, "kappa", None, None).map_err(|e| rename_key(e, "eos.kappa"))?;
+                if kappa <= 0.0 {
+                    return Err(SceneError::NotPositive { at: r.at(None, "eos.kappa"), value: kappa });
+                }
+                Eos::Conformal(Conformal { kappa })
+            }
+            _ => return Err(SceneError::UnknownEos { file: file.to_string(), kind }),
+        };
+        let parts = match top.iter().find(|(k, _)| k == "particles") {
+            None => return Err(SceneError::NoParticles { file: file.to_string() }),
+            Some((_, Raw::Array(a))) => a,
+            Some(_) => return Err(SceneError::WrongType { at: r.at(None, "particles"), expected: "an array of tables" }),
+        };
+        if parts.is_empty() {
+            return Err(SceneError::NoParticles { file: file.to_string() });
+        }
+        let mut particles = Vec::with_capacity(parts.len());
+        for (i, p) in parts.iter().enumerate() {
+            let t = r.table(p, &PARTICLE_KEYS, Some(i), "")?;
+            let n = |k: &str, d: Option<f64>| r.number(t, k, d, Some(i));
+            let velocity = [n("vx", None)?, n("vy", None)?];
+            let speed = (velocity[0] * velocity[0] + velocity[1] * velocity[1]).sqrt();
+            if speed >= 1.0 {
+                return Err(SceneError::Superluminal { at: r.at(Some(i), "vx, vy"), speed });
+            }
+            particles.push(Particle {
+                position: [n("x", None)?, n("y", None)?],
+                velocity,
+                acceleration: [n("ax", Some(0.0))?, n("ay", Some(0.0))?],
+                nu: r.positive(t, "nu", None, Some(i))?,
+                s_over_sigma: r.positive(t, "s_over_sigma", Some(1.0), Some(i))?,
+                s_over_sigma_rate: n("s_over_sigma_rate", Some(0.0))?,
+            });
+        }
+        let mut scene = Scene { tau0, h, eos, particles, kernel: CubicSpline2D::new(h), cells: None };
+        scene.build_cells();
+        Ok(scene)
+    }
+
+    fn build_cells(&mut self) {
+        self.cells = (self.particles.len() > PLAIN_SUM_LIMIT).then(|| {
+            let pos: Vec<_> = self.particles.iter().map(|p| p.position).collect();
+            let vel: Vec<_> = self.particles.iter().map(|p| p.velocity).collect();
+            let acc: Vec<_> = self.particles.iter().map(|p| p.acceleration).collect();
+            CellList::build(&pos, &vel, &acc, self.kernel.support())
+        });
+    }
+
+    pub fn kernel(&self) -> &CubicSpline2D {
+        &self.kernel
+    }
+
+    /// Calls `f(i)` for each particle that may be within `radius` of `p` at time `tau`.
+    pub fn for_each_candidate(&self, tau: f64, p: [f64; 2], radius: f64, mut f: impl FnMut(usize)) {
+        match &self.cells {
+            Some(c) => c.for_each_candidate(tau - self.tau0, p, radius, f),
+            None => (0..self.particles.len()).for_each(&mut f),
+        }
+    }
+
+    /// The scene as a scene file (TOML), every key written out.
+    pub fn to_toml(&self) -> String {
+        let Eos::Conformal(Conformal { kappa }) = self.eos;
+        let f = toml_float;
+        let mut s = format!("tau0 = {}\nh = {}\n\n[eos]\nkind = \"conformal\"\nkappa = {}\n", f(self.tau0), f(self.h), f(kappa));
+        for p in &self.particles {
+            s += &format!(
+                "\n[[particles]]\nx = {}\ny = {}\nvx = {}\nvy = {}\nax = {}\nay = {}\nnu = {}\ns_over_sigma = {}\ns_over_sigma_rate = {}\n",
+                f(p.position[0]), f(p.position[1]), f(p.velocity[0]), f(p.velocity[1]), f(p.acceleration[0]), f(p.acceleration[1]), f(p.nu), f(p.s_over_sigma), f(p.s_over_sigma_rate)
+            );
+        }
+        s
+    }
+
+    /// The same scene rotated by `angle` about the origin (positions, velocities, accelerations).
+    pub fn rotated(&self, angle: f64) -> Scene {
+        let (sn, cs) = angle.sin_cos();
+        let rot = |v: [f64; 2]| [cs * v[0] - sn * v[1], sn * v[0] + cs * v[1]];
+        let particles = self
+            .particles
+            .iter()
+            .map(|p| Particle { position: rot(p.position), velocity: rot(p.velocity), acceleration: rot(p.acceleration), ..*p })
+            .collect();
+        let mut s = Scene { particles, ..self.clone() };
+        s.build_cells();
+        s
+    }
+
+    /// The scene with particle subset `keep` (for shrinking a failing scene).
+    pub fn subset(&self, keep: &[usize]) -> Scene {
+        let mut s = Scene { particles: keep.iter().map(|&i| self.particles[i]).collect(), ..self.clone() };
+        s.build_cells();
+        s
+    }
+
+    /// A copy with its particles replaced (cells rebuilt); the caller keeps them valid.
+    pub fn with_particles(&self, particles: Vec<Particle>) -> Scene {
+        let mut s = Scene { particles, ..self.clone() };
+        s.build_cells();
+        s
+    }
+}
+
+fn rename_key(e: SceneError, key: &str) -> SceneError {
+    match e {
+        SceneError::MissingKey { mut at } => {
+            at.key = Some(key.into());
+            SceneError::MissingKey { at }
+        }
+        SceneError::NonFinite { mut at } => {
+            at.key = Some(key.into());
+            SceneError::NonFinite { at }
+        }
+        SceneError::WrongType { mut at, expected } => {
+            at.key = Some(key.into());
+            SceneError::WrongType { at, expected }
+        }
+        other => other,
+    }
+}
+
+/// Shortest round-trip float, spelled as TOML spells the non-finite ones.
+fn toml_float(x: f64) -> String {
+    if x.is_nan() { "nan".into() } else { format!("{x:?}") }
+}
