@@ -1,6 +1,7 @@
 //! Do the three derivative paths agree? Decided from error estimates, not fixed tolerances:
 //! - analytic vs dual: within AGREEMENT_ULPS · ε times the rounding scale of the terms;
-//! - fd vs dual: within the fd method's own error estimate, plus the same rounding floor.
+//! - fd vs dual: within the fd method's own error estimate (trusted to FD_ESTIMATE_TRUST),
+//!   plus the same rounding floor.
 
 use crate::diff::{Estimated, FieldGradients, analytic, dual, fd};
 use crate::error::FieldError;
@@ -10,6 +11,12 @@ use crate::model::{FIELD_NAMES, Scene};
 /// the terms' scale; the longest chain (T ← s ← γ ← ṽ ← σ_i) is ≲ 16 roundings deep per
 /// method, two methods: 32.
 pub const AGREEMENT_ULPS: f64 = 32.0;
+
+/// How far an fd error estimate is trusted: the project's stated accuracy target for
+/// Richardson is "actual error within 10× of its own estimate" (README, measured by
+/// `tests/stability.rs` and the charts: over ~34,000 sampled components the largest ratio
+/// was 1.4 and 0.02% exceeded 1).
+pub const FD_ESTIMATE_TRUST: f64 = 10.0;
 
 pub const COMPONENTS: [&str; 3] = ["d_tau", "d_x", "d_y"];
 
@@ -34,7 +41,15 @@ impl std::fmt::Display for Disagreement {
         write!(
             f,
             "{} {} ({} vs dual): analytic {:e}, dual {:e}, fd {:e}, allowed {:e}\nat (tau, x, y) = {:?} in scene:\n{}",
-            self.field, self.component, self.method, self.analytic, self.dual, self.fd, self.bound, self.point, self.scene_toml
+            self.field,
+            self.component,
+            self.method,
+            self.analytic,
+            self.dual,
+            self.fd,
+            self.bound,
+            self.point,
+            self.scene_toml
         )
     }
 }
@@ -48,7 +63,11 @@ pub struct ThreeWays {
 }
 
 pub fn three_ways(scene: &Scene, point: [f64; 3]) -> Result<ThreeWays, FieldError> {
-    Ok(ThreeWays { analytic: analytic::gradients(scene, point)?, dual: dual::gradients(scene, point)?, fd: fd::richardson(scene, point)? })
+    Ok(ThreeWays {
+        analytic: analytic::gradients(scene, point)?,
+        dual: dual::gradients(scene, point)?,
+        fd: fd::richardson(scene, point)?,
+    })
 }
 
 /// Compares `analytic` and `fd` each against `dual`; an empty list means agreement.
@@ -56,9 +75,16 @@ pub fn disagreements(scene: &Scene, point: [f64; 3], w: &ThreeWays) -> Vec<Disag
     let mut out = Vec::new();
     for f in 0..6 {
         for k in 0..3 {
-            let (a, d, x) = (w.analytic.result.grads[f][k], w.dual.grads[f][k], w.fd.result.grads[f][k]);
+            let (a, d, x) = (
+                w.analytic.result.grads[f][k],
+                w.dual.grads[f][k],
+                w.fd.result.grads[f][k],
+            );
             let rounding = AGREEMENT_ULPS * f64::EPSILON * w.analytic.error[f][k];
-            let checks = [("analytic", a, rounding), ("fd", x, w.fd.error[f][k] + rounding)];
+            let checks = [
+                ("analytic", a, rounding),
+                ("fd", x, FD_ESTIMATE_TRUST * w.fd.error[f][k] + rounding),
+            ];
             for (method, value, bound) in checks {
                 // `!(≤)` so that a NaN anywhere counts as disagreement.
                 if !((value - d).abs() <= bound) {

@@ -1,2 +1,3 @@
 //! Checking: agreement of the derivative paths, and the catalogue's verdicts.
 pub mod agreement;
+pub mod sampling;

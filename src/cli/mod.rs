@@ -9,7 +9,11 @@ use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 
 #[derive(Parser, Debug)]
-#[command(name = "derivcheck", version, about = "Checks the SPH freeze-out normal derivation numerically")]
+#[command(
+    name = "derivcheck",
+    version,
+    about = "Checks the SPH freeze-out normal derivation numerically"
+)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Option<Command>,
@@ -31,8 +35,14 @@ pub enum Command {
 
 /// Parses `TAU,X,Y` (three finite numbers, TAU > 0).
 pub fn parse_point(s: &str) -> Result<[f64; 3], PointError> {
-    let err = || PointError { input: s.to_string() };
-    let parts: Vec<f64> = s.split(',').map(|p| p.trim().parse::<f64>()).collect::<Result<_, _>>().map_err(|_| err())?;
+    let err = || PointError {
+        input: s.to_string(),
+    };
+    let parts: Vec<f64> = s
+        .split(',')
+        .map(|p| p.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| err())?;
     match parts[..] {
         [t, x, y] if t.is_finite() && x.is_finite() && y.is_finite() && t > 0.0 => Ok([t, x, y]),
         _ => Err(err()),
@@ -47,7 +57,10 @@ pub struct Failure {
 
 impl<E: std::error::Error> From<E> for Failure {
     fn from(e: E) -> Self {
-        Failure { message: e.to_string(), code: 2 }
+        Failure {
+            message: e.to_string(),
+            code: 2,
+        }
     }
 }
 

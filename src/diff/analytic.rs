@@ -46,6 +46,18 @@ fn abs_dot(a: [f64; 2], b: [f64; 2]) -> f64 {
     (a[0] * b[0]).abs() + (a[1] * b[1]).abs()
 }
 
+/// The size of the numbers that a particle's position at τ is computed from: separations
+/// r − r_i are formed by cancellation, so their rounding is ε times this, not ε|r − r_i|.
+fn position_scale(p: &crate::model::Particle, dt: f64) -> f64 {
+    (0..2)
+        .map(|k| {
+            p.position[k].abs()
+                + (p.velocity[k] * dt).abs()
+                + (0.5 * p.acceleration[k] * dt * dt).abs()
+        })
+        .sum()
+}
+
 /// σ_i and dσ_i/dτ with the scale of the latter.
 fn own_density_rate(scene: &Scene, i: usize, tau: f64) -> (f64, f64, f64) {
     let kernel = scene.kernel();
@@ -68,9 +80,11 @@ fn own_density_rate(scene: &Scene, i: usize, tau: f64) -> (f64, f64, f64) {
         let vj = pj.velocity_at(dt);
         let g = kernel.grad(d);
         let dv = [vi[0] - vj[0], vi[1] - vj[1]];
+        let (_, jac) = kernel.sensitivities(d);
+        let pos = position_scale(pi, dt) + position_scale(pj, dt);
         sigma += pj.nu * kernel.w(d);
         rate += pj.nu * dot(g, dv);
-        scale += pj.nu * abs_dot(g, dv);
+        scale += pj.nu * (abs_dot(g, dv) + jac * pos * (dv[0].abs() + dv[1].abs()));
     });
     (sigma, rate, scale)
 }
@@ -92,7 +106,11 @@ pub fn gradients(scene: &Scene, point: [f64; 3]) -> Result<Estimated, FieldError
 }
 
 /// `gradients`, with `fault` planted in the chain rule of s.
-pub fn gradients_with_fault(scene: &Scene, point: [f64; 3], fault: Fault) -> Result<Estimated, FieldError> {
+pub fn gradients_with_fault(
+    scene: &Scene,
+    point: [f64; 3],
+    fault: Fault,
+) -> Result<Estimated, FieldError> {
     let [tau, x, y] = point;
     if !point.iter().all(|c| c.is_finite()) {
         return Err(FieldError::PointNotFinite);
@@ -102,7 +120,8 @@ pub fn gradients_with_fault(scene: &Scene, point: [f64; 3], fault: Fault) -> Res
     }
     let kernel = scene.kernel();
     let dt = tau - scene.tau0;
-    let (mut sigma_star, mut s_star, mut vtilde) = (Carried::default(), Carried::default(), Carried::default());
+    let (mut sigma_star, mut s_star, mut vtilde) =
+        (Carried::default(), Carried::default(), Carried::default());
     let mut kink = None;
     scene.for_each_candidate(tau, [x, y], kernel.support(), |i| {
         let p = &scene.particles[i];
@@ -113,19 +132,37 @@ pub fn gradients_with_fault(scene: &Scene, point: [f64; 3], fault: Fault) -> Res
         }
         let (w, g, vi) = (kernel.w(d), kernel.grad(d), p.velocity_at(dt));
         let (vg, vg_abs) = (dot(vi, g), abs_dot(vi, g));
+        // Rounding of the separation (see `position_scale`) moves W and ∇W by these.
+        let (dw_dd, jac) = kernel.sensitivities(d);
+        let pos = x.abs() + y.abs() + position_scale(p, dt);
+        let w_scale = w + dw_dd * pos;
+        let g_scale = [g[0].abs() + jac * pos, g[1].abs() + jac * pos];
+        let vg_scale = vg_abs + jac * pos * (vi[0].abs() + vi[1].abs());
         let nu = p.nu;
-        sigma_star.add(nu * w, [-nu * vg, nu * g[0], nu * g[1]], [nu * vg_abs, (nu * g[0]).abs(), (nu * g[1]).abs()]);
+        sigma_star.add(
+            nu * w,
+            [-nu * vg, nu * g[0], nu * g[1]],
+            [nu * vg_scale, nu * g_scale[0], nu * g_scale[1]],
+        );
+        sigma_star.vs += nu * (w_scale - w);
         let sos = p.s_over_sigma_at(dt);
         let rate = p.s_over_sigma_rate;
         s_star.add(
             nu * sos * w,
             [nu * (rate * w - sos * vg), nu * sos * g[0], nu * sos * g[1]],
-            [nu * ((rate * w).abs() + (sos * vg_abs).abs()), (nu * sos * g[0]).abs(), (nu * sos * g[1]).abs()],
+            [
+                nu * ((rate * w_scale).abs() + (sos * vg_scale).abs()),
+                (nu * sos * g_scale[0]).abs(),
+                (nu * sos * g_scale[1]).abs(),
+            ],
         );
+        s_star.vs += (nu * sos * (w_scale - w)).abs();
         let speed2 = dot(vi, vi);
         if speed2 == 0.0 {
             if p.acceleration != [0.0; 2] {
-                if kink.is_none() { kink = Some(FieldError::SpeedKink { particle: i, tau }); }
+                if kink.is_none() {
+                    kink = Some(FieldError::SpeedKink { particle: i, tau });
+                }
             }
             return; // at rest for good: adds nothing to ṽ
         }
@@ -138,8 +175,13 @@ pub fn gradients_with_fault(scene: &Scene, point: [f64; 3], fault: Fault) -> Res
         vtilde.add(
             c * w,
             [dc * w - c * vg, c * g[0], c * g[1]],
-            [dc_scale * w + c * vg_abs, (c * g[0]).abs(), (c * g[1]).abs()],
+            [
+                dc_scale * w_scale + c * vg_scale,
+                c * g_scale[0],
+                c * g_scale[1],
+            ],
         );
+        vtilde.vs += c * (w_scale - w);
     });
     if let Some(e) = kink {
         return Err(e);
@@ -148,13 +190,22 @@ pub fn gradients_with_fault(scene: &Scene, point: [f64; 3], fault: Fault) -> Res
         return Err(FieldError::OutsideSupport { tau, x, y });
     }
     if vtilde.v >= 1.0 {
-        return Err(FieldError::VtildeNotSubluminal { tau, x, y, vtilde: vtilde.v });
+        return Err(FieldError::VtildeNotSubluminal {
+            tau,
+            x,
+            y,
+            vtilde: vtilde.v,
+        });
     }
     // γ = (1 − ṽ²)^{-1/2}: γ' = γ³ṽ, γ'' = γ³ + 3γ⁵ṽ².
     let vt = vtilde.v;
     let g = 1.0 / (1.0 - vt * vt).sqrt();
     let (g1, g2) = (g * g * g * vt, g * g * g + 3.0 * g.powi(5) * vt * vt);
-    let mut gamma = Carried { v: g, vs: g1 * vtilde.vs + g, ..Default::default() };
+    let mut gamma = Carried {
+        v: g,
+        vs: g1 * vtilde.vs + g,
+        ..Default::default()
+    };
     for k in 0..3 {
         gamma.d[k] = g1 * vtilde.d[k];
         gamma.ds[k] = g1 * vtilde.ds[k] + g2 * vtilde.d[k].abs() * vtilde.vs + gamma.d[k].abs();
@@ -165,7 +216,11 @@ pub fn gradients_with_fault(scene: &Scene, point: [f64; 3], fault: Fault) -> Res
         return Err(FieldError::EntropyNotPositive { tau, x, y, s: sv });
     }
     let rel_g = gamma.vs / g; // relative value scale of γ
-    let mut s = Carried { v: sv, vs: s_star.vs / (tau * g) + sv * rel_g + sv, ..Default::default() };
+    let mut s = Carried {
+        v: sv,
+        vs: s_star.vs / (tau * g) + sv * rel_g + sv,
+        ..Default::default()
+    };
     for k in 0..3 {
         let time = if k == 0 { sv / tau } else { 0.0 };
         let gamma_term = match fault {
@@ -188,14 +243,21 @@ pub fn gradients_with_fault(scene: &Scene, point: [f64; 3], fault: Fault) -> Res
     let t1 = scene.eos.dtemperature_ds(sv);
     let t2 = (2.0 * t / (9.0 * sv * sv)).abs();
     #[allow(non_snake_case)]
-    let mut T = Carried { v: t, vs: t1 * s.vs + t, ..Default::default() };
+    let mut T = Carried {
+        v: t,
+        vs: t1 * s.vs + t,
+        ..Default::default()
+    };
     for k in 0..3 {
         T.d[k] = t1 * s.d[k];
         T.ds[k] = t1 * s.ds[k] + t2 * s.d[k].abs() * s.vs + T.d[k].abs();
     }
     let all = [T, s, s_star, sigma_star, vtilde, gamma];
     Ok(Estimated {
-        result: FieldGradients { values: all.map(|c| c.v), grads: all.map(|c| c.d) },
+        result: FieldGradients {
+            values: all.map(|c| c.v),
+            grads: all.map(|c| c.d),
+        },
         error: all.map(|c| c.ds),
     })
 }

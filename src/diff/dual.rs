@@ -16,7 +16,10 @@ fn split(d: D3) -> (f64, [f64; 3]) {
 pub fn gradients(scene: &Scene, point: [f64; 3]) -> Result<FieldGradients, FieldError> {
     let [tau, x, y] = [0, 1, 2].map(|k| D3::from_re(point[k]).derivative(k));
     let f = fields(scene, tau, x, y)?;
-    let mut out = FieldGradients { values: [0.0; 6], grads: [[0.0; 3]; 6] };
+    let mut out = FieldGradients {
+        values: [0.0; 6],
+        grads: [[0.0; 3]; 6],
+    };
     for (k, d) in f.to_array().into_iter().enumerate() {
         (out.values[k], out.grads[k]) = split(d);
     }

@@ -16,7 +16,9 @@ const EPS: f64 = f64::EPSILON;
 
 /// Field values (f64 path) at a point, with a rounding scale from the value itself.
 fn eval(scene: &Scene, p: [f64; 3]) -> Result<[f64; 6], FieldError> {
-    fields(scene, p[0], p[1], p[2]).map(|f| f.to_array()).map_err(|e| FieldError::FdDomain(Box::new(e)))
+    fields(scene, p[0], p[1], p[2])
+        .map(|f| f.to_array())
+        .map_err(|e| FieldError::FdDomain(Box::new(e)))
 }
 
 /// Variation scale L per coordinate.
@@ -65,15 +67,29 @@ fn stencil(
         for f in 0..6 {
             grads[f][k] = acc[f] / (divisor * h);
             let rounding = VALUE_ROUNDING_ULPS * EPS * abs[f] / (divisor * h);
-            error[f][k] = rounding + truncation(base[f].abs().max(abs[f] / taps.len() as f64), h / l[k]) / l[k];
+            error[f][k] = rounding
+                + truncation(base[f].abs().max(abs[f] / taps.len() as f64), h / l[k]) / l[k];
         }
     }
-    Ok(Estimated { result: FieldGradients { values: base, grads }, error })
+    Ok(Estimated {
+        result: FieldGradients {
+            values: base,
+            grads,
+        },
+        error,
+    })
 }
 
 /// Central difference (f(x+h) − f(x−h))/(2h). Truncation h²f'''/6 ≈ |f| (h/L)²/6 / L.
 pub fn central(scene: &Scene, point: [f64; 3]) -> Result<Estimated, FieldError> {
-    stencil(scene, point, 1.0 / 3.0, &[(1.0, 1.0), (-1.0, -1.0)], 2.0, |f, hl| f * hl * hl / 6.0)
+    stencil(
+        scene,
+        point,
+        1.0 / 3.0,
+        &[(1.0, 1.0), (-1.0, -1.0)],
+        2.0,
+        |f, hl| f * hl * hl / 6.0,
+    )
 }
 
 /// (−f(x+2h) + 8f(x+h) − 8f(x−h) + f(x−2h))/(12h). Truncation h⁴f⁽⁵⁾/30 ≈ |f| (h/L)⁴/30 / L.
@@ -89,72 +105,113 @@ pub fn five_point(scene: &Scene, point: [f64; 3]) -> Result<Estimated, FieldErro
 }
 
 /// Ridders: step shrink factor and tableau depth (Numerical Recipes' choice).
-const RIDDERS_SHRINK: f64 = 1.4;
-const RIDDERS_DEPTH: usize = 10;
+const RIDDERS_SHRINK: f64 = 2.0;
+const RIDDERS_DEPTH: usize = 20;
 /// Initial step as a fraction of L: large enough for the tableau to have room to shrink.
 const RIDDERS_FIRST_STEP: f64 = 0.1;
 
+/// A sequence converging at least like h² (central differences of a C² function with a
+/// bounded third derivative) has a remaining error ≤ |last change| / (1 − shrink⁻²).
+const TAIL: f64 = 1.0 / (1.0 - 1.0 / (RIDDERS_SHRINK * RIDDERS_SHRINK));
+
 /// Central differences at a given step, with their rounding error.
-fn central_at(scene: &Scene, point: [f64; 3], k: usize, h: f64) -> Result<([f64; 6], [f64; 6]), FieldError> {
+fn central_at(
+    scene: &Scene,
+    point: [f64; 3],
+    k: usize,
+    h: f64,
+) -> Result<([f64; 6], [f64; 6]), FieldError> {
     let up = eval(scene, shifted(point, k, h))?;
     let down = eval(scene, shifted(point, k, -h))?;
     Ok((
         std::array::from_fn(|f| (up[f] - down[f]) / (2.0 * h)),
-        std::array::from_fn(|f| VALUE_ROUNDING_ULPS * EPS * (up[f].abs() + down[f].abs()) / (2.0 * h)),
+        std::array::from_fn(|f| {
+            VALUE_ROUNDING_ULPS * EPS * (up[f].abs() + down[f].abs()) / (2.0 * h)
+        }),
     ))
 }
 
 /// Ridders' extrapolation to step 0 of central differences, per field and coordinate,
-/// with the tableau's own error estimate (plus the rounding at the step it was taken from).
-/// The whole tableau is built and its best-estimated entry kept: stopping at the first
-/// growth of the diagonal is fooled where the kernel is only C² (knots inside the stencil).
+/// with an error estimate from its own tableau (plus the rounding at the chosen step,
+/// amplified by the extrapolation weights).
+///
+/// The fields are only C² (the third derivative of W jumps at the knots q = 1, 2, and |r|³
+/// at q = 0). While a knot lies inside the stencil the tableau can converge smoothly to a
+/// wrong limit, so an entry's estimate compares it with its neighbours on both sides in
+/// step size: Ridders' two, plus the same order at the next larger and the next smaller
+/// step. The whole tableau is built (down to ~10⁻⁶ L) before choosing, so that the rows
+/// whose stencils no longer reach the knot take part.
 pub fn richardson(scene: &Scene, point: [f64; 3]) -> Result<Estimated, FieldError> {
     let base = eval(scene, point)?;
     let l = scales(scene, point);
     let mut grads = [[0.0; 3]; 6];
     let mut error = [[f64::INFINITY; 3]; 6];
+    let shrink2 = RIDDERS_SHRINK * RIDDERS_SHRINK;
     for k in 0..3 {
-        let mut h = exact_step(point[k], RIDDERS_FIRST_STEP * l[k]);
-        // tableau[i][j]: extrapolation of order j from steps i−j..=i; one per field.
+        // table[i][j]: extrapolation of order j from steps i−j..=i, all six fields;
+        // rounding[i]: the rounding of the step-i central difference.
         let mut table = vec![[[0.0f64; 6]; RIDDERS_DEPTH]; RIDDERS_DEPTH];
-        let mut rounding = [0.0; 6];
-        let (d0, r0) = central_at(scene, point, k, h)?;
-        table[0][0] = d0;
-        rounding.copy_from_slice(&r0);
-        for i in 1..RIDDERS_DEPTH {
-            h = exact_step(point[k], h / RIDDERS_SHRINK);
-            let (di, ri) = central_at(scene, point, k, h)?;
-            table[i][0] = di;
-            let mut fac = RIDDERS_SHRINK * RIDDERS_SHRINK;
+        let mut rounding = vec![[0.0f64; 6]; RIDDERS_DEPTH];
+        let mut h = exact_step(point[k], RIDDERS_FIRST_STEP * l[k]);
+        for i in 0..RIDDERS_DEPTH {
+            (table[i][0], rounding[i]) = central_at(scene, point, k, h)?;
+            let mut fac = shrink2;
             for j in 1..=i {
                 for f in 0..6 {
-                    table[i][j][f] = (table[i][j - 1][f] * fac - table[i - 1][j - 1][f]) / (fac - 1.0);
+                    table[i][j][f] =
+                        (table[i][j - 1][f] * fac - table[i - 1][j - 1][f]) / (fac - 1.0);
                 }
-                fac *= RIDDERS_SHRINK * RIDDERS_SHRINK;
+                fac *= shrink2;
+            }
+            h = exact_step(point[k], h / RIDDERS_SHRINK);
+        }
+        for i in 2..RIDDERS_DEPTH - 1 {
+            let mut fac = shrink2;
+            let mut amplification = 1.0;
+            for j in 1..i {
+                amplification *= (fac + 1.0) / (fac - 1.0);
+                fac *= shrink2;
                 for f in 0..6 {
-                    let e = (table[i][j][f] - table[i][j - 1][f])
-                        .abs()
-                        .max((table[i][j][f] - table[i - 1][j - 1][f]).abs());
-                    if e <= error[f][k] {
-                        error[f][k] = e;
-                        grads[f][k] = table[i][j][f];
-                        rounding[f] = ri[f];
+                    let t = table[i][j][f];
+                    let e = [
+                        table[i][j - 1][f],
+                        table[i - 1][j - 1][f],
+                        table[i - 1][j][f],
+                        table[i + 1][j][f],
+                    ]
+                    .iter()
+                    .map(|n| (t - n).abs())
+                    .fold(0.0, f64::max);
+                    let total = e * TAIL + rounding[i][f] * amplification;
+                    if total < error[f][k] {
+                        error[f][k] = total;
+                        grads[f][k] = t;
                     }
                 }
             }
         }
-        for f in 0..6 {
-            error[f][k] += rounding[f];
-        }
     }
-    Ok(Estimated { result: FieldGradients { values: base, grads }, error })
+    Ok(Estimated {
+        result: FieldGradients {
+            values: base,
+            grads,
+        },
+        error,
+    })
 }
 
 /// The fd V curve: central (or 5-point) difference of T at an explicit step, for charts.
-pub fn temperature_derivative_at_step(scene: &Scene, point: [f64; 3], k: usize, h: f64, five_point: bool) -> Result<f64, FieldError> {
+pub fn temperature_derivative_at_step(
+    scene: &Scene,
+    point: [f64; 3],
+    k: usize,
+    h: f64,
+    five_point: bool,
+) -> Result<f64, FieldError> {
     let t = |p| eval(scene, p).map(|v| v[0]);
     Ok(if five_point {
-        (-t(shifted(point, k, 2.0 * h))? + 8.0 * t(shifted(point, k, h))? - 8.0 * t(shifted(point, k, -h))?
+        (-t(shifted(point, k, 2.0 * h))? + 8.0 * t(shifted(point, k, h))?
+            - 8.0 * t(shifted(point, k, -h))?
             + t(shifted(point, k, -2.0 * h))?)
             / (12.0 * h)
     } else {

@@ -27,7 +27,10 @@ impl FieldGradients {
 }
 
 pub fn field_index(name: &str) -> usize {
-    FIELD_NAMES.iter().position(|n| *n == name).unwrap_or_else(|| panic!("no field {name}"))
+    FIELD_NAMES
+        .iter()
+        .position(|n| *n == name)
+        .unwrap_or_else(|| panic!("no field {name}"))
 }
 
 /// A result together with a bound on its error, per field and component: for `analytic`
@@ -64,7 +67,11 @@ impl Method {
     }
 
     /// Gradients by this method at `point` = (τ, x, y).
-    pub fn gradients(self, scene: &crate::model::Scene, point: [f64; 3]) -> Result<FieldGradients, crate::error::FieldError> {
+    pub fn gradients(
+        self,
+        scene: &crate::model::Scene,
+        point: [f64; 3],
+    ) -> Result<FieldGradients, crate::error::FieldError> {
         Ok(match self {
             Method::Analytic => analytic::gradients(scene, point)?.result,
             Method::Dual => dual::gradients(scene, point)?,

@@ -2,10 +2,10 @@
 //! with f64 they are the values (and the finite-difference path's function), with a
 //! 3-direction dual they carry (∂τ, ∂x, ∂y) (the dual path).
 
+use super::DualF64;
 use super::eos::EquationOfState;
 use super::scene::Scene;
 use crate::error::FieldError;
-use super::DualF64;
 
 /// The six fields at one point, in the order of `FIELD_NAMES`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -24,7 +24,14 @@ pub const FIELD_NAMES: [&str; 6] = ["T", "s", "s_star", "sigma_star", "vtilde", 
 
 impl<D: Copy> Fields<D> {
     pub fn to_array(&self) -> [D; 6] {
-        [self.T, self.s, self.s_star, self.sigma_star, self.vtilde, self.gamma]
+        [
+            self.T,
+            self.s,
+            self.s_star,
+            self.sigma_star,
+            self.vtilde,
+            self.gamma,
+        ]
     }
 }
 
@@ -91,17 +98,38 @@ pub fn fields<D: DualF64>(scene: &Scene, tau: D, x: D, y: D) -> Result<Fields<D>
         return Err(e);
     }
     if sigma_star.re() == 0.0 {
-        return Err(FieldError::OutsideSupport { tau: tau_re, x: x_re, y: y_re });
+        return Err(FieldError::OutsideSupport {
+            tau: tau_re,
+            x: x_re,
+            y: y_re,
+        });
     }
     if vtilde.re() >= 1.0 {
-        return Err(FieldError::VtildeNotSubluminal { tau: tau_re, x: x_re, y: y_re, vtilde: vtilde.re() });
+        return Err(FieldError::VtildeNotSubluminal {
+            tau: tau_re,
+            x: x_re,
+            y: y_re,
+            vtilde: vtilde.re(),
+        });
     }
     let gamma = (D::one() - vtilde * vtilde).sqrt().recip();
     let s = s_star / (tau * gamma);
     if s.re() <= 0.0 {
-        return Err(FieldError::EntropyNotPositive { tau: tau_re, x: x_re, y: y_re, s: s.re() });
+        return Err(FieldError::EntropyNotPositive {
+            tau: tau_re,
+            x: x_re,
+            y: y_re,
+            s: s.re(),
+        });
     }
     #[allow(non_snake_case)]
     let T = scene.eos.temperature(s);
-    Ok(Fields { T, s, s_star, sigma_star, vtilde, gamma })
+    Ok(Fields {
+        T,
+        s,
+        s_star,
+        sigma_star,
+        vtilde,
+        gamma,
+    })
 }

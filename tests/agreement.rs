@@ -1,0 +1,149 @@
+//! The three derivative paths agree on random relativistic scenes, and the check has teeth.
+
+mod common;
+
+use common::*;
+use derivcheck::check::agreement::{ThreeWays, check_point, disagreements};
+use derivcheck::diff::analytic::{Fault, gradients_with_fault};
+use derivcheck::diff::{dual, fd};
+use derivcheck::error::FieldError;
+use derivcheck::model::{Particle, Scene};
+use proptest::prelude::*;
+
+/// Points where a field is legitimately undefined (ṽ ≥ 1 from overlapping fast particles, or
+/// an fd stencil leaving the support) are skipped; every other outcome is checked.
+fn skip(e: &FieldError) -> bool {
+    matches!(
+        e,
+        FieldError::VtildeNotSubluminal { .. } | FieldError::FdDomain(_)
+    )
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 200, ..ProptestConfig::default() })]
+
+    #[test]
+    fn analytic_dual_fd_agree_ideal(scene in scene(40, false), spec in point_spec()) {
+        let p = point(&scene, spec);
+        match check_point(&scene, p) {
+            Ok(d) => prop_assert!(d.is_empty(), "{}", d[0]),
+            Err(e) => {
+                prop_assert!(skip(&e), "unexpected error {}", e);
+                prop_assume!(false);
+            }
+        }
+    }
+
+    #[test]
+    fn analytic_dual_fd_agree_bulk(scene in scene(40, true), spec in point_spec()) {
+        let p = point(&scene, spec);
+        match check_point(&scene, p) {
+            Ok(d) => prop_assert!(d.is_empty(), "{}", d[0]),
+            Err(e) => {
+                prop_assert!(skip(&e), "unexpected error {}", e);
+                prop_assume!(false);
+            }
+        }
+    }
+}
+
+fn relativistic_scene() -> Scene {
+    let ps = vec![
+        Particle::new([0.0, 0.0], [0.7, 0.2], 1.0),
+        Particle::new([0.5, 0.2], [-0.5, 0.5], 0.8),
+        Particle::new([-0.3, 0.6], [0.2, -0.7], 1.2),
+    ];
+    Scene::new(2.7, 0.8, conformal(2.5), ps).unwrap()
+}
+
+fn with_fault(scene: &Scene, p: [f64; 3], fault: Fault) -> ThreeWays {
+    ThreeWays {
+        analytic: gradients_with_fault(scene, p, fault).unwrap(),
+        dual: dual::gradients(scene, p).unwrap(),
+        fd: fd::richardson(scene, p).unwrap(),
+    }
+}
+
+#[test]
+fn a_flipped_sign_in_the_analytic_chain_rule_is_caught() {
+    let scene = relativistic_scene();
+    let p = [2.8, 0.1, 0.2];
+    assert!(check_point(&scene, p).unwrap().is_empty());
+    let found = disagreements(&scene, p, &with_fault(&scene, p, Fault::FlipGammaTermSign));
+    // The fault is in ∂s, so s and T disagree, on every component, and nothing else does.
+    let mut fields: Vec<_> = found
+        .iter()
+        .filter(|d| d.method == "analytic")
+        .map(|d| d.field)
+        .collect();
+    fields.dedup();
+    assert_eq!(fields, ["T", "s"], "{found:?}");
+    assert_eq!(found.len(), 6);
+}
+
+#[test]
+fn a_dropped_factor_in_the_analytic_chain_rule_is_caught() {
+    let scene = relativistic_scene();
+    let p = [2.8, 0.1, 0.2];
+    let found = disagreements(&scene, p, &with_fault(&scene, p, Fault::DropInverseGamma));
+    assert!(
+        found
+            .iter()
+            .any(|d| d.field == "T" && d.method == "analytic")
+    );
+    assert!(found.iter().all(|d| d.field == "T" || d.field == "s"));
+}
+
+/// Why the samplers avoid zero velocities: with every particle at rest ∇γ = 0, so both
+/// planted faults multiply zero and no check at such a scene can see them.
+#[test]
+fn zero_velocities_hide_the_same_faults() {
+    let ps = vec![
+        Particle::new([0.0, 0.0], [0.0, 0.0], 1.0),
+        Particle::new([0.5, 0.2], [0.0, 0.0], 0.8),
+    ];
+    let scene = Scene::new(2.7, 0.8, conformal(2.5), ps).unwrap();
+    let p = [2.8, 0.1, 0.2];
+    for fault in [Fault::FlipGammaTermSign, Fault::DropInverseGamma] {
+        assert!(disagreements(&scene, p, &with_fault(&scene, p, fault)).is_empty());
+    }
+}
+
+#[test]
+fn a_particle_at_rest_with_acceleration_is_a_kink_in_tau() {
+    let ps = vec![
+        Particle {
+            acceleration: [0.3, 0.1],
+            ..Particle::new([0.0, 0.0], [0.0, 0.0], 1.0)
+        },
+        Particle::new([0.4, 0.1], [0.5, 0.2], 1.0),
+    ];
+    let scene = Scene::new(1.7, 0.8, conformal(2.5), ps).unwrap();
+    let at_tau0 = [1.7, 0.1, 0.0];
+    assert!(matches!(
+        check_point(&scene, at_tau0),
+        Err(FieldError::SpeedKink { particle: 0, .. })
+    ));
+    // Either side of the kink the fields are smooth and the three paths agree.
+    for dt in [-1e-3, 1e-3] {
+        let p = [1.7 + dt, 0.1, 0.0];
+        assert_eq!(check_point(&scene, p).unwrap(), vec![]);
+    }
+}
+
+#[test]
+fn particles_exactly_at_the_point_and_on_knots_are_finite() {
+    let h = 0.8;
+    let ps = vec![
+        Particle::new([0.0, 0.0], [0.7, 0.1], 1.0),
+        Particle::new([h, 0.0], [0.0, 0.0], 1.0), // q = 1 from the origin
+        Particle::new([0.0, 2.0 * h], [0.3, 0.0], 1.0), // q = 2: on the support edge
+    ];
+    let scene = Scene::new(1.4, h, conformal(2.5), ps).unwrap();
+    let p = [1.4, 0.0, 0.0];
+    let w = derivcheck::check::agreement::three_ways(&scene, p).unwrap();
+    for g in [w.analytic.result.grads, w.dual.grads, w.fd.result.grads] {
+        assert!(g.iter().flatten().all(|x| x.is_finite()));
+    }
+    assert_eq!(disagreements(&scene, p, &w), vec![]);
+}

@@ -1,0 +1,73 @@
+//! The cubic-spline kernel: known values, C² continuity at the knots, normalization.
+
+use approx::assert_relative_eq;
+use derivcheck::model::CubicSpline2D;
+use std::f64::consts::PI;
+
+#[test]
+fn known_values() {
+    let h = 0.9;
+    let k = CubicSpline2D::new(h);
+    let norm = 10.0 / (7.0 * PI * h * h);
+    assert_relative_eq!(k.w_q(0.0), norm, max_relative = 1e-15);
+    assert_relative_eq!(
+        k.w_q(0.5),
+        norm * (1.0 - 1.5 * 0.25 + 0.75 * 0.125),
+        max_relative = 1e-15
+    );
+    assert_relative_eq!(k.w_q(1.0), norm * 0.25, max_relative = 1e-15);
+    assert_relative_eq!(k.w_q(1.5), norm * 0.125 / 4.0, max_relative = 1e-15);
+    assert_eq!(k.w_q(2.0), 0.0);
+    assert_eq!(k.w_q(3.0), 0.0);
+    assert_eq!(k.dw_dq(0.0), 0.0);
+    assert_eq!(k.grad([0.0, 0.0]), [0.0, 0.0]);
+}
+
+#[test]
+fn value_and_slope_are_continuous_at_the_knots() {
+    let k = CubicSpline2D::new(1.0);
+    for knot in [1.0, 2.0] {
+        let (below, above) = (knot - 1e-9, knot + 1e-9);
+        assert!((k.w_q(below) - k.w_q(above)).abs() < 1e-8);
+        assert!((k.dw_dq(below) - k.dw_dq(above)).abs() < 1e-8);
+    }
+}
+
+#[test]
+fn generic_kernel_matches_the_f64_kernel_and_its_gradient() {
+    use num_dual::Dual64;
+    let k = CubicSpline2D::new(0.7);
+    for d in [
+        [0.0, 0.0],
+        [0.1, -0.2],
+        [0.7, 0.0],
+        [0.5, 0.9],
+        [1.39, 0.0],
+        [2.0, 1.0],
+    ] {
+        let wx = k.w_of_d2(
+            Dual64::from_re(d[0]).derivative() * Dual64::from_re(d[0]).derivative() + d[1] * d[1],
+        );
+        let g = k.grad(d);
+        assert_relative_eq!(wx.re, k.w(d), max_relative = 1e-14);
+        assert_relative_eq!(wx.eps, g[0], epsilon = 1e-14, max_relative = 1e-12);
+    }
+}
+
+/// ∫W d²r = 1: midpoint rule in polar coordinates, 2π∫W(r) r dr over [0, 2h], exact to
+/// the quadrature error O(n⁻²) of a piecewise-smooth integrand (n = 20,000: ~1e-9).
+#[test]
+fn normalized() {
+    for h in [0.3, 0.9, 2.0] {
+        let k = CubicSpline2D::new(h);
+        let n = 20_000;
+        let dr = 2.0 * h / n as f64;
+        let integral: f64 = (0..n)
+            .map(|i| {
+                let r = (i as f64 + 0.5) * dr;
+                2.0 * PI * r * k.w([r, 0.0]) * dr
+            })
+            .sum();
+        assert_relative_eq!(integral, 1.0, epsilon = 1e-8);
+    }
+}
