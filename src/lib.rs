@@ -7,3 +7,4 @@ pub mod cli;
 pub mod diff;
 pub mod error;
 pub mod model;
+pub mod report;

@@ -299,22 +299,25 @@ fn traceless_2(c: &AppCtx) -> (Value, f64) {
 fn orthogonal_part(c: &AppCtx, which: u8) -> (Value, f64) {
     let (d, low) = (c.delta_mixed(), c.delta_low());
     let uu = c.u.dot(&c.ul);
+    // u·u = 1 carries a rounding of ε Σ|u^μ u_μ| ~ ε γ²: its scale, not its value, bounds it.
+    let uu_scale = c.u.abs().dot(&c.ul.abs());
     let mut out = DMatrix::zeros(4, 16);
+    let mut scale = DMatrix::zeros(4, 16);
     for n in 0..4 {
         for a in 0..4 {
             for b in 0..4 {
                 let sym = 0.5 * (c.ul[a] * d[(n, b)] + c.ul[b] * d[(n, a)]);
-                out[(n, 4 * a + b)] = match which {
-                    0 => sym,
-                    1 => uu * sym,
-                    2 => c.u[n] * low[(a, b)] / 3.0,
-                    _ => uu * c.u[n] * low[(a, b)] / 3.0,
+                let third = c.u[n] * low[(a, b)] / 3.0;
+                (out[(n, 4 * a + b)], scale[(n, 4 * a + b)]) = match which {
+                    0 => (sym, sym.abs()),
+                    1 => (uu * sym, uu_scale * sym.abs()),
+                    2 => (third, third.abs()),
+                    _ => (uu * third, uu_scale * third.abs()),
                 };
             }
         }
     }
-    let s = out.amax();
-    (Value::M(out), s)
+    (Value::M(out), scale.amax())
 }
 /// u_μ Δ^{μν}_{αβ} contracted directly from the 16×16 projector (rows ν).
 fn orthogonal_direct(c: &AppCtx) -> (Value, f64) {

@@ -3,6 +3,7 @@
 //! gate found an unlisted failure or a stale entry, 2 bad input.
 
 mod eval;
+mod verify;
 
 use crate::error::PointError;
 use clap::{Parser, Subcommand};
@@ -31,6 +32,35 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// The report over built-in random scenes (the default command).
+    Verify(VerifyArgs),
+    /// The same verdicts on one scene, at given points (default: the particles at τ0).
+    Check {
+        #[arg(long)]
+        scene: PathBuf,
+        /// TAU,X,Y (repeatable)
+        #[arg(long, allow_hyphen_values = true)]
+        at: Vec<String>,
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+#[derive(clap::Args, Debug, Default)]
+pub struct VerifyArgs {
+    /// Random scenes per case (ideal and bulk each).
+    #[arg(long, default_value_t = crate::check::verify::DEFAULT_SCENES)]
+    pub scenes: usize,
+    #[arg(long, default_value_t = crate::check::verify::DEFAULT_SEED)]
+    pub seed: u64,
+    #[arg(long)]
+    pub json: bool,
+    /// Errata file (TOML: errata = ["307", ...]): exit 1 on an unlisted failure or a stale entry.
+    #[arg(long)]
+    pub gate: Option<PathBuf>,
+    /// Rewrite derivations/*.md from this run.
+    #[arg(long)]
+    pub write_derivations: bool,
 }
 
 /// Parses `TAU,X,Y` (three finite numbers, TAU > 0).
@@ -79,7 +109,13 @@ where
     };
     let result = match cli.command {
         Some(Command::Eval { scene, at, json }) => eval::run(&scene, &at, json),
-        None => Ok(()),
+        Some(Command::Verify(args)) => verify::run(&args),
+        Some(Command::Check { scene, at, json }) => verify::check(&scene, &at, json),
+        None => verify::run(&VerifyArgs {
+            scenes: crate::check::verify::DEFAULT_SCENES,
+            seed: crate::check::verify::DEFAULT_SEED,
+            ..VerifyArgs::default()
+        }),
     };
     match result {
         Ok(()) => 0,

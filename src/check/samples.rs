@@ -1,0 +1,169 @@
+//! The samples every verdict is computed from: random ideal and bulk scenes with points,
+//! and random timelike 4-velocities in two metrics. Built once per run, in parallel.
+
+use super::sampling::{SceneOptions, random_points, random_scene, rng};
+use crate::catalogue::appendix_a::AppCtx;
+use crate::catalogue::context::SphCtx;
+use crate::model::Scene;
+use rand::RngExt;
+use rayon::prelude::*;
+use std::sync::Arc;
+
+/// One SPH sample: a scene, a point, and the context evaluated there.
+#[derive(Clone, Debug)]
+pub struct SphSample {
+    /// Where it came from: `seed` of the run and the scene's index, or a user's file.
+    pub origin: String,
+    pub scene: Arc<Scene>,
+    pub point: [f64; 3],
+    pub ctx: SphCtx,
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct Samples {
+    pub ideal: Vec<SphSample>,
+    pub bulk: Vec<SphSample>,
+    pub projector: Vec<AppCtx>,
+    /// What the samples are, for the report.
+    pub description: String,
+}
+
+/// Speeds up to 0.95, up to 24 particles: large enough for overlapping kernels and
+/// relativistic ṽ, small enough that a default run takes well under a second.
+pub const MAX_PARTICLES: usize = 24;
+pub const MAX_SPEED: f64 = 0.95;
+
+/// A per-scene seed from the run's seed (SplitMix64 of seed, index and kind).
+pub fn scene_seed(seed: u64, index: usize, kind: u64) -> u64 {
+    let mut z = seed
+        ^ (index as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
+        ^ kind.wrapping_mul(0xD1B5_4A32_D192_ED03);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+fn sph_samples(seed: u64, scenes: usize, points: usize, bulk: bool) -> Vec<SphSample> {
+    let kind = if bulk { 2 } else { 1 };
+    let per_scene: Vec<Vec<SphSample>> = (0..scenes)
+        .into_par_iter()
+        .map(|i| {
+            let s = scene_seed(seed, i, kind);
+            let mut r = rng(s);
+            let scene = Arc::new(random_scene(
+                &mut r,
+                SceneOptions {
+                    max_particles: MAX_PARTICLES,
+                    bulk,
+                    max_speed: MAX_SPEED,
+                },
+            ));
+            random_points(&scene, &mut r, points)
+                .into_iter()
+                .filter_map(|p| {
+                    // Points where the fields are undefined (ṽ ≥ 1 …) are not samples.
+                    let ctx = SphCtx::new(&scene, p).ok()?;
+                    Some(SphSample {
+                        origin: format!(
+                            "{} scene {i} (scene seed {s})",
+                            if bulk { "bulk" } else { "ideal" }
+                        ),
+                        scene: scene.clone(),
+                        point: p,
+                        ctx,
+                    })
+                })
+                .collect()
+        })
+        .collect();
+    per_scene.into_iter().flatten().collect()
+}
+
+/// 4-velocities with γ log-uniform in [1, 100], random directions; Milne τ in [0.2, 10].
+fn projector_samples(seed: u64, count: usize) -> Vec<AppCtx> {
+    let mut r = rng(scene_seed(seed, 0, 3));
+    let mut out = Vec::with_capacity(2 * count);
+    for _ in 0..count {
+        let gamma = 100f64.powf(r.random_range(0.0..1.0));
+        let (z, phi) = (
+            r.random_range(-1.0..1.0f64),
+            r.random_range(0.0..std::f64::consts::TAU),
+        );
+        let rho = (1.0 - z * z).sqrt();
+        let dir = [rho * phi.cos(), rho * phi.sin(), z];
+        out.push(AppCtx::minkowski(gamma, dir));
+        out.push(AppCtx::milne(gamma, dir, r.random_range(0.2..10.0)));
+    }
+    out
+}
+
+impl Samples {
+    pub fn random(seed: u64, scenes: usize, points_per_scene: usize) -> Samples {
+        let (ideal, bulk) = rayon::join(
+            || sph_samples(seed, scenes, points_per_scene, false),
+            || sph_samples(seed, scenes, points_per_scene, true),
+        );
+        Samples {
+            description: format!(
+                "{scenes} ideal and {scenes} bulk random scenes (seed {seed}), {points_per_scene} points each: {} + {} usable points; {} 4-velocities (γ up to 100, Minkowski and Milne)",
+                ideal.len(),
+                bulk.len(),
+                scenes * points_per_scene * 2,
+            ),
+            ideal,
+            bulk,
+            projector: projector_samples(seed, scenes * points_per_scene),
+        }
+    }
+
+    /// One user scene at the given points; it serves both the ideal and the bulk entries
+    /// (ideal ones only if the scene is ideal, see `is_ideal`).
+    pub fn from_scene(
+        scene: Scene,
+        points: &[[f64; 3]],
+        file: &str,
+        seed: u64,
+        projector: usize,
+    ) -> (Samples, Vec<([f64; 3], String)>) {
+        let scene = Arc::new(scene);
+        let mut skipped = Vec::new();
+        let mut samples = Vec::new();
+        for &p in points {
+            match SphCtx::new(&scene, p) {
+                Ok(ctx) => samples.push(SphSample {
+                    origin: file.to_string(),
+                    scene: scene.clone(),
+                    point: p,
+                    ctx,
+                }),
+                Err(e) => skipped.push((p, e.to_string())),
+            }
+        }
+        let ideal = if is_ideal(&scene) {
+            samples.clone()
+        } else {
+            Vec::new()
+        };
+        (
+            Samples {
+                description: format!(
+                    "scene {file} at {} point(s); {} 4-velocities for Appendix A (seed {seed})",
+                    samples.len(),
+                    2 * projector
+                ),
+                ideal,
+                bulk: samples,
+                projector: projector_samples(seed, projector),
+            },
+            skipped,
+        )
+    }
+}
+
+/// The ideal case of Section VII A: (s/σ)_i = 1 and no rates.
+pub fn is_ideal(scene: &Scene) -> bool {
+    scene
+        .particles
+        .iter()
+        .all(|p| p.s_over_sigma == 1.0 && p.s_over_sigma_rate == 0.0)
+}

@@ -1,0 +1,56 @@
+//! The report as JSON: {"conventions":{..},"equations":[{"id","verdict",..}],..}.
+
+use crate::check::verify::{EquationReport, Report};
+use serde_json::{Value, json};
+
+fn equation(e: &EquationReport) -> Value {
+    let enters = e.enters.and_then(|k| e.lines.get(k - 1));
+    json!({
+        "id": e.id,
+        "numbered": e.numbered,
+        "verdict": e.verdict.word(),
+        "max_rel_residual": e.max_rel_residual,
+        "samples": e.samples,
+        "line": e.enters,
+        "line_latex": enters.map(|l| l.latex.clone()),
+        "correction": e.corrections.iter().find(|c| Some(c.line) == e.enters).map(|c| c.latex.clone()),
+        "reason": e.reason,
+        "claim": e.claim,
+        "latex": e.latex,
+        "reading": e.reading,
+        "lines": e.lines.iter().map(|l| json!({
+            "index": l.index, "latex": l.latex, "verdict": if l.holds { "holds" } else { "fails" },
+            "max_rel_residual": l.max_rel_residual, "consistent_with_previous": l.consistent_with_previous,
+        })).collect::<Vec<_>>(),
+        "corrections": e.corrections.iter().map(|c| json!({
+            "line": c.line, "edits": c.edits, "latex": c.latex, "holds_on_fresh_samples": c.holds_on_fresh_samples,
+        })).collect::<Vec<_>>(),
+        "particle_position_gradient": e.particle_gradient.map(|v| v.word()),
+        "alternatives": e.alternatives.iter().map(|a| json!({"reading": a.name, "verdict": a.verdict.word(), "max_rel_residual": a.max_rel_residual})).collect::<Vec<_>>(),
+        "worst": e.worst.as_ref().map(|w| json!({
+            "origin": w.origin, "point": w.point, "rel_residual": w.rel_residual, "particles": w.particles,
+            "shrunk_particles": w.shrunk_particles, "shrunk_scene": w.shrunk_toml,
+        })),
+        "notes": e.notes,
+        "gamma_profile": e.gamma_profile.iter().map(|b| json!({
+            "gamma_from": b.lo, "gamma_to": b.hi, "samples": b.samples, "max_abs_residual": b.max_abs_residual, "max_rel_residual": b.max_rel_residual,
+        })).collect::<Vec<_>>(),
+    })
+}
+
+pub fn render(report: &Report) -> Value {
+    let c = &report.conventions;
+    json!({
+        "conventions": {
+            "gradient": "field point: nabla = d/dr at fixed tau",
+            "signature": "(+,-,-,-)",
+            "coordinates": "Milne (tau, x, y, eta), boost invariant",
+            "tolerance": crate::check::lines::tolerance(),
+            "field_point_fails": c.field_point_fails,
+            "particle_position_fails": c.particle_position_fails,
+            "consistent_convention": c.consistent,
+        },
+        "samples": report.samples,
+        "equations": report.equations.iter().map(equation).collect::<Vec<_>>(),
+    })
+}
