@@ -20,7 +20,7 @@ fn skip(e: &FieldError) -> bool {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 200, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 1000, ..ProptestConfig::default() })]
 
     #[test]
     fn analytic_dual_fd_agree_ideal(scene in scene(40, false), spec in point_spec()) {

@@ -128,7 +128,7 @@ impl Report {
 }
 
 /// The contexts an entry is evaluated on.
-fn contexts<'a>(samples: &'a Samples, domain: Domain) -> Vec<Ctx<'a>> {
+pub fn contexts<'a>(samples: &'a Samples, domain: Domain) -> Vec<Ctx<'a>> {
     match domain {
         Domain::Ideal => samples.ideal.iter().map(|s| Ctx::Sph(&s.ctx)).collect(),
         Domain::Bulk => samples.bulk.iter().map(|s| Ctx::Sph(&s.ctx)).collect(),
@@ -151,7 +151,7 @@ fn worst_residual(v: &Variant, ctxs: &[Ctx]) -> (f64, usize) {
         .fold((0.0, 0), |a, b| if b.0 > a.0 { b } else { a })
 }
 
-fn holds_on(v: &Variant, ctxs: &[Ctx]) -> bool {
+pub fn holds_on(v: &Variant, ctxs: &[Ctx]) -> bool {
     ctxs.iter().all(|c| relative_residual(v, c) <= tolerance())
 }
 

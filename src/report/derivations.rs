@@ -1,14 +1,179 @@
-//! derivations/: one Markdown record per group of equations.
-use crate::check::verify::Report;
+//! derivations/: one Markdown record per group of equations, written by
+//! `derivcheck verify --write-derivations` from a default run; `tests/derivations.rs`
+//! fails when the committed files differ from what the code produces now.
+
+use super::sci;
+use crate::catalogue::Group;
+use crate::check::lines::tolerance;
+use crate::check::verify::{EquationReport, Report, Verdict};
+use std::fmt::Write;
 use std::path::Path;
 
-pub fn render_group(_report: &Report, _group: crate::catalogue::Group) -> String {
-    String::new()
+fn residual(x: f64) -> String {
+    if x <= tolerance() {
+        format!("≤ {} (rounding)", sci(tolerance()))
+    } else {
+        sci(x)
+    }
+}
+
+fn equation(s: &mut String, e: &EquationReport) {
+    let title = if e.numbered {
+        format!("Eq. {}", e.id)
+    } else {
+        format!("Identity `{}`", e.id)
+    };
+    let _ = writeln!(s, "## {title}: {}\n", e.verdict.word());
+    let _ = writeln!(s, "As printed:\n\n$$\n{}\n$$\n", e.latex);
+    let _ = writeln!(s, "- **Claim:** {}", e.claim);
+    let _ = writeln!(s, "- **Reading chosen:** {}", e.reading);
+    match e.verdict {
+        Verdict::NotCheckable => {
+            let _ = writeln!(
+                s,
+                "- **Verdict:** not-checkable: {}\n",
+                e.reason.as_deref().unwrap_or("")
+            );
+            return;
+        }
+        _ => {
+            let _ = writeln!(
+                s,
+                "- **Verdict:** {} on {} samples (worst relative residual {}).",
+                e.verdict.word(),
+                e.samples,
+                residual(e.max_rel_residual.unwrap_or(0.0))
+            );
+        }
+    }
+    if let Some(k) = e.enters {
+        let _ = writeln!(s, "- **The error enters at line {k}.**");
+    }
+    if let Some(pg) = e.particle_gradient {
+        let _ = writeln!(
+            s,
+            "- **With ∇W read as the particle-position gradient ∂/∂r_i:** {}.",
+            pg.word()
+        );
+    }
+    for a in &e.alternatives {
+        let _ = writeln!(
+            s,
+            "- **Other reading, {}:** {} (worst residual {}).",
+            a.name,
+            a.verdict.word(),
+            residual(a.max_rel_residual)
+        );
+    }
+    for n in &e.notes {
+        let _ = writeln!(s, "- {n}");
+    }
+    let _ = writeln!(
+        s,
+        "\n| line | as printed | against the truth | against the line before | worst residual |\n|---|---|---|---|---|"
+    );
+    for l in &e.lines {
+        let chain = match l.consistent_with_previous {
+            Some(true) => "follows",
+            Some(false) => "does not follow",
+            None => "—",
+        };
+        let _ = writeln!(
+            s,
+            "| {} | ${}$ | {} | {} | {} |",
+            l.index,
+            l.latex,
+            if l.holds { "holds" } else { "fails" },
+            chain,
+            residual(l.max_rel_residual)
+        );
+    }
+    s.push('\n');
+    if !e.corrections.is_empty() {
+        let _ = writeln!(
+            s,
+            "Proposed corrections (found by the edit search; each re-checked on fresh scenes):\n"
+        );
+        for c in &e.corrections {
+            let _ = writeln!(
+                s,
+                "- line {}: {} — {}\n\n  $$\n  {}\n  $$\n",
+                c.line,
+                c.edits.join("; "),
+                if c.holds_on_fresh_samples {
+                    "holds on fresh scenes"
+                } else {
+                    "does not hold on fresh scenes"
+                },
+                c.latex
+            );
+        }
+    } else if e.verdict == Verdict::Fails {
+        let _ = writeln!(
+            s,
+            "No single edit or pair of edits of the printed form makes it hold.\n"
+        );
+    }
+    if let Some(w) = &e.worst {
+        let _ = writeln!(
+            s,
+            "Evidence: the worst sample is {} at (τ, x, y) = ({}, {}, {}), residual {}; shrunk from {} to {} particle(s), it still fails:\n\n```toml\n{}```\n",
+            w.origin,
+            w.point[0],
+            w.point[1],
+            w.point[2],
+            sci(w.rel_residual),
+            w.particles,
+            w.shrunk_particles,
+            w.shrunk_toml
+        );
+    }
+    if !e.gamma_profile.is_empty() {
+        let _ = writeln!(
+            s,
+            "Accuracy as γ grows (largest absolute residual; relative to the terms' scale in brackets):\n\n| γ | samples | residual |\n|---|---|---|"
+        );
+        for b in &e.gamma_profile {
+            let _ = writeln!(
+                s,
+                "| [{}, {}) | {} | {} ({}) |",
+                b.lo,
+                b.hi,
+                b.samples,
+                sci(b.max_abs_residual),
+                sci(b.max_rel_residual)
+            );
+        }
+        s.push('\n');
+    }
+}
+
+pub fn render_group(report: &Report, group: Group) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "# {}\n", group.title());
+    let _ = writeln!(
+        s,
+        "Generated by `cargo run --release -- verify --write-derivations` from the default run; do not edit by hand (`tests/derivations.rs` fails when this file is stale).\n"
+    );
+    let _ = writeln!(s, "- Samples: {}.", report.samples);
+    let _ = writeln!(
+        s,
+        "- Conventions: ∇ is the gradient with respect to the field point r at fixed τ; signature (+,−,−,−); Milne coordinates (τ, x, y, η), boost invariant (DESIGN.md)."
+    );
+    let _ = writeln!(
+        s,
+        "- A line holds when |printed − truth| ≤ {} times the rounding scale of its terms (the sum of their magnitudes); the truth is the dual-number derivative of the definitions.\n",
+        sci(tolerance())
+    );
+    for e in report.equations.iter().filter(|e| e.group == group) {
+        equation(&mut s, e);
+    }
+    s
 }
 
 pub fn write(report: &Report, dir: &Path) -> std::io::Result<()> {
     std::fs::create_dir_all(dir)?;
-    for g in crate::catalogue::Group::ALL {
+    for g in Group::ALL {
         std::fs::write(dir.join(g.file()), render_group(report, g))?;
     }
     Ok(())

@@ -1,0 +1,357 @@
+//! The catalogue's verdicts: the errata gate, the checks' teeth, the corrections, the
+//! errors that hide at low speed or at τ = 1, and the CLI around them.
+
+use derivcheck::catalogue::terms::Ctx;
+use derivcheck::catalogue::{Check, catalogue};
+use derivcheck::check::diagnosis::{Edit, apply};
+use derivcheck::check::gate;
+use derivcheck::check::lines::{Variant, relative_residual, tolerance};
+use derivcheck::check::samples::Samples;
+use derivcheck::check::verify::{Report, Verdict, contexts, fresh_samples, holds_on, verify};
+use std::process::Command;
+use std::sync::OnceLock;
+
+fn report() -> &'static (Samples, Report) {
+    static R: OnceLock<(Samples, Report)> = OnceLock::new();
+    R.get_or_init(|| {
+        let s = Samples::random(11, 24, 4);
+        let r = verify(&s, &fresh_samples(11, 24));
+        (s, r)
+    })
+}
+
+fn run(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_derivcheck"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
+}
+
+#[test]
+fn the_known_errata_are_exactly_what_fails() {
+    let (_, r) = report();
+    let errata = gate::load(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("derivations/known-errata.toml"),
+    )
+    .unwrap();
+    let outcome = gate::judge(r, &errata);
+    assert!(outcome.passed(), "{outcome:?}");
+}
+
+#[test]
+fn every_equation_has_an_entry_and_a_verdict_word() {
+    let (_, r) = report();
+    for id in derivcheck::catalogue::EQUATION_IDS {
+        let e = r
+            .equation(id)
+            .unwrap_or_else(|| panic!("no entry for {id}"));
+        assert!(["holds", "fails", "not-checkable"].contains(&e.verdict.word()));
+        if e.verdict == Verdict::NotCheckable {
+            assert!(e.reason.as_ref().is_some_and(|r| !r.is_empty()), "{id}");
+        }
+        if e.verdict == Verdict::Fails {
+            assert!(
+                e.enters.is_some() && e.max_rel_residual.unwrap() > tolerance(),
+                "{id}"
+            );
+        }
+    }
+}
+
+/// The edit machinery gives every check teeth: in a line that holds, flipping the sign of
+/// any one term, or dropping it, makes it fail (terms that are zero on every sample aside).
+#[test]
+fn flipping_or_dropping_any_term_of_a_holding_line_makes_it_fail() {
+    let (s, r) = report();
+    let mut tried = 0;
+    for entry in catalogue() {
+        let Check::Lines(lines) = &entry.check else {
+            continue;
+        };
+        let ctxs = contexts(s, entry.domain);
+        let e = r.equation(entry.id).unwrap();
+        for (line, lr) in lines.iter().zip(&e.lines).filter(|(_, lr)| lr.holds) {
+            for k in 0..line.terms.len() {
+                let zero_everywhere = ctxs.iter().all(|c| {
+                    line.terms[k].eval(c, false).0.norm_inf()
+                        <= tolerance() * line.terms[k].eval(c, false).1
+                });
+                if zero_everywhere {
+                    continue;
+                }
+                let mut edits = vec![Edit::FlipSign(k)];
+                if line.terms.len() > 1 {
+                    edits.push(Edit::Drop(k));
+                }
+                for edit in edits {
+                    tried += 1;
+                    let v = apply(line, std::slice::from_ref(&edit));
+                    assert!(
+                        !holds_on(&v, &ctxs),
+                        "{} line {}: {:?} still holds",
+                        entry.id,
+                        lr.index,
+                        edit
+                    );
+                }
+            }
+        }
+    }
+    assert!(tried > 50, "only {tried} edits tried");
+}
+
+#[test]
+fn proposed_corrections_hold_on_fresh_scenes() {
+    let (_, r) = report();
+    for e in r.equations.iter().filter(|e| e.verdict == Verdict::Fails) {
+        let entering: Vec<_> = e
+            .corrections
+            .iter()
+            .filter(|c| Some(c.line) == e.enters)
+            .collect();
+        assert!(
+            !entering.is_empty(),
+            "no correction for {} line {:?}",
+            e.id,
+            e.enters
+        );
+        for c in &e.corrections {
+            assert!(
+                c.holds_on_fresh_samples,
+                "{} line {}: {}",
+                e.id, c.line, c.latex
+            );
+        }
+    }
+}
+
+#[test]
+fn the_classic_errata_are_located_and_corrected() {
+    let (_, r) = report();
+    let fix = |id: &str| {
+        let e = r.equation(id).unwrap();
+        (
+            e.enters,
+            e.corrections
+                .iter()
+                .filter(|c| Some(c.line) == e.enters)
+                .flat_map(|c| c.edits.clone())
+                .collect::<Vec<_>>()
+                .join(" | "),
+        )
+    };
+    // Eq. 307: the n_y sign.
+    let (line, edits) = fix("307");
+    assert_eq!(line, Some(3));
+    assert!(edits.contains("flip the sign of n_y"), "{edits}");
+    // Eq. 313: the ∇γ term lacks a 1/γ.
+    let (line, edits) = fix("313");
+    assert_eq!(line, Some(1));
+    assert!(edits.contains(r"by \frac{1}{\gamma}"), "{edits}");
+    // Eq. 315: the ∂γ/∂τ term has the wrong sign, entering at the third line.
+    let (line, edits) = fix("315");
+    assert_eq!(line, Some(3));
+    assert!(edits.contains("flip the sign of term 2"), "{edits}");
+    // Eq. 317: s misses the 1/τ.
+    let (line, edits) = fix("317");
+    assert_eq!(line, Some(1));
+    assert!(edits.contains(r"by \frac{1}{\tau}"), "{edits}");
+    // Eq. 316 and 319 hold with the particle-position gradient; 313 fails either way.
+    assert_eq!(
+        r.equation("316").unwrap().particle_gradient,
+        Some(Verdict::Holds)
+    );
+    assert_eq!(
+        r.equation("319").unwrap().particle_gradient,
+        Some(Verdict::Holds)
+    );
+    assert_eq!(
+        r.equation("313").unwrap().particle_gradient,
+        Some(Verdict::Fails)
+    );
+    assert_eq!(r.conventions.consistent, None);
+}
+
+/// The 1/γ missing from Eq. 313 is an O(ṽ²) error: at low speed it is small, and still seen.
+#[test]
+fn an_error_of_order_vtilde_squared_is_caught_at_low_speed() {
+    use derivcheck::check::sampling::{SceneOptions, random_points, random_scene, rng};
+    let entry = catalogue().into_iter().find(|e| e.id == "313").unwrap();
+    let Check::Lines(lines) = &entry.check else {
+        unreachable!()
+    };
+    let v = Variant {
+        line: lines[0].clone(),
+        particle_gradient: false,
+    };
+    let mut r = rng(5);
+    let mut worst = 0.0f64;
+    for _ in 0..20 {
+        let scene = random_scene(
+            &mut r,
+            SceneOptions {
+                max_particles: 10,
+                bulk: false,
+                max_speed: 0.05,
+            },
+        );
+        for p in random_points(&scene, &mut r, 4) {
+            if let Ok(c) = derivcheck::catalogue::context::SphCtx::new(&scene, p) {
+                worst = worst.max(relative_residual(&v, &Ctx::Sph(&c)));
+            }
+        }
+    }
+    assert!(worst > tolerance(), "{worst}");
+    assert!(
+        worst < 1e-2,
+        "an O(ṽ²) error at ṽ ≤ 0.05 should be small: {worst}"
+    );
+}
+
+/// Eq. 317 drops a 1/τ: at τ = 1 it holds, which is why the samples draw τ from 0.2 to 10.
+#[test]
+fn an_error_that_vanishes_at_tau_one_holds_there() {
+    let scene = "tau0 = 1.0\nh = 0.8\n[eos]\nkind = \"conformal\"\nkappa = 2.5\n[[particles]]\nx = 0.0\ny = 0.0\nvx = 0.6\nvy = 0.2\nnu = 1.0\n[[particles]]\nx = 0.5\ny = 0.1\nvx = -0.3\nvy = 0.5\nnu = 1.0\n";
+    let dir = std::env::temp_dir().join(format!("derivcheck-verdicts-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("tau1.toml");
+    std::fs::write(&path, scene).unwrap();
+    let (code, out, err) = run(&[
+        "check",
+        "--scene",
+        path.to_str().unwrap(),
+        "--at",
+        "1,0.1,0.05",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let e317 = v["equations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|e| e["id"] == "317")
+        .unwrap();
+    assert_eq!(e317["verdict"], "holds");
+    assert!(
+        e317["notes"]
+            .to_string()
+            .contains("error term vanishes here"),
+        "{e317}"
+    );
+    // Away from τ = 1 it fails on the same scene.
+    let (_, out, _) = run(&[
+        "check",
+        "--scene",
+        path.to_str().unwrap(),
+        "--at",
+        "1.05,0.1,0.05",
+        "--json",
+    ]);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let e317 = v["equations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|e| e["id"] == "317")
+        .unwrap();
+    assert_eq!(e317["verdict"], "fails");
+}
+
+/// With every particle at rest ∇γ = 0 and ∂γ/∂τ = 0: Eqs. 313 and 315 hold there, and
+/// the report says their error term vanishes on this scene.
+#[test]
+fn at_rest_the_gamma_errors_vanish_and_the_report_says_so() {
+    let scene = "tau0 = 2.3\nh = 0.8\n[eos]\nkind = \"conformal\"\nkappa = 2.5\n[[particles]]\nx = 0.0\ny = 0.0\nvx = 0.0\nvy = 0.0\nnu = 1.0\n[[particles]]\nx = 0.5\ny = 0.1\nvx = 0.0\nvy = 0.0\nnu = 1.3\n";
+    let dir = std::env::temp_dir().join(format!("derivcheck-verdicts-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("rest.toml");
+    std::fs::write(&path, scene).unwrap();
+    let (code, out, err) = run(&["check", "--scene", path.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("note: Eq. 313 holds on this scene but fails on generic scenes"),
+        "{out}"
+    );
+    assert!(
+        out.contains("note: Eq. 315 holds on this scene but fails on generic scenes"),
+        "{out}"
+    );
+    // The n_y sign error does not vanish at rest.
+    assert!(
+        out.lines()
+            .any(|l| l.starts_with("307") && l.contains("fails")),
+        "{out}"
+    );
+}
+
+#[test]
+fn verify_json_has_the_promised_shape() {
+    let (code, out, err) = run(&["verify", "--scenes", "6", "--seed", "3", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!out.contains("NaN"));
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(v["conventions"].is_object());
+    for e in v["equations"].as_array().unwrap() {
+        assert!(
+            ["holds", "fails", "not-checkable"].contains(&e["verdict"].as_str().unwrap()),
+            "{e}"
+        );
+        if e["verdict"] == "fails" {
+            assert!(
+                e["line"].is_u64() && e["correction"].is_string() && e["max_rel_residual"].is_f64(),
+                "{e}"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_gate_fails_on_an_unlisted_failure_and_on_a_stale_entry() {
+    let dir = std::env::temp_dir().join(format!("derivcheck-gate-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let known = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("derivations/known-errata.toml"),
+    )
+    .unwrap();
+    let ok = dir.join("ok.toml");
+    std::fs::write(&ok, &known).unwrap();
+    let (code, _, err) = run(&["verify", "--scenes", "8", "--gate", ok.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let missing = dir.join("missing.toml");
+    std::fs::write(&missing, known.replace("\"313\", ", "")).unwrap();
+    let (code, _, err) = run(&[
+        "verify",
+        "--scenes",
+        "8",
+        "--gate",
+        missing.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("fails but not listed: 313"), "{err}");
+    let stale = dir.join("stale.toml");
+    std::fs::write(&stale, known.replace("\"307\"", "\"307\", \"318\"")).unwrap();
+    let (code, _, err) = run(&["verify", "--scenes", "8", "--gate", stale.to_str().unwrap()]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("stale): 318"), "{err}");
+    let bad = dir.join("bad.toml");
+    std::fs::write(&bad, "errata = [\"999\"]\n").unwrap();
+    let (code, _, err) = run(&["verify", "--gate", bad.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("unknown equation id `999`"), "{err}");
+    std::fs::write(&bad, "errata = 307\n").unwrap();
+    assert_eq!(run(&["verify", "--gate", bad.to_str().unwrap()]).0, 2);
+}
+
+#[test]
+fn the_default_command_is_verify() {
+    let (code, out, _) = run(&[]);
+    assert_eq!(code, 0);
+    assert!(out.contains("equation") && out.contains("313"), "{out}");
+}
