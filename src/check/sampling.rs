@@ -88,3 +88,28 @@ pub fn random_points(scene: &Scene, rng: &mut ChaCha8Rng, count: usize) -> Vec<[
         })
         .collect()
 }
+
+/// A scene of exactly `n` particles at a fixed density (about one per h², as in a
+/// production snapshot), τ0 = 1.3, h = 0.9: what the benchmarks scale over.
+pub fn uniform_scene(rng: &mut ChaCha8Rng, n: usize, max_speed: f64) -> Scene {
+    let h = 0.9;
+    let radius = h * (n as f64 / PI).sqrt();
+    let particles = (0..n)
+        .map(|_| {
+            let (r, a) = (
+                radius * rng.random_range(0.0..1.0f64).sqrt(),
+                rng.random_range(0.0..2.0 * PI),
+            );
+            let (speed, va) = (
+                max_speed * rng.random_range(0.0..1.0f64),
+                rng.random_range(0.0..2.0 * PI),
+            );
+            Particle::new(
+                [r * a.cos(), r * a.sin()],
+                [speed * va.cos(), speed * va.sin()],
+                rng.random_range(0.5..1.5),
+            )
+        })
+        .collect();
+    Scene::new(1.3, h, Eos::Conformal(Conformal { kappa: 2.5 }), particles).expect("valid scene")
+}

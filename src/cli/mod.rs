@@ -3,6 +3,7 @@
 //! gate found an unlisted failure or a stale entry, 2 bad input.
 
 mod eval;
+mod normals;
 mod verify;
 
 use crate::error::PointError;
@@ -29,6 +30,15 @@ pub enum Command {
         /// TAU,X,Y
         #[arg(long, allow_hyphen_values = true)]
         at: String,
+        #[arg(long)]
+        json: bool,
+    },
+    /// T, its gradient and the covariant unit normal at every particle position at τ0.
+    Normals {
+        #[arg(long)]
+        scene: PathBuf,
+        #[arg(long, value_enum, default_value = "dual")]
+        method: crate::diff::Method,
         #[arg(long)]
         json: bool,
     },
@@ -110,6 +120,11 @@ where
     let result = match cli.command {
         Some(Command::Eval { scene, at, json }) => eval::run(&scene, &at, json),
         Some(Command::Verify(args)) => verify::run(&args),
+        Some(Command::Normals {
+            scene,
+            method,
+            json,
+        }) => normals::run(&scene, method, json),
         Some(Command::Check { scene, at, json }) => verify::check(&scene, &at, json),
         None => verify::run(&VerifyArgs {
             scenes: crate::check::verify::DEFAULT_SCENES,

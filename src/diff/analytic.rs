@@ -15,7 +15,7 @@
 
 use super::{Estimated, FieldGradients};
 use crate::error::FieldError;
-use crate::model::{EquationOfState, Scene};
+use crate::model::{EquationOfState, OwnDensities, Scene};
 
 /// A value with its gradient and rounding scales (value scale `vs`, gradient scales `ds`).
 #[derive(Clone, Copy, Debug, Default)]
@@ -102,7 +102,7 @@ pub enum Fault {
 
 /// Values, gradients and rounding scales of the six fields at `point` = (τ, x, y).
 pub fn gradients(scene: &Scene, point: [f64; 3]) -> Result<Estimated, FieldError> {
-    gradients_with_fault(scene, point, Fault::None)
+    gradients_with(scene, point, Fault::None, None)
 }
 
 /// `gradients`, with `fault` planted in the chain rule of s.
@@ -111,6 +111,37 @@ pub fn gradients_with_fault(
     point: [f64; 3],
     fault: Fault,
 ) -> Result<Estimated, FieldError> {
+    gradients_with(scene, point, fault, None)
+}
+
+/// σ_i, dσ_i/dτ and its rounding scale for every particle at τ, by this path.
+pub fn own_densities(scene: &Scene, tau: f64) -> OwnDensities {
+    use rayon::prelude::*;
+    let rows: Vec<(f64, f64, f64)> = (0..scene.particles.len())
+        .into_par_iter()
+        .map(|i| own_density_rate(scene, i, tau))
+        .collect();
+    let (sigma, rate, scale) = (
+        rows.iter().map(|r| r.0).collect(),
+        rows.iter().map(|r| r.1).collect(),
+        rows.iter().map(|r| r.2).collect(),
+    );
+    OwnDensities {
+        tau,
+        sigma,
+        rate: Some(rate),
+        rate_scale: Some(scale),
+    }
+}
+
+/// `gradients` with a fault, and with own densities precomputed at this τ (`own_densities`).
+pub fn gradients_with(
+    scene: &Scene,
+    point: [f64; 3],
+    fault: Fault,
+    cache: Option<&OwnDensities>,
+) -> Result<Estimated, FieldError> {
+    let cache = cache.filter(|c| c.tau == point[0] && c.rate.is_some() && c.rate_scale.is_some());
     let [tau, x, y] = point;
     if !point.iter().all(|c| c.is_finite()) {
         return Err(FieldError::PointNotFinite);
@@ -168,7 +199,14 @@ pub fn gradients_with_fault(
         }
         let speed = speed2.sqrt();
         let dspeed = dot(vi, p.acceleration) / speed;
-        let (sigma_i, dsigma_i, dsigma_i_scale) = own_density_rate(scene, i, tau);
+        let (sigma_i, dsigma_i, dsigma_i_scale) = match cache {
+            Some(c) => (
+                c.sigma[i],
+                c.rate.as_ref().map_or(0.0, |r| r[i]),
+                c.rate_scale.as_ref().map_or(0.0, |r| r[i]),
+            ),
+            None => own_density_rate(scene, i, tau),
+        };
         let c = nu * speed / sigma_i;
         let dc = nu * (dspeed / sigma_i - speed * dsigma_i / (sigma_i * sigma_i));
         let dc_scale = nu * (dspeed.abs() / sigma_i + speed * dsigma_i_scale / (sigma_i * sigma_i));

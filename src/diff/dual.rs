@@ -2,7 +2,7 @@
 
 use super::FieldGradients;
 use crate::error::FieldError;
-use crate::model::{Scene, fields, own_density};
+use crate::model::{OwnDensities, Scene, fields_with, own_density};
 use nalgebra::{U1, U3};
 use num_dual::DualSVec64;
 
@@ -14,8 +14,17 @@ fn split(d: D3) -> (f64, [f64; 3]) {
 }
 
 pub fn gradients(scene: &Scene, point: [f64; 3]) -> Result<FieldGradients, FieldError> {
+    gradients_with(scene, point, None)
+}
+
+/// `gradients` with own densities precomputed at this τ (`OwnDensities::dual`).
+pub fn gradients_with(
+    scene: &Scene,
+    point: [f64; 3],
+    cache: Option<&OwnDensities>,
+) -> Result<FieldGradients, FieldError> {
     let [tau, x, y] = [0, 1, 2].map(|k| D3::from_re(point[k]).derivative(k));
-    let f = fields(scene, tau, x, y)?;
+    let f = fields_with(scene, tau, x, y, cache)?;
     let mut out = FieldGradients {
         values: [0.0; 6],
         grads: [[0.0; 3]; 6],

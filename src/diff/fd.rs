@@ -10,15 +10,54 @@
 
 use super::{Estimated, FieldGradients};
 use crate::error::FieldError;
-use crate::model::{Scene, fields};
+use crate::model::{OwnDensities, Scene, fields_with};
 
 const EPS: f64 = f64::EPSILON;
 
 /// Field values (f64 path) at a point, with a rounding scale from the value itself.
-fn eval(scene: &Scene, p: [f64; 3]) -> Result<[f64; 6], FieldError> {
-    fields(scene, p[0], p[1], p[2])
+fn eval(scene: &Scene, p: [f64; 3], cache: Option<&OwnDensities>) -> Result<[f64; 6], FieldError> {
+    fields_with(scene, p[0], p[1], p[2], cache)
         .map(|f| f.to_array())
         .map_err(|e| FieldError::FdDomain(Box::new(e)))
+}
+
+/// The three estimators.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stencil {
+    Central,
+    FivePoint,
+    Richardson,
+}
+
+/// `stencil`'s result at `point`, reusing the f64 own densities `cache` (taken at this τ,
+/// `OwnDensities::values`) for the x and y steps.
+pub fn estimate(
+    scene: &Scene,
+    point: [f64; 3],
+    stencil: Stencil,
+    cache: Option<&OwnDensities>,
+) -> Result<Estimated, FieldError> {
+    match stencil {
+        Stencil::Central => fixed(
+            scene,
+            point,
+            1.0 / 3.0,
+            &[(1.0, 1.0), (-1.0, -1.0)],
+            2.0,
+            |f, hl| f * hl * hl / 6.0,
+            cache,
+        ),
+        Stencil::FivePoint => fixed(
+            scene,
+            point,
+            1.0 / 5.0,
+            &[(2.0, -1.0), (1.0, 8.0), (-1.0, -8.0), (-2.0, 1.0)],
+            12.0,
+            |f, hl| f * hl.powi(4) / 30.0,
+            cache,
+        ),
+        Stencil::Richardson => ridders(scene, point, cache),
+    }
 }
 
 /// Variation scale L per coordinate.
@@ -41,15 +80,16 @@ fn shifted(p: [f64; 3], k: usize, by: f64) -> [f64; 3] {
 const VALUE_ROUNDING_ULPS: f64 = 32.0;
 
 /// The fixed stencils share this shape: per coordinate, a combination of shifted values.
-fn stencil(
+fn fixed(
     scene: &Scene,
     point: [f64; 3],
     step_exponent: f64,
     taps: &[(f64, f64)],
     divisor: f64,
     truncation: impl Fn(f64, f64) -> f64,
+    cache: Option<&OwnDensities>,
 ) -> Result<Estimated, FieldError> {
-    let base = eval(scene, point)?;
+    let base = eval(scene, point, cache)?;
     let l = scales(scene, point);
     let mut grads = [[0.0; 3]; 6];
     let mut error = [[0.0; 3]; 6];
@@ -58,7 +98,7 @@ fn stencil(
         let mut acc = [0.0; 6];
         let mut abs = [0.0; 6];
         for &(offset, weight) in taps {
-            let v = eval(scene, shifted(point, k, offset * h))?;
+            let v = eval(scene, shifted(point, k, offset * h), cache)?;
             for f in 0..6 {
                 acc[f] += weight * v[f];
                 abs[f] += (weight * v[f]).abs();
@@ -82,26 +122,12 @@ fn stencil(
 
 /// Central difference (f(x+h) − f(x−h))/(2h). Truncation h²f'''/6 ≈ |f| (h/L)²/6 / L.
 pub fn central(scene: &Scene, point: [f64; 3]) -> Result<Estimated, FieldError> {
-    stencil(
-        scene,
-        point,
-        1.0 / 3.0,
-        &[(1.0, 1.0), (-1.0, -1.0)],
-        2.0,
-        |f, hl| f * hl * hl / 6.0,
-    )
+    estimate(scene, point, Stencil::Central, None)
 }
 
 /// (−f(x+2h) + 8f(x+h) − 8f(x−h) + f(x−2h))/(12h). Truncation h⁴f⁽⁵⁾/30 ≈ |f| (h/L)⁴/30 / L.
 pub fn five_point(scene: &Scene, point: [f64; 3]) -> Result<Estimated, FieldError> {
-    stencil(
-        scene,
-        point,
-        1.0 / 5.0,
-        &[(2.0, -1.0), (1.0, 8.0), (-1.0, -8.0), (-2.0, 1.0)],
-        12.0,
-        |f, hl| f * hl.powi(4) / 30.0,
-    )
+    estimate(scene, point, Stencil::FivePoint, None)
 }
 
 /// Ridders: step shrink factor and tableau depth (Numerical Recipes' choice).
@@ -120,9 +146,10 @@ fn central_at(
     point: [f64; 3],
     k: usize,
     h: f64,
+    cache: Option<&OwnDensities>,
 ) -> Result<([f64; 6], [f64; 6]), FieldError> {
-    let up = eval(scene, shifted(point, k, h))?;
-    let down = eval(scene, shifted(point, k, -h))?;
+    let up = eval(scene, shifted(point, k, h), cache)?;
+    let down = eval(scene, shifted(point, k, -h), cache)?;
     Ok((
         std::array::from_fn(|f| (up[f] - down[f]) / (2.0 * h)),
         std::array::from_fn(|f| {
@@ -142,7 +169,15 @@ fn central_at(
 /// step. The whole tableau is built (down to ~10⁻⁶ L) before choosing, so that the rows
 /// whose stencils no longer reach the knot take part.
 pub fn richardson(scene: &Scene, point: [f64; 3]) -> Result<Estimated, FieldError> {
-    let base = eval(scene, point)?;
+    estimate(scene, point, Stencil::Richardson, None)
+}
+
+fn ridders(
+    scene: &Scene,
+    point: [f64; 3],
+    cache: Option<&OwnDensities>,
+) -> Result<Estimated, FieldError> {
+    let base = eval(scene, point, cache)?;
     let l = scales(scene, point);
     let mut grads = [[0.0; 3]; 6];
     let mut error = [[f64::INFINITY; 3]; 6];
@@ -154,7 +189,7 @@ pub fn richardson(scene: &Scene, point: [f64; 3]) -> Result<Estimated, FieldErro
         let mut rounding = vec![[0.0f64; 6]; RIDDERS_DEPTH];
         let mut h = exact_step(point[k], RIDDERS_FIRST_STEP * l[k]);
         for i in 0..RIDDERS_DEPTH {
-            (table[i][0], rounding[i]) = central_at(scene, point, k, h)?;
+            (table[i][0], rounding[i]) = central_at(scene, point, k, h, cache)?;
             let mut fac = shrink2;
             for j in 1..=i {
                 for f in 0..6 {
@@ -208,7 +243,7 @@ pub fn temperature_derivative_at_step(
     h: f64,
     five_point: bool,
 ) -> Result<f64, FieldError> {
-    let t = |p| eval(scene, p).map(|v| v[0]);
+    let t = |p| eval(scene, p, None).map(|v| v[0]);
     Ok(if five_point {
         (-t(shifted(point, k, 2.0 * h))? + 8.0 * t(shifted(point, k, h))?
             - 8.0 * t(shifted(point, k, -h))?

@@ -5,6 +5,7 @@
 pub mod analytic;
 pub mod dual;
 pub mod fd;
+pub mod normals;
 
 use crate::model::FIELD_NAMES;
 

@@ -58,8 +58,87 @@ pub fn own_density<D: DualF64>(scene: &Scene, i: usize, tau: D) -> D {
     sigma
 }
 
+/// σ_i(τ) as `D`, computed the cheapest exact way: σ_i depends on τ alone, so for a
+/// first-order dual (`NDERIV` = 1) a one-direction dual in τ is lifted, σ + σ'·(τ − τ.re),
+/// exact to first order; f64 evaluates in f64; higher orders evaluate `own_density` in `D`.
+fn own_density_as<D: DualF64>(scene: &Scene, i: usize, tau: D, cache: Option<&OwnDensities>) -> D {
+    let cache = cache.filter(|c| c.tau == tau.re());
+    if D::NDERIV == 0 {
+        return D::from(cache.map_or_else(|| own_density(scene, i, tau.re()), |c| c.sigma[i]));
+    }
+    if D::NDERIV == 1 {
+        let (sigma, rate) = match cache.and_then(|c| c.rate.as_ref().map(|r| (c.sigma[i], r[i]))) {
+            Some(known) => known,
+            None => {
+                let t = num_dual::Dual64::from_re(tau.re()).derivative();
+                let s = own_density(scene, i, t);
+                (s.re, s.eps)
+            }
+        };
+        return (tau - tau.re()) * rate + sigma;
+    }
+    own_density(scene, i, tau)
+}
+
+/// σ_i (and dσ_i/dτ) of every particle at one τ, for many points at that τ (the normals
+/// at every particle): they do not depend on the field point. Each derivative path builds
+/// its own, so the paths stay independent.
+#[derive(Clone, Debug)]
+pub struct OwnDensities {
+    pub tau: f64,
+    pub sigma: Vec<f64>,
+    /// dσ_i/dτ, where the path that built it differentiates.
+    pub rate: Option<Vec<f64>>,
+    /// The rounding scale of dσ_i/dτ (analytic path only).
+    pub rate_scale: Option<Vec<f64>>,
+}
+
+impl OwnDensities {
+    /// By the dual path: σ_i and dσ_i/dτ from a one-direction dual in τ.
+    pub fn dual(scene: &Scene, tau: f64) -> Self {
+        let t = num_dual::Dual64::from_re(tau).derivative();
+        use rayon::prelude::*;
+        let (sigma, rate) = (0..scene.particles.len())
+            .into_par_iter()
+            .map(|i| own_density(scene, i, t))
+            .map(|s| (s.re, s.eps))
+            .unzip();
+        Self {
+            tau,
+            sigma,
+            rate: Some(rate),
+            rate_scale: None,
+        }
+    }
+
+    /// Values only, in f64 (the finite-difference path).
+    pub fn values(scene: &Scene, tau: f64) -> Self {
+        use rayon::prelude::*;
+        Self {
+            tau,
+            sigma: (0..scene.particles.len())
+                .into_par_iter()
+                .map(|i| own_density(scene, i, tau))
+                .collect(),
+            rate: None,
+            rate_scale: None,
+        }
+    }
+}
+
 /// σ*, s*, ṽ (Eq. 310), γ (Eq. 311), s = s*/(τγ) and T(s) at (τ, x, y).
 pub fn fields<D: DualF64>(scene: &Scene, tau: D, x: D, y: D) -> Result<Fields<D>, FieldError> {
+    fields_with(scene, tau, x, y, None)
+}
+
+/// `fields`, reusing precomputed own densities where they were taken at this τ.
+pub fn fields_with<D: DualF64>(
+    scene: &Scene,
+    tau: D,
+    x: D,
+    y: D,
+    cache: Option<&OwnDensities>,
+) -> Result<Fields<D>, FieldError> {
     let (tau_re, x_re, y_re) = (tau.re(), x.re(), y.re());
     if !(tau_re.is_finite() && x_re.is_finite() && y_re.is_finite()) {
         return Err(FieldError::PointNotFinite);
@@ -86,7 +165,7 @@ pub fn fields<D: DualF64>(scene: &Scene, tau: D, x: D, y: D) -> Result<Fields<D>
         match p.speed_at(dt, i) {
             // A particle at rest for good adds exactly nothing to ṽ; skip its σ_i.
             Ok(speed) if speed.re() == 0.0 => {}
-            Ok(speed) => vtilde += nu_w * speed / own_density(scene, i, tau),
+            Ok(speed) => vtilde += nu_w * speed / own_density_as(scene, i, tau, cache),
             Err(e) => {
                 if kink.is_none() {
                     kink = Some(e);

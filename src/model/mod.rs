@@ -7,7 +7,7 @@ pub mod normal;
 pub mod scene;
 
 pub use eos::{Conformal, Eos, EquationOfState};
-pub use fields::{FIELD_NAMES, Fields, fields, own_density};
+pub use fields::{FIELD_NAMES, Fields, OwnDensities, fields, fields_with, own_density};
 pub use kernel::CubicSpline2D;
 pub use scene::{Particle, Scene};
 

@@ -1,0 +1,98 @@
+//! T, ∂_μT and the covariant unit normal at every particle position at τ0: what a user runs
+//! on a real snapshot. The particles' own densities σ_i and dσ_i/dτ do not depend on the
+//! field point, so they are computed once per particle, not once per point.
+
+use super::{Method, analytic, dual, fd};
+use crate::check::agreement::AGREEMENT_ULPS;
+use crate::error::{FieldError, NormalError};
+use crate::model::normal::{UnitNormal, covariant_unit_normal};
+use crate::model::{OwnDensities, Scene};
+
+/// One particle's row of `derivcheck normals`.
+#[derive(Clone, Debug, PartialEq)]
+#[allow(non_snake_case)]
+pub struct ParticleNormal {
+    pub T: f64,
+    pub grad: [f64; 3],
+    pub normal: Result<UnitNormal, NormalError>,
+}
+
+/// Each method's own σ_i at τ0, built once (the paths stay independent).
+enum Densities {
+    Analytic(OwnDensities),
+    Dual(OwnDensities),
+    Fd(OwnDensities, fd::Stencil),
+}
+
+impl Densities {
+    fn build(scene: &Scene, method: Method) -> Self {
+        let tau = scene.tau0;
+        match method {
+            Method::Analytic => Densities::Analytic(analytic::own_densities(scene, tau)),
+            Method::Dual => Densities::Dual(OwnDensities::dual(scene, tau)),
+            Method::FdCentral => {
+                Densities::Fd(OwnDensities::values(scene, tau), fd::Stencil::Central)
+            }
+            Method::FdFivePoint => {
+                Densities::Fd(OwnDensities::values(scene, tau), fd::Stencil::FivePoint)
+            }
+            Method::FdRichardson => {
+                Densities::Fd(OwnDensities::values(scene, tau), fd::Stencil::Richardson)
+            }
+        }
+    }
+
+    /// T, ∂T and the uncertainty of ∂T the method hands to the normal: its rounding bound
+    /// for analytic (and, as the same definitions' rounding, for dual), its error
+    /// estimate for fd.
+    fn at(&self, scene: &Scene, p: [f64; 3]) -> Result<ParticleNormal, FieldError> {
+        let rounding = |e: [f64; 3]| e.map(|x| AGREEMENT_ULPS * f64::EPSILON * x);
+        let (t, grad, uncertainty) = match self {
+            Densities::Analytic(c) => {
+                let a = analytic::gradients_with(scene, p, analytic::Fault::None, Some(c))?;
+                (a.result.values[0], a.result.grads[0], rounding(a.error[0]))
+            }
+            Densities::Dual(c) => {
+                let d = dual::gradients_with(scene, p, Some(c))?;
+                // The dual result carries no error bound of its own; 32 ε of its magnitude.
+                let g = d.grads[0];
+                (d.values[0], g, rounding(g.map(f64::abs)))
+            }
+            Densities::Fd(c, stencil) => {
+                let f = fd::estimate(scene, p, *stencil, Some(c))?;
+                (f.result.values[0], f.result.grads[0], f.error[0])
+            }
+        };
+        Ok(ParticleNormal {
+            T: t,
+            grad,
+            normal: covariant_unit_normal(grad, uncertainty),
+        })
+    }
+}
+
+/// The rows for every particle, in the scene's order; `progress(done)` is called now and
+/// then (every 4096 particles).
+pub fn normals_at_particles(
+    scene: &Scene,
+    method: Method,
+    progress: impl Fn(usize) + Sync,
+) -> Vec<Result<ParticleNormal, FieldError>> {
+    use rayon::prelude::*;
+    let n = scene.particles.len();
+    let densities = Densities::build(scene, method);
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    (0..n)
+        .into_par_iter()
+        .with_min_len(256)
+        .map(|i| {
+            let p = scene.particles[i].position;
+            let row = densities.at(scene, [scene.tau0, p[0], p[1]]);
+            let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            if k % 4096 == 0 {
+                progress(k);
+            }
+            row
+        })
+        .collect()
+}
