@@ -8,3 +8,4 @@ pub mod diff;
 pub mod error;
 pub mod model;
 pub mod report;
+pub mod study;

@@ -188,8 +188,22 @@ fn ridders(
         let mut table = vec![[[0.0f64; 6]; RIDDERS_DEPTH]; RIDDERS_DEPTH];
         let mut rounding = vec![[0.0f64; 6]; RIDDERS_DEPTH];
         let mut h = exact_step(point[k], RIDDERS_FIRST_STEP * l[k]);
+        // Step adaptation: where the first stencil leaves the domain (ṽ ≥ 1 nearby, the
+        // support's edge, τ ≤ 0), start the tableau at the first step that fits.
+        let mut first = central_at(scene, point, k, h, cache);
+        for _ in 0..RIDDERS_DEPTH {
+            if first.is_ok() {
+                break;
+            }
+            h = exact_step(point[k], h / RIDDERS_SHRINK);
+            first = central_at(scene, point, k, h, cache);
+        }
         for i in 0..RIDDERS_DEPTH {
-            (table[i][0], rounding[i]) = central_at(scene, point, k, h, cache)?;
+            (table[i][0], rounding[i]) = if i == 0 {
+                first.clone()?
+            } else {
+                central_at(scene, point, k, h, cache)?
+            };
             let mut fac = shrink2;
             for j in 1..=i {
                 for f in 0..6 {
