@@ -8,25 +8,16 @@ use derivcheck::diff::Method;
 use derivcheck::diff::normals::normals_at_particles;
 use std::hint::black_box;
 
-const METHODS: [Method; 5] = [
-    Method::Analytic,
-    Method::Dual,
-    Method::FdCentral,
-    Method::FdFivePoint,
-    Method::FdRichardson,
-];
+const METHODS: [Method; 5] =
+    [Method::Analytic, Method::Dual, Method::FdCentral, Method::FdFivePoint, Method::FdRichardson];
 
 fn gradient_of_t(c: &mut Criterion) {
     let mut group = c.benchmark_group("grad_T_per_point");
     for n in [10usize, 100, 1_000, 10_000] {
         let scene = uniform_scene(&mut rng(n as u64), n, 0.9);
         // Points at particles (the normals' use), cycling so no single one dominates.
-        let points: Vec<[f64; 3]> = scene
-            .particles
-            .iter()
-            .take(64)
-            .map(|p| [scene.tau0, p.position[0], p.position[1]])
-            .collect();
+        let points: Vec<[f64; 3]> =
+            scene.particles.iter().take(64).map(|p| [scene.tau0, p.position[0], p.position[1]]).collect();
         for m in METHODS {
             group.bench_with_input(BenchmarkId::new(m.name(), n), &n, |b, _| {
                 let mut k = 0;
@@ -41,10 +32,7 @@ fn gradient_of_t(c: &mut Criterion) {
 }
 
 fn normals_one_core(c: &mut Criterion) {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .unwrap();
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
     let mut group = c.benchmark_group("normals_all_particles_1core");
     group.sample_size(10);
     for n in [100usize, 1_000, 10_000, 100_000] {

@@ -34,10 +34,7 @@ pub enum SceneError {
     #[error("{at}: missing key")]
     MissingKey { at: Location },
     #[error("{at}: expected {expected}")]
-    WrongType {
-        at: Location,
-        expected: &'static str,
-    },
+    WrongType { at: Location, expected: &'static str },
     #[error("{at}: value is not finite")]
     NonFinite { at: Location },
     #[error("{at}: must be > 0, got {value}")]
@@ -57,19 +54,12 @@ pub enum FieldError {
     TauNotPositive { tau: f64 },
     #[error("point is not finite")]
     PointNotFinite,
-    #[error(
-        "s = 0 at (tau, x, y) = ({tau}, {x}, {y}): the point is outside every kernel's support"
-    )]
+    #[error("s = 0 at (tau, x, y) = ({tau}, {x}, {y}): the point is outside every kernel's support")]
     OutsideSupport { tau: f64, x: f64, y: f64 },
     #[error("s = {s} <= 0 at (tau, x, y) = ({tau}, {x}, {y}): T(s) is undefined")]
     EntropyNotPositive { tau: f64, x: f64, y: f64, s: f64 },
     #[error("vtilde = {vtilde} >= 1 at (tau, x, y) = ({tau}, {x}, {y}): gamma is undefined")]
-    VtildeNotSubluminal {
-        tau: f64,
-        x: f64,
-        y: f64,
-        vtilde: f64,
-    },
+    VtildeNotSubluminal { tau: f64, x: f64, y: f64, vtilde: f64 },
     #[error(
         "particle {particle} is at rest with nonzero acceleration at tau = {tau}: |v_i(tau)| has a kink, d|v|/dtau does not exist"
     )]

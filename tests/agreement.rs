@@ -13,10 +13,7 @@ use proptest::prelude::*;
 /// Points where a field is legitimately undefined (ṽ ≥ 1 from overlapping fast particles, or
 /// an fd stencil leaving the support) are skipped; every other outcome is checked.
 fn skip(e: &FieldError) -> bool {
-    matches!(
-        e,
-        FieldError::VtildeNotSubluminal { .. } | FieldError::FdDomain(_)
-    )
+    matches!(e, FieldError::VtildeNotSubluminal { .. } | FieldError::FdDomain(_))
 }
 
 proptest! {
@@ -71,11 +68,7 @@ fn a_flipped_sign_in_the_analytic_chain_rule_is_caught() {
     assert!(check_point(&scene, p).unwrap().is_empty());
     let found = disagreements(&scene, p, &with_fault(&scene, p, Fault::FlipGammaTermSign));
     // The fault is in ∂s, so s and T disagree, on every component, and nothing else does.
-    let mut fields: Vec<_> = found
-        .iter()
-        .filter(|d| d.method == "analytic")
-        .map(|d| d.field)
-        .collect();
+    let mut fields: Vec<_> = found.iter().filter(|d| d.method == "analytic").map(|d| d.field).collect();
     fields.dedup();
     assert_eq!(fields, ["T", "s"], "{found:?}");
     assert_eq!(found.len(), 6);
@@ -86,11 +79,7 @@ fn a_dropped_factor_in_the_analytic_chain_rule_is_caught() {
     let scene = relativistic_scene();
     let p = [2.8, 0.1, 0.2];
     let found = disagreements(&scene, p, &with_fault(&scene, p, Fault::DropInverseGamma));
-    assert!(
-        found
-            .iter()
-            .any(|d| d.field == "T" && d.method == "analytic")
-    );
+    assert!(found.iter().any(|d| d.field == "T" && d.method == "analytic"));
     assert!(found.iter().all(|d| d.field == "T" || d.field == "s"));
 }
 
@@ -98,10 +87,7 @@ fn a_dropped_factor_in_the_analytic_chain_rule_is_caught() {
 /// planted faults multiply zero and no check at such a scene can see them.
 #[test]
 fn zero_velocities_hide_the_same_faults() {
-    let ps = vec![
-        Particle::new([0.0, 0.0], [0.0, 0.0], 1.0),
-        Particle::new([0.5, 0.2], [0.0, 0.0], 0.8),
-    ];
+    let ps = vec![Particle::new([0.0, 0.0], [0.0, 0.0], 1.0), Particle::new([0.5, 0.2], [0.0, 0.0], 0.8)];
     let scene = Scene::new(2.7, 0.8, conformal(2.5), ps).unwrap();
     let p = [2.8, 0.1, 0.2];
     for fault in [Fault::FlipGammaTermSign, Fault::DropInverseGamma] {
@@ -112,18 +98,12 @@ fn zero_velocities_hide_the_same_faults() {
 #[test]
 fn a_particle_at_rest_with_acceleration_is_a_kink_in_tau() {
     let ps = vec![
-        Particle {
-            acceleration: [0.3, 0.1],
-            ..Particle::new([0.0, 0.0], [0.0, 0.0], 1.0)
-        },
+        Particle { acceleration: [0.3, 0.1], ..Particle::new([0.0, 0.0], [0.0, 0.0], 1.0) },
         Particle::new([0.4, 0.1], [0.5, 0.2], 1.0),
     ];
     let scene = Scene::new(1.7, 0.8, conformal(2.5), ps).unwrap();
     let at_tau0 = [1.7, 0.1, 0.0];
-    assert!(matches!(
-        check_point(&scene, at_tau0),
-        Err(FieldError::SpeedKink { particle: 0, .. })
-    ));
+    assert!(matches!(check_point(&scene, at_tau0), Err(FieldError::SpeedKink { particle: 0, .. })));
     // Either side of the kink the fields are smooth and the three paths agree.
     for dt in [-1e-3, 1e-3] {
         let p = [1.7 + dt, 0.1, 0.0];
@@ -136,7 +116,7 @@ fn particles_exactly_at_the_point_and_on_knots_are_finite() {
     let h = 0.8;
     let ps = vec![
         Particle::new([0.0, 0.0], [0.7, 0.1], 1.0),
-        Particle::new([h, 0.0], [0.0, 0.0], 1.0), // q = 1 from the origin
+        Particle::new([h, 0.0], [0.0, 0.0], 1.0),       // q = 1 from the origin
         Particle::new([0.0, 2.0 * h], [0.3, 0.0], 1.0), // q = 2: on the support edge
     ];
     let scene = Scene::new(1.4, h, conformal(2.5), ps).unwrap();

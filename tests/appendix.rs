@@ -8,16 +8,10 @@ use derivcheck::check::lines::{Variant, absolute_residual, relative_residual, to
 use proptest::prelude::*;
 
 fn velocity() -> impl Strategy<Value = (f64, [f64; 3], f64)> {
-    (
-        0.0..2.0f64,
-        -1.0..1.0f64,
-        0.0..std::f64::consts::TAU,
-        0.2..10.0f64,
-    )
-        .prop_map(|(lg, z, phi, tau)| {
-            let rho = (1.0 - z * z).sqrt();
-            (10f64.powf(lg), [rho * phi.cos(), rho * phi.sin(), z], tau)
-        })
+    (0.0..2.0f64, -1.0..1.0f64, 0.0..std::f64::consts::TAU, 0.2..10.0f64).prop_map(|(lg, z, phi, tau)| {
+        let rho = (1.0 - z * z).sqrt();
+        (10f64.powf(lg), [rho * phi.cos(), rho * phi.sin(), z], tau)
+    })
 }
 
 fn all_lines() -> Vec<(String, derivcheck::catalogue::Line)> {
@@ -25,13 +19,8 @@ fn all_lines() -> Vec<(String, derivcheck::catalogue::Line)> {
         .into_iter()
         .filter(|e| e.domain == Domain::Projector)
         .flat_map(|e| {
-            let Check::Lines(lines) = e.check else {
-                unreachable!()
-            };
-            lines
-                .into_iter()
-                .enumerate()
-                .map(move |(k, l)| (format!("{} line {}", e.id, k + 1), l))
+            let Check::Lines(lines) = e.check else { unreachable!() };
+            lines.into_iter().enumerate().map(move |(k, l)| (format!("{} line {}", e.id, k + 1), l))
         })
         .collect()
 }
@@ -55,29 +44,16 @@ proptest! {
 /// rank-4 projector), relative to the terms they stay at rounding.
 #[test]
 fn absolute_accuracy_is_lost_as_gamma_grows_relative_is_not() {
-    let a1 = all_lines()
-        .into_iter()
-        .find(|(n, _)| n == "A1 line 2")
-        .unwrap()
-        .1;
-    let v = Variant {
-        line: a1,
-        particle_gradient: false,
-    };
+    let a1 = all_lines().into_iter().find(|(n, _)| n == "A1 line 2").unwrap().1;
+    let v = Variant { line: a1, particle_gradient: false };
     let dir = [0.48, 0.6, 0.64];
     let at = |g: f64| {
         let c = AppCtx::minkowski(g, dir);
-        (
-            absolute_residual(&v, &Ctx::App(&c)),
-            relative_residual(&v, &Ctx::App(&c)),
-        )
+        (absolute_residual(&v, &Ctx::App(&c)), relative_residual(&v, &Ctx::App(&c)))
     };
     let (abs_low, rel_low) = at(1.5);
     let (abs_high, rel_high) = at(100.0);
     assert!(abs_high > abs_low, "{abs_low:e} {abs_high:e}");
-    assert!(
-        abs_high <= 64.0 * f64::EPSILON * 100f64.powi(4) * 4.0,
-        "{abs_high:e}"
-    );
+    assert!(abs_high <= 64.0 * f64::EPSILON * 100f64.powi(4) * 4.0, "{abs_high:e}");
     assert!(rel_low <= tolerance() && rel_high <= tolerance());
 }

@@ -43,10 +43,7 @@ fn load(text: &str) -> Result<Scene, SceneError> {
 
 /// Runs the binary; returns (exit code, stdout, stderr).
 fn run(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_derivcheck"))
-        .args(args)
-        .output()
-        .unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_derivcheck")).args(args).output().unwrap();
     (
         out.status.code().unwrap_or(-1),
         String::from_utf8_lossy(&out.stdout).into(),
@@ -57,13 +54,7 @@ fn run(args: &[&str]) -> (i32, String, String) {
 /// The binary on a bad scene file: exit 2, a message with every `needle`, no panic.
 fn binary_rejects(name: &str, text: &str, needles: &[&str]) {
     let p = write(name, text);
-    let (code, out, err) = run(&[
-        "eval",
-        "--scene",
-        p.to_str().unwrap(),
-        "--at",
-        "1.3,0.1,-0.2",
-    ]);
+    let (code, out, err) = run(&["eval", "--scene", p.to_str().unwrap(), "--at", "1.3,0.1,-0.2"]);
     assert_eq!(code, 2, "{err}");
     assert!(out.is_empty(), "{out}");
     assert!(!err.contains("panicked"), "{err}");
@@ -78,24 +69,14 @@ fn the_good_scene_loads_and_evaluates() {
     assert_eq!(s.particles.len(), 1);
     assert_eq!(s.particles[0].acceleration, [0.0; 2]);
     assert_eq!(s.particles[0].s_over_sigma, 1.0);
-    let (code, out, err) = run(&[
-        "eval",
-        "--scene",
-        write("good.toml", GOOD).to_str().unwrap(),
-        "--at",
-        "1.3,0.1,-0.2",
-        "--json",
-    ]);
+    let (code, out, err) =
+        run(&["eval", "--scene", write("good.toml", GOOD).to_str().unwrap(), "--at", "1.3,0.1,-0.2", "--json"]);
     assert_eq!(code, 0, "{err}");
     assert!(!out.contains("NaN") && !out.contains("nan"));
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     for f in ["T", "s", "s_star", "sigma_star", "vtilde", "gamma"] {
         for m in ["analytic", "dual", "fd"] {
-            assert_eq!(
-                v["fields"][f]["grad"][m].as_array().unwrap().len(),
-                3,
-                "{f} {m}"
-            );
+            assert_eq!(v["fields"][f]["grad"][m].as_array().unwrap().len(), 3, "{f} {m}");
         }
     }
 }
@@ -104,17 +85,8 @@ fn the_good_scene_loads_and_evaluates() {
 fn json_scene_files_load_too() {
     let json = r#"{"tau0": 1.3, "h": 0.9, "eos": {"kind": "conformal", "kappa": 2.5},
                    "particles": [{"x": 0.1, "y": -0.2, "vx": 0.3, "vy": 0.1, "nu": 1.0}]}"#;
-    assert_eq!(
-        Scene::from_json_str(json, "s.json").unwrap(),
-        load(GOOD).unwrap()
-    );
-    let (code, _, err) = run(&[
-        "eval",
-        "--scene",
-        write("s.json", json).to_str().unwrap(),
-        "--at",
-        "1.3,0,0",
-    ]);
+    assert_eq!(Scene::from_json_str(json, "s.json").unwrap(), load(GOOD).unwrap());
+    let (code, _, err) = run(&["eval", "--scene", write("s.json", json).to_str().unwrap(), "--at", "1.3,0,0"]);
     assert_eq!(code, 0, "{err}");
 }
 
@@ -124,11 +96,7 @@ fn non_finite_numbers() {
     assert!(
         matches!(load(&t), Err(SceneError::NonFinite { at }) if at.particle == Some(0) && at.key.as_deref() == Some("vx"))
     );
-    binary_rejects(
-        "nonfinite.toml",
-        &t,
-        &["nonfinite.toml", "particle 0", "`vx`", "not finite"],
-    );
+    binary_rejects("nonfinite.toml", &t, &["nonfinite.toml", "particle 0", "`vx`", "not finite"]);
     let t = with("h = 0.9", "h = inf");
     assert!(matches!(load(&t), Err(SceneError::NonFinite { .. })));
 }
@@ -136,18 +104,14 @@ fn non_finite_numbers() {
 #[test]
 fn h_not_positive() {
     let t = with("h = 0.9", "h = 0.0");
-    assert!(
-        matches!(load(&t), Err(SceneError::NotPositive { at, .. }) if at.key.as_deref() == Some("h"))
-    );
+    assert!(matches!(load(&t), Err(SceneError::NotPositive { at, .. }) if at.key.as_deref() == Some("h")));
     binary_rejects("h.toml", &t, &["h.toml", "`h`", "> 0"]);
 }
 
 #[test]
 fn tau0_not_positive() {
     let t = with("tau0 = 1.3", "tau0 = -1.0");
-    assert!(
-        matches!(load(&t), Err(SceneError::NotPositive { at, .. }) if at.key.as_deref() == Some("tau0"))
-    );
+    assert!(matches!(load(&t), Err(SceneError::NotPositive { at, .. }) if at.key.as_deref() == Some("tau0")));
     binary_rejects("tau0.toml", &t, &["tau0.toml", "`tau0`"]);
 }
 
@@ -161,9 +125,7 @@ fn nu_not_positive() {
 #[test]
 fn kappa_not_positive() {
     let t = with("kappa = 2.5", "kappa = -2.5");
-    assert!(
-        matches!(load(&t), Err(SceneError::NotPositive { at, .. }) if at.key.as_deref() == Some("eos.kappa"))
-    );
+    assert!(matches!(load(&t), Err(SceneError::NotPositive { at, .. }) if at.key.as_deref() == Some("eos.kappa")));
     binary_rejects("kappa.toml", &t, &["kappa.toml", "`eos.kappa`"]);
 }
 
@@ -179,23 +141,14 @@ fn no_particles() {
     let t = GOOD[..GOOD.find("[[particles]]").unwrap()].to_string();
     assert!(matches!(load(&t), Err(SceneError::NoParticles { .. })));
     binary_rejects("empty.toml", &t, &["empty.toml", "no particles"]);
-    assert!(matches!(
-        load(&format!("particles = []\n{t}")),
-        Err(SceneError::NoParticles { .. })
-    ));
+    assert!(matches!(load(&format!("particles = []\n{t}")), Err(SceneError::NoParticles { .. })));
 }
 
 #[test]
 fn unknown_key() {
     let t = with("nu = 1.0", "nu = 1.0\nmass = 2.0");
-    assert!(
-        matches!(load(&t), Err(SceneError::UnknownKey { at }) if at.key.as_deref() == Some("mass"))
-    );
-    binary_rejects(
-        "key.toml",
-        &t,
-        &["key.toml", "particle 0", "`mass`", "unknown key"],
-    );
+    assert!(matches!(load(&t), Err(SceneError::UnknownKey { at }) if at.key.as_deref() == Some("mass")));
+    binary_rejects("key.toml", &t, &["key.toml", "particle 0", "`mass`", "unknown key"]);
     let t = with("h = 0.9", "h = 0.9\nsmoothing = 1");
     assert!(matches!(load(&t), Err(SceneError::UnknownKey { .. })));
 }
@@ -212,19 +165,13 @@ fn malformed_file() {
     let t = "tau0 = = 1\n";
     assert!(matches!(load(t), Err(SceneError::Malformed { .. })));
     binary_rejects("malformed.toml", t, &["malformed.toml", "malformed"]);
-    assert!(matches!(
-        Scene::from_json_str("{\"tau0\": ", "x.json"),
-        Err(SceneError::Malformed { .. })
-    ));
+    assert!(matches!(Scene::from_json_str("{\"tau0\": ", "x.json"), Err(SceneError::Malformed { .. })));
 }
 
 #[test]
 fn missing_file() {
     let p = std::env::temp_dir().join("derivcheck-no-such-scene.toml");
-    assert!(matches!(
-        Scene::load(&p),
-        Err(SceneError::Unreadable { .. })
-    ));
+    assert!(matches!(Scene::load(&p), Err(SceneError::Unreadable { .. })));
     let (code, _, err) = run(&["eval", "--scene", p.to_str().unwrap(), "--at", "1,0,0"]);
     assert_eq!(code, 2);
     assert!(err.contains("derivcheck-no-such-scene.toml"), "{err}");
@@ -233,26 +180,16 @@ fn missing_file() {
 #[test]
 fn missing_key_and_wrong_type() {
     let t = with("vy = 0.1\n", "");
-    assert!(
-        matches!(load(&t), Err(SceneError::MissingKey { at }) if at.key.as_deref() == Some("vy"))
-    );
+    assert!(matches!(load(&t), Err(SceneError::MissingKey { at }) if at.key.as_deref() == Some("vy")));
     let t = with("vy = 0.1", "vy = \"fast\"");
     assert!(matches!(load(&t), Err(SceneError::WrongType { .. })));
 }
 
 #[test]
 fn malformed_point() {
-    for bad in [
-        "1,2", "a,b,c", "1,2,3,4", "0,0,0", "-1,0,0", "nan,0,0", "1,inf,0", "",
-    ] {
+    for bad in ["1,2", "a,b,c", "1,2,3,4", "0,0,0", "-1,0,0", "nan,0,0", "1,inf,0", ""] {
         assert!(parse_point(bad).is_err(), "{bad}");
-        let (code, _, err) = run(&[
-            "eval",
-            "--scene",
-            write("good.toml", GOOD).to_str().unwrap(),
-            "--at",
-            bad,
-        ]);
+        let (code, _, err) = run(&["eval", "--scene", write("good.toml", GOOD).to_str().unwrap(), "--at", bad]);
         assert_eq!(code, 2, "{bad}: {err}");
         assert!(err.contains("malformed point"), "{err}");
     }
@@ -261,17 +198,8 @@ fn malformed_point() {
 #[test]
 fn point_outside_every_kernel() {
     let s = load(GOOD).unwrap();
-    assert!(matches!(
-        fields(&s, 1.3, 5.0, 5.0),
-        Err(FieldError::OutsideSupport { .. })
-    ));
-    let (code, _, err) = run(&[
-        "eval",
-        "--scene",
-        write("good.toml", GOOD).to_str().unwrap(),
-        "--at",
-        "1.3,5,5",
-    ]);
+    assert!(matches!(fields(&s, 1.3, 5.0, 5.0), Err(FieldError::OutsideSupport { .. })));
+    let (code, _, err) = run(&["eval", "--scene", write("good.toml", GOOD).to_str().unwrap(), "--at", "1.3,5,5"]);
     assert_eq!(code, 2);
     assert!(err.contains("outside every kernel"), "{err}");
 }
@@ -291,16 +219,8 @@ fn vtilde_reaching_one() {
         );
     }
     let s = load(&t).unwrap();
-    assert!(
-        matches!(fields(&s, 1.3, 0.0, 0.0), Err(FieldError::VtildeNotSubluminal { vtilde, .. }) if vtilde > 1.1)
-    );
-    let (code, _, err) = run(&[
-        "eval",
-        "--scene",
-        write("vt.toml", &t).to_str().unwrap(),
-        "--at",
-        "1.3,0,0",
-    ]);
+    assert!(matches!(fields(&s, 1.3, 0.0, 0.0), Err(FieldError::VtildeNotSubluminal { vtilde, .. }) if vtilde > 1.1));
+    let (code, _, err) = run(&["eval", "--scene", write("vt.toml", &t).to_str().unwrap(), "--at", "1.3,0,0"]);
     assert_eq!(code, 2);
     assert!(err.contains("vtilde"), "{err}");
 }

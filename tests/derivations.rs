@@ -2,9 +2,7 @@
 
 use derivcheck::catalogue::Group;
 use derivcheck::check::samples::Samples;
-use derivcheck::check::verify::{
-    DEFAULT_SCENES, DEFAULT_SEED, POINTS_PER_SCENE, fresh_samples, verify,
-};
+use derivcheck::check::verify::{DEFAULT_SCENES, DEFAULT_SEED, POINTS_PER_SCENE, fresh_samples, verify};
 use derivcheck::report::derivations::render_group;
 use std::path::Path;
 
@@ -28,13 +26,10 @@ fn derivation_records_are_not_stale() {
 fn the_readme_shows_the_current_summary_table() {
     let samples = Samples::random(DEFAULT_SEED, DEFAULT_SCENES, POINTS_PER_SCENE);
     let report = verify(&samples, &fresh_samples(DEFAULT_SEED, DEFAULT_SCENES));
-    let readme =
-        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap();
+    let readme = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap();
     let table = derivcheck::report::text::summary_table(&report);
     assert!(
-        readme.contains(&format!(
-            "<!-- summary:start -->\n```\n{table}```\n<!-- summary:end -->"
-        )),
+        readme.contains(&format!("<!-- summary:start -->\n```\n{table}```\n<!-- summary:end -->")),
         "README.md's summary table is stale:\n{table}"
     );
 }

@@ -10,11 +10,7 @@ fn known_values() {
     let k = CubicSpline2D::new(h);
     let norm = 10.0 / (7.0 * PI * h * h);
     assert_relative_eq!(k.w_q(0.0), norm, max_relative = 1e-15);
-    assert_relative_eq!(
-        k.w_q(0.5),
-        norm * (1.0 - 1.5 * 0.25 + 0.75 * 0.125),
-        max_relative = 1e-15
-    );
+    assert_relative_eq!(k.w_q(0.5), norm * (1.0 - 1.5 * 0.25 + 0.75 * 0.125), max_relative = 1e-15);
     assert_relative_eq!(k.w_q(1.0), norm * 0.25, max_relative = 1e-15);
     assert_relative_eq!(k.w_q(1.5), norm * 0.125 / 4.0, max_relative = 1e-15);
     assert_eq!(k.w_q(2.0), 0.0);
@@ -37,17 +33,8 @@ fn value_and_slope_are_continuous_at_the_knots() {
 fn generic_kernel_matches_the_f64_kernel_and_its_gradient() {
     use num_dual::Dual64;
     let k = CubicSpline2D::new(0.7);
-    for d in [
-        [0.0, 0.0],
-        [0.1, -0.2],
-        [0.7, 0.0],
-        [0.5, 0.9],
-        [1.39, 0.0],
-        [2.0, 1.0],
-    ] {
-        let wx = k.w_of_d2(
-            Dual64::from_re(d[0]).derivative() * Dual64::from_re(d[0]).derivative() + d[1] * d[1],
-        );
+    for d in [[0.0, 0.0], [0.1, -0.2], [0.7, 0.0], [0.5, 0.9], [1.39, 0.0], [2.0, 1.0]] {
+        let wx = k.w_of_d2(Dual64::from_re(d[0]).derivative() * Dual64::from_re(d[0]).derivative() + d[1] * d[1]);
         let g = k.grad(d);
         assert_relative_eq!(wx.re, k.w(d), max_relative = 1e-14);
         assert_relative_eq!(wx.eps, g[0], epsilon = 1e-14, max_relative = 1e-12);

@@ -38,32 +38,17 @@ proptest! {
 
 #[test]
 fn a_vanishing_gradient_has_no_normal() {
-    assert_eq!(
-        normal_as_printed([0.0; 3]),
-        Err(NormalError::GradientVanishes)
-    );
-    assert_eq!(
-        covariant_unit_normal([0.0; 3], [0.0; 3]),
-        Err(NormalError::GradientVanishes)
-    );
+    assert_eq!(normal_as_printed([0.0; 3]), Err(NormalError::GradientVanishes));
+    assert_eq!(covariant_unit_normal([0.0; 3], [0.0; 3]), Err(NormalError::GradientVanishes));
     // Smaller than its own uncertainty: indistinguishable from zero.
-    assert_eq!(
-        covariant_unit_normal([1e-20, 0.0, 0.0], [1e-18; 3]),
-        Err(NormalError::GradientVanishes)
-    );
+    assert_eq!(covariant_unit_normal([1e-20, 0.0, 0.0], [1e-18; 3]), Err(NormalError::GradientVanishes));
 }
 
 #[test]
 fn a_null_surface_has_no_unit_normal() {
-    assert!(matches!(
-        covariant_unit_normal([1.0, 0.6, 0.8], [0.0; 3]),
-        Err(NormalError::NullSurface { .. })
-    ));
+    assert!(matches!(covariant_unit_normal([1.0, 0.6, 0.8], [0.0; 3]), Err(NormalError::NullSurface { .. })));
     // Null within the uncertainty of the gradient, though not exactly.
-    assert!(matches!(
-        covariant_unit_normal([1.0 + 1e-10, 0.6, 0.8], [1e-9; 3]),
-        Err(NormalError::NullSurface { .. })
-    ));
+    assert!(matches!(covariant_unit_normal([1.0 + 1e-10, 0.6, 0.8], [1e-9; 3]), Err(NormalError::NullSurface { .. })));
     // The printed form normalizes with the Euclidean norm and is defined there.
     assert!(normal_as_printed([1.0, 0.6, 0.8]).is_ok());
 }

@@ -2,9 +2,7 @@
 //! residual or correction shows up as a reviewed diff, never as a silent change.
 
 use derivcheck::check::samples::Samples;
-use derivcheck::check::verify::{
-    DEFAULT_SCENES, DEFAULT_SEED, POINTS_PER_SCENE, fresh_samples, verify,
-};
+use derivcheck::check::verify::{DEFAULT_SCENES, DEFAULT_SEED, POINTS_PER_SCENE, fresh_samples, verify};
 use derivcheck::report::text;
 
 fn snapshot(name: &str, body: &str) {

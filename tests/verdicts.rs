@@ -36,10 +36,8 @@ fn run(args: &[&str]) -> (i32, String, String) {
 #[test]
 fn the_known_errata_are_exactly_what_fails() {
     let (_, r) = report();
-    let errata = gate::load(
-        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("derivations/known-errata.toml"),
-    )
-    .unwrap();
+    let errata =
+        gate::load(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("derivations/known-errata.toml")).unwrap();
     let outcome = gate::judge(r, &errata);
     assert!(outcome.passed(), "{outcome:?}");
 }
@@ -48,18 +46,13 @@ fn the_known_errata_are_exactly_what_fails() {
 fn every_equation_has_an_entry_and_a_verdict_word() {
     let (_, r) = report();
     for id in derivcheck::catalogue::EQUATION_IDS {
-        let e = r
-            .equation(id)
-            .unwrap_or_else(|| panic!("no entry for {id}"));
+        let e = r.equation(id).unwrap_or_else(|| panic!("no entry for {id}"));
         assert!(["holds", "fails", "not-checkable"].contains(&e.verdict.word()));
         if e.verdict == Verdict::NotCheckable {
             assert!(e.reason.as_ref().is_some_and(|r| !r.is_empty()), "{id}");
         }
         if e.verdict == Verdict::Fails {
-            assert!(
-                e.enters.is_some() && e.max_rel_residual.unwrap() > tolerance(),
-                "{id}"
-            );
+            assert!(e.enters.is_some() && e.max_rel_residual.unwrap() > tolerance(), "{id}");
         }
     }
 }
@@ -78,10 +71,9 @@ fn flipping_or_dropping_any_term_of_a_holding_line_makes_it_fail() {
         let e = r.equation(entry.id).unwrap();
         for (line, lr) in lines.iter().zip(&e.lines).filter(|(_, lr)| lr.holds) {
             for k in 0..line.terms.len() {
-                let zero_everywhere = ctxs.iter().all(|c| {
-                    line.terms[k].eval(c, false).0.norm_inf()
-                        <= tolerance() * line.terms[k].eval(c, false).1
-                });
+                let zero_everywhere = ctxs
+                    .iter()
+                    .all(|c| line.terms[k].eval(c, false).0.norm_inf() <= tolerance() * line.terms[k].eval(c, false).1);
                 if zero_everywhere {
                     continue;
                 }
@@ -92,13 +84,7 @@ fn flipping_or_dropping_any_term_of_a_holding_line_makes_it_fail() {
                 for edit in edits {
                     tried += 1;
                     let v = apply(line, std::slice::from_ref(&edit));
-                    assert!(
-                        !holds_on(&v, &ctxs),
-                        "{} line {}: {:?} still holds",
-                        entry.id,
-                        lr.index,
-                        edit
-                    );
+                    assert!(!holds_on(&v, &ctxs), "{} line {}: {:?} still holds", entry.id, lr.index, edit);
                 }
             }
         }
@@ -110,23 +96,10 @@ fn flipping_or_dropping_any_term_of_a_holding_line_makes_it_fail() {
 fn proposed_corrections_hold_on_fresh_scenes() {
     let (_, r) = report();
     for e in r.equations.iter().filter(|e| e.verdict == Verdict::Fails) {
-        let entering: Vec<_> = e
-            .corrections
-            .iter()
-            .filter(|c| Some(c.line) == e.enters)
-            .collect();
-        assert!(
-            !entering.is_empty(),
-            "no correction for {} line {:?}",
-            e.id,
-            e.enters
-        );
+        let entering: Vec<_> = e.corrections.iter().filter(|c| Some(c.line) == e.enters).collect();
+        assert!(!entering.is_empty(), "no correction for {} line {:?}", e.id, e.enters);
         for c in &e.corrections {
-            assert!(
-                c.holds_on_fresh_samples,
-                "{} line {}: {}",
-                e.id, c.line, c.latex
-            );
+            assert!(c.holds_on_fresh_samples, "{} line {}: {}", e.id, c.line, c.latex);
         }
     }
 }
@@ -163,18 +136,9 @@ fn the_classic_errata_are_located_and_corrected() {
     assert_eq!(line, Some(1));
     assert!(edits.contains(r"by \frac{1}{\tau}"), "{edits}");
     // Eq. 316 and 319 hold with the particle-position gradient; 313 fails either way.
-    assert_eq!(
-        r.equation("316").unwrap().particle_gradient,
-        Some(Verdict::Holds)
-    );
-    assert_eq!(
-        r.equation("319").unwrap().particle_gradient,
-        Some(Verdict::Holds)
-    );
-    assert_eq!(
-        r.equation("313").unwrap().particle_gradient,
-        Some(Verdict::Fails)
-    );
+    assert_eq!(r.equation("316").unwrap().particle_gradient, Some(Verdict::Holds));
+    assert_eq!(r.equation("319").unwrap().particle_gradient, Some(Verdict::Holds));
+    assert_eq!(r.equation("313").unwrap().particle_gradient, Some(Verdict::Fails));
     assert_eq!(r.conventions.consistent, None);
 }
 
@@ -183,24 +147,12 @@ fn the_classic_errata_are_located_and_corrected() {
 fn an_error_of_order_vtilde_squared_is_caught_at_low_speed() {
     use derivcheck::check::sampling::{SceneOptions, random_points, random_scene, rng};
     let entry = catalogue().into_iter().find(|e| e.id == "313").unwrap();
-    let Check::Lines(lines) = &entry.check else {
-        unreachable!()
-    };
-    let v = Variant {
-        line: lines[0].clone(),
-        particle_gradient: false,
-    };
+    let Check::Lines(lines) = &entry.check else { unreachable!() };
+    let v = Variant { line: lines[0].clone(), particle_gradient: false };
     let mut r = rng(5);
     let mut worst = 0.0f64;
     for _ in 0..20 {
-        let scene = random_scene(
-            &mut r,
-            SceneOptions {
-                max_particles: 10,
-                bulk: false,
-                max_speed: 0.05,
-            },
-        );
+        let scene = random_scene(&mut r, SceneOptions { max_particles: 10, bulk: false, max_speed: 0.05 });
         for p in random_points(&scene, &mut r, 4) {
             if let Ok(c) = derivcheck::catalogue::context::SphCtx::new(&scene, p) {
                 worst = worst.max(relative_residual(&v, &Ctx::Sph(&c)));
@@ -208,10 +160,7 @@ fn an_error_of_order_vtilde_squared_is_caught_at_low_speed() {
         }
     }
     assert!(worst > tolerance(), "{worst}");
-    assert!(
-        worst < 1e-2,
-        "an O(ṽ²) error at ṽ ≤ 0.05 should be small: {worst}"
-    );
+    assert!(worst < 1e-2, "an O(ṽ²) error at ṽ ≤ 0.05 should be small: {worst}");
 }
 
 /// Eq. 317 drops a 1/τ: at τ = 1 it holds, which is why the samples draw τ from 0.2 to 10.
@@ -222,45 +171,16 @@ fn an_error_that_vanishes_at_tau_one_holds_there() {
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("tau1.toml");
     std::fs::write(&path, scene).unwrap();
-    let (code, out, err) = run(&[
-        "check",
-        "--scene",
-        path.to_str().unwrap(),
-        "--at",
-        "1,0.1,0.05",
-        "--json",
-    ]);
+    let (code, out, err) = run(&["check", "--scene", path.to_str().unwrap(), "--at", "1,0.1,0.05", "--json"]);
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    let e317 = v["equations"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|e| e["id"] == "317")
-        .unwrap();
+    let e317 = v["equations"].as_array().unwrap().iter().find(|e| e["id"] == "317").unwrap();
     assert_eq!(e317["verdict"], "holds");
-    assert!(
-        e317["notes"]
-            .to_string()
-            .contains("error term vanishes here"),
-        "{e317}"
-    );
+    assert!(e317["notes"].to_string().contains("error term vanishes here"), "{e317}");
     // Away from τ = 1 it fails on the same scene.
-    let (_, out, _) = run(&[
-        "check",
-        "--scene",
-        path.to_str().unwrap(),
-        "--at",
-        "1.05,0.1,0.05",
-        "--json",
-    ]);
+    let (_, out, _) = run(&["check", "--scene", path.to_str().unwrap(), "--at", "1.05,0.1,0.05", "--json"]);
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    let e317 = v["equations"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|e| e["id"] == "317")
-        .unwrap();
+    let e317 = v["equations"].as_array().unwrap().iter().find(|e| e["id"] == "317").unwrap();
     assert_eq!(e317["verdict"], "fails");
 }
 
@@ -275,20 +195,10 @@ fn at_rest_the_gamma_errors_vanish_and_the_report_says_so() {
     std::fs::write(&path, scene).unwrap();
     let (code, out, err) = run(&["check", "--scene", path.to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
-    assert!(
-        out.contains("note: Eq. 313 holds on this scene but fails on generic scenes"),
-        "{out}"
-    );
-    assert!(
-        out.contains("note: Eq. 315 holds on this scene but fails on generic scenes"),
-        "{out}"
-    );
+    assert!(out.contains("note: Eq. 313 holds on this scene but fails on generic scenes"), "{out}");
+    assert!(out.contains("note: Eq. 315 holds on this scene but fails on generic scenes"), "{out}");
     // The n_y sign error does not vanish at rest.
-    assert!(
-        out.lines()
-            .any(|l| l.starts_with("307") && l.contains("fails")),
-        "{out}"
-    );
+    assert!(out.lines().any(|l| l.starts_with("307") && l.contains("fails")), "{out}");
 }
 
 #[test]
@@ -299,15 +209,9 @@ fn verify_json_has_the_promised_shape() {
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert!(v["conventions"].is_object());
     for e in v["equations"].as_array().unwrap() {
-        assert!(
-            ["holds", "fails", "not-checkable"].contains(&e["verdict"].as_str().unwrap()),
-            "{e}"
-        );
+        assert!(["holds", "fails", "not-checkable"].contains(&e["verdict"].as_str().unwrap()), "{e}");
         if e["verdict"] == "fails" {
-            assert!(
-                e["line"].is_u64() && e["correction"].is_string() && e["max_rel_residual"].is_f64(),
-                "{e}"
-            );
+            assert!(e["line"].is_u64() && e["correction"].is_string() && e["max_rel_residual"].is_f64(), "{e}");
         }
     }
 }
@@ -316,23 +220,16 @@ fn verify_json_has_the_promised_shape() {
 fn the_gate_fails_on_an_unlisted_failure_and_on_a_stale_entry() {
     let dir = std::env::temp_dir().join(format!("derivcheck-gate-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let known = std::fs::read_to_string(
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("derivations/known-errata.toml"),
-    )
-    .unwrap();
+    let known =
+        std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("derivations/known-errata.toml"))
+            .unwrap();
     let ok = dir.join("ok.toml");
     std::fs::write(&ok, &known).unwrap();
     let (code, _, err) = run(&["verify", "--scenes", "8", "--gate", ok.to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
     let missing = dir.join("missing.toml");
     std::fs::write(&missing, known.replace("\"313\", ", "")).unwrap();
-    let (code, _, err) = run(&[
-        "verify",
-        "--scenes",
-        "8",
-        "--gate",
-        missing.to_str().unwrap(),
-    ]);
+    let (code, _, err) = run(&["verify", "--scenes", "8", "--gate", missing.to_str().unwrap()]);
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("fails but not listed: 313"), "{err}");
     let stale = dir.join("stale.toml");

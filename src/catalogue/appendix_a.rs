@@ -40,24 +40,11 @@ impl AppCtx {
         Self::with(g, "Milne (tau,x,y,eta)", gamma, dir, tau)
     }
 
-    fn with(
-        g: Matrix4<f64>,
-        metric: &'static str,
-        gamma: f64,
-        dir: [f64; 3],
-        eta_scale: f64,
-    ) -> Self {
+    fn with(g: Matrix4<f64>, metric: &'static str, gamma: f64, dir: [f64; 3], eta_scale: f64) -> Self {
         let p = (gamma * gamma - 1.0).max(0.0).sqrt();
         let u = Vector4::new(gamma, p * dir[0], p * dir[1], p * dir[2] / eta_scale);
         let ginv = Matrix4::from_diagonal(&g.diagonal().map(|d| 1.0 / d));
-        AppCtx {
-            metric,
-            ul: g * u,
-            g,
-            ginv,
-            u,
-            gamma,
-        }
+        AppCtx { metric, ul: g * u, g, ginv, u, gamma }
     }
 
     /// Δ_{μν}
@@ -92,10 +79,7 @@ fn product_scale(a: &DMatrix<f64>, b: &DMatrix<f64>) -> f64 {
 }
 
 fn contract(a: &Matrix4<f64>, b: &Matrix4<f64>) -> (Value, f64) {
-    (
-        Value::S(a.component_mul(b).sum()),
-        a.abs().component_mul(&b.abs()).sum(),
-    )
+    (Value::S(a.component_mul(b).sum()), a.abs().component_mul(&b.abs()).sum())
 }
 
 fn constant(x: f64) -> (Value, f64) {
@@ -104,10 +88,7 @@ fn constant(x: f64) -> (Value, f64) {
 
 /// Entry-wise abs of the outer product u_a u_b (for scales of Δ).
 fn delta_scales(c: &AppCtx) -> (Matrix4<f64>, Matrix4<f64>) {
-    (
-        c.g.abs() + (c.ul * c.ul.transpose()).abs(),
-        c.ginv.abs() + (c.u * c.u.transpose()).abs(),
-    )
+    (c.g.abs() + (c.ul * c.ul.transpose()).abs(), c.ginv.abs() + (c.u * c.u.transpose()).abs())
 }
 
 // ---- A1 ------------------------------------------------------------------------------
@@ -143,10 +124,7 @@ fn one(_: &AppCtx) -> (Value, f64) {
     constant(1.0)
 }
 fn two_u_dot_u(c: &AppCtx) -> (Value, f64) {
-    (
-        Value::S(2.0 * c.u.dot(&c.ul)),
-        2.0 * c.u.abs().dot(&c.ul.abs()),
-    )
+    (Value::S(2.0 * c.u.dot(&c.ul)), 2.0 * c.u.abs().dot(&c.ul.abs()))
 }
 
 // ---- A2 ------------------------------------------------------------------------------
@@ -203,10 +181,7 @@ fn zero_4x16(_: &AppCtx) -> (Value, f64) {
     (Value::M(DMatrix::zeros(4, 16)), 0.0)
 }
 fn vec4(v: Vector4<f64>, scale: f64) -> (Value, f64) {
-    (
-        Value::M(DMatrix::from_iterator(4, 1, v.iter().copied())),
-        scale,
-    )
+    (Value::M(DMatrix::from_iterator(4, 1, v.iter().copied())), scale)
 }
 fn orth_g_u(c: &AppCtx) -> (Value, f64) {
     let v = c.ginv * c.ul;
@@ -233,17 +208,11 @@ fn delta_up_t(c: &AppCtx) -> (Value, f64) {
 }
 fn p_trace_dd(c: &AppCtx) -> (Value, f64) {
     let d = c.delta_mixed();
-    (
-        Value::S(0.5 * d.trace() * d.trace()),
-        0.5 * d.abs().trace().powi(2),
-    )
+    (Value::S(0.5 * d.trace() * d.trace()), 0.5 * d.abs().trace().powi(2))
 }
 fn p_trace_d_dt(c: &AppCtx) -> (Value, f64) {
     let d = c.delta_mixed();
-    (
-        Value::S(0.5 * (d * d).trace()),
-        0.5 * (d.abs() * d.abs()).trace(),
-    )
+    (Value::S(0.5 * (d * d).trace()), 0.5 * (d.abs() * d.abs()).trace())
 }
 fn p_trace_delta_delta(c: &AppCtx) -> (Value, f64) {
     let (v, s) = contract(&c.delta_up(), &c.delta_low());
@@ -351,11 +320,7 @@ fn a1_lines() -> Vec<Line> {
         line(
             r"(g_{\alpha\beta} - u_\alpha u_\beta) (g^{\alpha\beta} - u^\alpha u^\beta)",
             Truth::App(a1_lhs),
-            vec![app_term(
-                1.0,
-                a1_lhs,
-                r"(g_{\alpha\beta} - u_\alpha u_\beta) (g^{\alpha\beta} - u^\alpha u^\beta)",
-            )],
+            vec![app_term(1.0, a1_lhs, r"(g_{\alpha\beta} - u_\alpha u_\beta) (g^{\alpha\beta} - u^\alpha u^\beta)")],
         ),
         line(
             r"g_{\alpha\beta} g^{\alpha\beta} - u_\alpha u_\beta g^{\alpha\beta} - u^\alpha u^\beta g_{\alpha\beta} + u_\alpha u_\beta u^\alpha u^\beta",
@@ -380,10 +345,7 @@ fn a1_lines() -> Vec<Line> {
         line(
             r"5 - 2u^\alpha u_\alpha",
             Truth::App(a1_lhs),
-            vec![
-                app_term(1.0, five, "5"),
-                app_term(-1.0, two_u_dot_u, r"2u^\alpha u_\alpha"),
-            ],
+            vec![app_term(1.0, five, "5"), app_term(-1.0, two_u_dot_u, r"2u^\alpha u_\alpha")],
         ),
         line("3", Truth::App(a1_lhs), vec![app_term(1.0, three, "3")]),
     ]
@@ -394,11 +356,7 @@ fn a2_lines() -> Vec<Line> {
         line(
             r"(g_{\alpha\beta} - u_\alpha u_\beta) (g^{\beta\nu} - u^\beta u^\nu)",
             Truth::App(a2_lhs),
-            vec![app_term(
-                1.0,
-                a2_lhs,
-                r"(g_{\alpha\beta} - u_\alpha u_\beta) (g^{\beta\nu} - u^\beta u^\nu)",
-            )],
+            vec![app_term(1.0, a2_lhs, r"(g_{\alpha\beta} - u_\alpha u_\beta) (g^{\beta\nu} - u^\beta u^\nu)")],
         ),
         line(
             r"g_{\alpha\beta} g^{\beta\nu} - u_\alpha u_\beta g^{\beta\nu} - u^\beta u^\nu g_{\alpha\beta} + u_\alpha u_\beta u^\beta u^\nu",
@@ -413,19 +371,12 @@ fn a2_lines() -> Vec<Line> {
         line(
             r"g_\alpha^\nu - u_\alpha u^\nu",
             Truth::App(a2_lhs),
-            vec![
-                app_term(1.0, a2_identity, r"g_\alpha^\nu"),
-                app_term(-1.0, a2_u_low_u_up, r"u_\alpha u^\nu"),
-            ],
+            vec![app_term(1.0, a2_identity, r"g_\alpha^\nu"), app_term(-1.0, a2_u_low_u_up, r"u_\alpha u^\nu")],
         ),
         line(
             r"\Delta_\alpha^\nu",
             Truth::App(a2_lhs),
-            vec![app_term(
-                1.0,
-                a2_delta_mixed_lowered_first,
-                r"\Delta_\alpha^\nu",
-            )],
+            vec![app_term(1.0, a2_delta_mixed_lowered_first, r"\Delta_\alpha^\nu")],
         ),
     ]
 }
@@ -475,10 +426,7 @@ pub fn entries() -> Vec<Entry> {
             vec![line(
                 r"g^{\mu\nu}u_\nu - u^\mu u^\nu u_\nu",
                 Truth::App(zero_vec),
-                vec![
-                    app_term(1.0, orth_g_u, r"g^{\mu\nu}u_\nu"),
-                    app_term(-1.0, orth_u_uu, r"u^\mu u^\nu u_\nu"),
-                ],
+                vec![app_term(1.0, orth_g_u, r"g^{\mu\nu}u_\nu"), app_term(-1.0, orth_u_uu, r"u^\mu u^\nu u_\nu")],
             )],
         ),
         identity(
@@ -488,10 +436,7 @@ pub fn entries() -> Vec<Entry> {
             vec![line(
                 r"g^\mu_\mu - u^\mu u_\mu",
                 Truth::App(three),
-                vec![
-                    app_term(1.0, trace_g, r"g^\mu_\mu"),
-                    app_term(-1.0, u_dot_u, r"u^\mu u_\mu"),
-                ],
+                vec![app_term(1.0, trace_g, r"g^\mu_\mu"), app_term(-1.0, u_dot_u, r"u^\mu u_\mu")],
             )],
         ),
         identity(
@@ -501,10 +446,7 @@ pub fn entries() -> Vec<Entry> {
             vec![line(
                 r"\Delta^{\mu\nu} - \Delta^{\nu\mu}",
                 Truth::App(zero_4x4),
-                vec![
-                    app_term(1.0, delta_up_m, r"\Delta^{\mu\nu}"),
-                    app_term(-1.0, delta_up_t, r"\Delta^{\nu\mu}"),
-                ],
+                vec![app_term(1.0, delta_up_m, r"\Delta^{\mu\nu}"), app_term(-1.0, delta_up_t, r"\Delta^{\nu\mu}")],
             )],
         ),
         identity(
@@ -517,11 +459,7 @@ pub fn entries() -> Vec<Entry> {
                 vec![
                     app_term(1.0, p_trace_dd, r"\tfrac12\Delta^\mu_\mu \Delta^\nu_\nu"),
                     app_term(1.0, p_trace_d_dt, r"\tfrac12\Delta^\mu_\nu \Delta^\nu_\mu"),
-                    app_term(
-                        -1.0,
-                        p_trace_delta_delta,
-                        r"\tfrac13 \Delta^{\mu\nu}\Delta_{\mu\nu}",
-                    ),
+                    app_term(-1.0, p_trace_delta_delta, r"\tfrac13 \Delta^{\mu\nu}\Delta_{\mu\nu}"),
                 ],
             )],
         ),
@@ -533,11 +471,7 @@ pub fn entries() -> Vec<Entry> {
                 r"\Delta^{\mu\nu}_{\alpha\beta}\Delta^{\alpha\beta}_{\rho\sigma} - \Delta^{\mu\nu}_{\rho\sigma}",
                 Truth::App(zero_16x16),
                 vec![
-                    app_term(
-                        1.0,
-                        p_squared,
-                        r"\Delta^{\mu\nu}_{\alpha\beta}\Delta^{\alpha\beta}_{\rho\sigma}",
-                    ),
+                    app_term(1.0, p_squared, r"\Delta^{\mu\nu}_{\alpha\beta}\Delta^{\alpha\beta}_{\rho\sigma}"),
                     app_term(-1.0, p_itself, r"\Delta^{\mu\nu}_{\rho\sigma}"),
                 ],
             )],
@@ -550,21 +484,9 @@ pub fn entries() -> Vec<Entry> {
                 r"\tfrac12 g_{\mu\nu}\Delta^\mu_\alpha\Delta^\nu_\beta + \tfrac12 g_{\mu\nu}\Delta^\mu_\beta\Delta^\nu_\alpha - \tfrac13 g_{\mu\nu}\Delta^{\mu\nu}\Delta_{\alpha\beta}",
                 Truth::App(zero_1x16),
                 vec![
-                    app_term(
-                        1.0,
-                        traceless_0,
-                        r"\tfrac12 g_{\mu\nu}\Delta^\mu_\alpha\Delta^\nu_\beta",
-                    ),
-                    app_term(
-                        1.0,
-                        traceless_1,
-                        r"\tfrac12 g_{\mu\nu}\Delta^\mu_\beta\Delta^\nu_\alpha",
-                    ),
-                    app_term(
-                        -1.0,
-                        traceless_2,
-                        r"\tfrac13 g_{\mu\nu}\Delta^{\mu\nu}\Delta_{\alpha\beta}",
-                    ),
+                    app_term(1.0, traceless_0, r"\tfrac12 g_{\mu\nu}\Delta^\mu_\alpha\Delta^\nu_\beta"),
+                    app_term(1.0, traceless_1, r"\tfrac12 g_{\mu\nu}\Delta^\mu_\beta\Delta^\nu_\alpha"),
+                    app_term(-1.0, traceless_2, r"\tfrac13 g_{\mu\nu}\Delta^{\mu\nu}\Delta_{\alpha\beta}"),
                 ],
             )],
         ),
@@ -576,32 +498,20 @@ pub fn entries() -> Vec<Entry> {
                 line(
                     r"u_\mu\Delta^{\mu\nu}_{\alpha\beta}",
                     Truth::App(zero_4x16),
-                    vec![app_term(
-                        1.0,
-                        orthogonal_direct,
-                        r"u_\mu\Delta^{\mu\nu}_{\alpha\beta}",
-                    )],
+                    vec![app_term(1.0, orthogonal_direct, r"u_\mu\Delta^{\mu\nu}_{\alpha\beta}")],
                 ),
                 line(
                     r"\tfrac12(u_\alpha\Delta^\nu_\beta + u_\beta\Delta^\nu_\alpha) - \tfrac12 (u\cdot u)(u_\alpha\Delta^\nu_\beta + u_\beta\Delta^\nu_\alpha) - \tfrac13 u^\nu\Delta_{\alpha\beta} + \tfrac13 (u\cdot u) u^\nu\Delta_{\alpha\beta}",
                     Truth::App(zero_4x16),
                     vec![
-                        app_term(
-                            1.0,
-                            orthogonal_0,
-                            r"\tfrac12(u_\alpha\Delta^\nu_\beta + u_\beta\Delta^\nu_\alpha)",
-                        ),
+                        app_term(1.0, orthogonal_0, r"\tfrac12(u_\alpha\Delta^\nu_\beta + u_\beta\Delta^\nu_\alpha)"),
                         app_term(
                             -1.0,
                             orthogonal_1,
                             r"\tfrac12 (u\cdot u)(u_\alpha\Delta^\nu_\beta + u_\beta\Delta^\nu_\alpha)",
                         ),
                         app_term(-1.0, orthogonal_2, r"\tfrac13 u^\nu\Delta_{\alpha\beta}"),
-                        app_term(
-                            1.0,
-                            orthogonal_3,
-                            r"\tfrac13 (u\cdot u) u^\nu\Delta_{\alpha\beta}",
-                        ),
+                        app_term(1.0, orthogonal_3, r"\tfrac13 (u\cdot u) u^\nu\Delta_{\alpha\beta}"),
                     ],
                 ),
             ],

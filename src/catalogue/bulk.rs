@@ -1,21 +1,14 @@
 //! Section VIII, bulk viscosity: Eqs. 320–325 as printed, term by term.
 //! s* = Σ ν_i (s/σ)_i(τ) W, checked on scenes with (s/σ)_i ≠ 1 and nonzero rates.
 
-use super::ideal::{
-    SUM_INDEX_READING, dvtilde_dtau_terms, spatial_gradient_lines, temporal_last_line,
-};
+use super::ideal::{SUM_INDEX_READING, dvtilde_dtau_terms, spatial_gradient_lines, temporal_last_line};
 use super::terms::{G::*, K, P::*, term};
 use super::{Check, Domain, Entry, Group, Reading, Truth, line};
 
 const FIRST_TERM_321: &str = r"\frac{1}{\tau \gamma_\alpha} \sum_i \nu_i \left(\frac{s}{\sigma} \right)_i(t) \nabla_i W(|\mathbf{r} - \mathbf{r}_j|)";
 
 fn first_term_321() -> super::terms::Term {
-    term(
-        1.0,
-        &[InvTau, InvGamma],
-        Some((&[SOverSigma], K::GradW)),
-        FIRST_TERM_321,
-    )
+    term(1.0, &[InvTau, InvGamma], Some((&[SOverSigma], K::GradW)), FIRST_TERM_321)
 }
 
 fn first_line_323() -> super::Line {
@@ -101,10 +94,7 @@ pub fn entries() -> Vec<Entry> {
                 line(
                     r"\frac{1}{\tau \gamma_\alpha} \sum_i \nu_i \left(\frac{s}{\sigma} \right)_i(t) \nabla_i W(|\mathbf{r} - \mathbf{r}_j|) - s \nabla \gamma",
                     Truth::Sph(GradS),
-                    vec![
-                        first_term_321(),
-                        term(-1.0, &[S, GradGamma], None, r"s \nabla \gamma"),
-                    ],
+                    vec![first_term_321(), term(-1.0, &[S, GradGamma], None, r"s \nabla \gamma")],
                 ),
             ]),
         ),
@@ -147,10 +137,7 @@ pub fn entries() -> Vec<Entry> {
             Check::Lines(vec![line(
                 r"\left[\frac{\tilde{v}}{(1 - \tilde{v}^2)^{3/2}} \right] \left\{ \sum_i \nu_i \frac{1}{\sigma_i} \frac{\partial |\vec{v}|}{\partial \tau} W(|\mathbf{r} - \mathbf{r}_j|) + \sum_i \nu_i \frac{|\vec{v}|}{\sigma_i} \vec{v} \cdot \nabla W(|\mathbf{r} - \mathbf{r}_j|) - \sum_i \nu_i \frac{|\vec{v}|}{\sigma_i^2} \frac{\partial \sigma_i}{\partial \tau} W(|\mathbf{r} - \mathbf{r}_j|) \right\}",
                 Truth::Sph(DGammaDTau),
-                dvtilde_dtau_terms(
-                    &[VtildeFactor],
-                    r"\left[\frac{\tilde{v}}{(1 - \tilde{v}^2)^{3/2}} \right]",
-                ),
+                dvtilde_dtau_terms(&[VtildeFactor], r"\left[\frac{\tilde{v}}{(1 - \tilde{v}^2)^{3/2}} \right]"),
             )]),
         ),
     ];
@@ -164,11 +151,6 @@ pub fn entries() -> Vec<Entry> {
             ),
         ],
     };
-    entries
-        .iter_mut()
-        .find(|e| e.id == "323")
-        .expect("323")
-        .alternatives
-        .push(alt_323);
+    entries.iter_mut().find(|e| e.id == "323").expect("323").alternatives.push(alt_323);
     entries
 }

@@ -59,27 +59,15 @@ impl SphCtx {
             }
             let at = particle_at(scene, i, tau)?;
             let (dw_dd, jac) = kernel.sensitivities(d);
-            let pos = x.abs()
-                + y.abs()
-                + r[0].abs()
-                + r[1].abs()
-                + (p.velocity[0] * dt).abs()
-                + (p.velocity[1] * dt).abs();
+            let pos =
+                x.abs() + y.abs() + r[0].abs() + r[1].abs() + (p.velocity[0] * dt).abs() + (p.velocity[1] * dt).abs();
             let g = kernel.grad(d);
             let w = kernel.w(d);
             let g_scale = g[0].abs().max(g[1].abs()) + jac * pos;
             gs[0] += p.nu * g[0];
             gs[1] += p.nu * g[1];
             gs_scale += p.nu * g_scale;
-            particles.push(PCtx {
-                index: i,
-                at,
-                w,
-                g,
-                dw_dr: -dw_dd,
-                w_scale: w + dw_dd * pos,
-                g_scale,
-            });
+            particles.push(PCtx { index: i, at, w, g, dw_dr: -dw_dd, w_scale: w + dw_dd * pos, g_scale });
         }
         let s = reference.values[field_index("s")];
         Ok(SphCtx {
@@ -113,9 +101,6 @@ impl SphCtx {
     /// Σ_j ν_j ∇W(|r − r_j|), with the convention's sign.
     pub fn grad_sigma_star(&self, particle_gradient: bool) -> [f64; 2] {
         let s = if particle_gradient { -1.0 } else { 1.0 };
-        [
-            s * self.grad_sigma_star_field[0],
-            s * self.grad_sigma_star_field[1],
-        ]
+        [s * self.grad_sigma_star_field[0], s * self.grad_sigma_star_field[1]]
     }
 }

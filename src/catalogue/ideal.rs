@@ -23,12 +23,7 @@ pub fn spatial_gradient_lines() -> Vec<Line> {
         line(
             r"\frac{\partial T_\alpha}{\partial s} \nabla_\alpha s_\alpha",
             Truth::Sph(GradT),
-            vec![term(
-                1.0,
-                &[DTdS, GradS],
-                None,
-                r"\frac{\partial T_\alpha}{\partial s} \nabla_\alpha s_\alpha",
-            )],
+            vec![term(1.0, &[DTdS, GradS], None, r"\frac{\partial T_\alpha}{\partial s} \nabla_\alpha s_\alpha")],
         ),
         line(
             r"\frac{\partial T_\alpha}{\partial s} \nabla_\alpha \left(\frac{1}{\tau \gamma_\alpha} s_\alpha^* \right)",
@@ -72,10 +67,7 @@ pub fn temporal_last_line(latex: &str) -> Line {
 }
 
 /// The braces of Eq. 319 (and 325), each term times `prefix`.
-pub fn dvtilde_dtau_terms(
-    prefix: &[super::terms::G],
-    prefix_latex: &str,
-) -> Vec<super::terms::Term> {
+pub fn dvtilde_dtau_terms(prefix: &[super::terms::G], prefix_latex: &str) -> Vec<super::terms::Term> {
     vec![
         term(
             1.0,
@@ -148,12 +140,7 @@ pub fn entries() -> Vec<Entry> {
             Check::Lines(vec![line(
                 r"\frac{1}{\sqrt{1 - \tilde{v}^2}}",
                 Truth::Sph(Gamma),
-                vec![term(
-                    1.0,
-                    &[GammaOfVtilde],
-                    None,
-                    r"\frac{1}{\sqrt{1 - \tilde{v}^2}}",
-                )],
+                vec![term(1.0, &[GammaOfVtilde], None, r"\frac{1}{\sqrt{1 - \tilde{v}^2}}")],
             )]),
         ),
         e(
@@ -301,30 +288,16 @@ pub fn entries() -> Vec<Entry> {
             "In the ideal case s* = σ*, and its time derivative at a fixed field point.",
             "∇W(|r − r_α|) is the gradient with respect to the field point r (DESIGN.md); dr_α/dτ = v_α(τ). The first two lines and the last three are separate chains (values, then τ-derivatives).",
             Check::Lines(vec![
-                line(
-                    r"\sigma_\alpha^*",
-                    Truth::Sph(SStar),
-                    vec![term(1.0, &[SigmaStar], None, r"\sigma_\alpha^*")],
-                ),
+                line(r"\sigma_\alpha^*", Truth::Sph(SStar), vec![term(1.0, &[SigmaStar], None, r"\sigma_\alpha^*")]),
                 line(
                     r"\sum_i \nu_i W(|\mathbf{r} - \mathbf{r}_j|)",
                     Truth::Sph(SStar),
-                    vec![term(
-                        1.0,
-                        &[],
-                        Some((&[], K::W)),
-                        r"\sum_i \nu_i W(|\mathbf{r} - \mathbf{r}_j|)",
-                    )],
+                    vec![term(1.0, &[], Some((&[], K::W)), r"\sum_i \nu_i W(|\mathbf{r} - \mathbf{r}_j|)")],
                 ),
                 side_claim(
                     r"\frac{\partial \sigma_\alpha^*}{\partial \tau}",
                     Truth::Sph(DSStarDTau),
-                    vec![term(
-                        1.0,
-                        &[DSigmaStarDTau],
-                        None,
-                        r"\frac{\partial \sigma_\alpha^*}{\partial \tau}",
-                    )],
+                    vec![term(1.0, &[DSigmaStarDTau], None, r"\frac{\partial \sigma_\alpha^*}{\partial \tau}")],
                 ),
                 line(
                     r"\sum_{\alpha=1}^{N_{SPH}} \nu_\alpha \frac{d\vec{r}_\alpha}{d\tau} \cdot \nabla W(|\mathbf{r} - \mathbf{r}_\alpha|)",
@@ -357,12 +330,7 @@ pub fn entries() -> Vec<Entry> {
                 line(
                     r"\frac{s_\alpha^*}{\gamma_\alpha}",
                     Truth::Sph(S),
-                    vec![term(
-                        1.0,
-                        &[SStar, InvGamma],
-                        None,
-                        r"\frac{s_\alpha^*}{\gamma_\alpha}",
-                    )],
+                    vec![term(1.0, &[SStar, InvGamma], None, r"\frac{s_\alpha^*}{\gamma_\alpha}")],
                 ),
                 line(
                     r"\frac{\sigma_\alpha^*}{\gamma_\alpha} \left(\frac{s}{\sigma} \right)_i",

@@ -56,21 +56,11 @@ pub struct Line {
 }
 
 pub fn line(latex: &str, truth: Truth, terms: Vec<Term>) -> Line {
-    Line {
-        latex: latex.to_string(),
-        terms,
-        truth,
-        side_claim: false,
-    }
+    Line { latex: latex.to_string(), terms, truth, side_claim: false }
 }
 
 pub fn side_claim(latex: &str, truth: Truth, terms: Vec<Term>) -> Line {
-    Line {
-        latex: latex.to_string(),
-        terms,
-        truth,
-        side_claim: true,
-    }
+    Line { latex: latex.to_string(), terms, truth, side_claim: true }
 }
 
 /// How an entry is checked.
@@ -123,12 +113,7 @@ pub enum Group {
 }
 
 impl Group {
-    pub const ALL: [Group; 4] = [
-        Group::NormalVector,
-        Group::IdealCase,
-        Group::BulkViscosity,
-        Group::AppendixA,
-    ];
+    pub const ALL: [Group; 4] = [Group::NormalVector, Group::IdealCase, Group::BulkViscosity, Group::AppendixA];
     pub fn file(self) -> &'static str {
         match self {
             Group::NormalVector => "normal-vector.md",
@@ -158,6 +143,6 @@ pub fn catalogue() -> Vec<Entry> {
 
 /// The excerpt's equation ids, in order.
 pub const EQUATION_IDS: [&str; 21] = [
-    "307", "308", "309", "310", "311", "312", "313", "314", "315", "316", "317", "318", "319",
-    "320", "321", "322", "323", "324", "325", "A1", "A2",
+    "307", "308", "309", "310", "311", "312", "313", "314", "315", "316", "317", "318", "319", "320", "321", "322",
+    "323", "324", "325", "A1", "A2",
 ];

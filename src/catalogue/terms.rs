@@ -136,9 +136,7 @@ impl G {
             G::DSStarDTau => r"\frac{\partial s^*}{\partial\tau}",
             G::DSigmaStarDTau => r"\frac{\partial\sigma^*}{\partial\tau}",
             G::GradOfSStarOverTauGamma => r"\nabla\left(\frac{s^*}{\tau\gamma}\right)",
-            G::DTauOfSStarOverTauGamma => {
-                r"\frac{\partial}{\partial\tau}\left(\frac{s^*}{\tau\gamma}\right)"
-            }
+            G::DTauOfSStarOverTauGamma => r"\frac{\partial}{\partial\tau}\left(\frac{s^*}{\tau\gamma}\right)",
         }
     }
 
@@ -177,16 +175,12 @@ impl G {
             G::GradOfSStarOverTauGamma => {
                 let (ss, gs) = (c.value("s_star"), c.grad("s_star"));
                 let Value::V(a) = gs else { unreachable!() };
-                let Value::V(b) = c.grad("gamma") else {
-                    unreachable!()
-                };
+                let Value::V(b) = c.grad("gamma") else { unreachable!() };
                 Value::V([0, 1].map(|k| a[k] / (t * g) - ss * b[k] / (t * g * g)))
             }
             G::DTauOfSStarOverTauGamma => {
                 let ss = c.value("s_star");
-                let (Value::S(a), Value::S(b)) = (c.d_tau("s_star"), c.d_tau("gamma")) else {
-                    unreachable!()
-                };
+                let (Value::S(a), Value::S(b)) = (c.d_tau("s_star"), c.d_tau("gamma")) else { unreachable!() };
                 Value::S(a / (t * g) - ss / (t * t * g) - ss * b / (t * g * g))
             }
         }
@@ -292,20 +286,13 @@ impl K {
 
     /// Value and rounding scale for particle i; `particle_gradient` reads ∇ as ∂/∂r_i.
     pub fn value(self, p: &PCtx, c: &SphCtx, particle_gradient: bool) -> (Value, f64) {
-        let sgn = if particle_gradient && self.has_gradient() {
-            -1.0
-        } else {
-            1.0
-        };
+        let sgn = if particle_gradient && self.has_gradient() { -1.0 } else { 1.0 };
         match self {
             K::W => (Value::S(p.w), p.w_scale),
             K::GradW => (Value::V([sgn * p.g[0], sgn * p.g[1]]), p.g_scale),
             K::VelDotGradW => {
                 let v = p.at.v;
-                (
-                    Value::S(sgn * (v[0] * p.g[0] + v[1] * p.g[1])),
-                    (v[0].abs() + v[1].abs()) * p.g_scale,
-                )
+                (Value::S(sgn * (v[0] * p.g[0] + v[1] * p.g[1])), (v[0].abs() + v[1].abs()) * p.g_scale)
             }
             K::SpeedRadialW => (Value::S(sgn * p.at.speed * p.dw_dr), p.at.speed * p.g_scale),
             K::GradSigmaStarW => {
@@ -344,13 +331,7 @@ pub fn term(sign: f64, globals: &[G], sum: Option<(&[P], K)>, latex: &str) -> Te
 
 /// A term of Appendix A.
 pub fn app_term(sign: f64, f: AppFn, latex: &str) -> Term {
-    Term {
-        sign,
-        globals: Vec::new(),
-        sum: None,
-        app: Some(f),
-        latex: latex.to_string(),
-    }
+    Term { sign, globals: Vec::new(), sum: None, app: Some(f), latex: latex.to_string() }
 }
 
 impl Term {

@@ -75,16 +75,9 @@ pub fn disagreements(scene: &Scene, point: [f64; 3], w: &ThreeWays) -> Vec<Disag
     let mut out = Vec::new();
     for f in 0..6 {
         for k in 0..3 {
-            let (a, d, x) = (
-                w.analytic.result.grads[f][k],
-                w.dual.grads[f][k],
-                w.fd.result.grads[f][k],
-            );
+            let (a, d, x) = (w.analytic.result.grads[f][k], w.dual.grads[f][k], w.fd.result.grads[f][k]);
             let rounding = AGREEMENT_ULPS * f64::EPSILON * w.analytic.error[f][k];
-            let checks = [
-                ("analytic", a, rounding),
-                ("fd", x, FD_ESTIMATE_TRUST * w.fd.error[f][k] + rounding),
-            ];
+            let checks = [("analytic", a, rounding), ("fd", x, FD_ESTIMATE_TRUST * w.fd.error[f][k] + rounding)];
             for (method, value, bound) in checks {
                 // `!(≤)` so that a NaN anywhere counts as disagreement.
                 if !((value - d).abs() <= bound) {

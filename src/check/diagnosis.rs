@@ -36,13 +36,9 @@ impl Edit {
             Edit::Substitute(k, from, to) => {
                 format!("in {} replace {} by {}", t(k), from.latex(), to.latex())
             }
-            Edit::SpeedToVelocity(k) => format!(
-                r"in {} replace |\vec{{v}}| by \vec{{v}} (a dot product)",
-                t(k)
-            ),
+            Edit::SpeedToVelocity(k) => format!(r"in {} replace |\vec{{v}}| by \vec{{v}} (a dot product)", t(k)),
             Edit::ParticleGradient => {
-                r"read \nabla W as the gradient with respect to the particle position \mathbf{r}_i"
-                    .to_string()
+                r"read \nabla W as the gradient with respect to the particle position \mathbf{r}_i".to_string()
             }
         }
     }
@@ -51,12 +47,8 @@ impl Edit {
 /// Every single edit that applies to `line`.
 pub fn candidate_edits(line: &Line) -> Vec<Edit> {
     let mut out = Vec::new();
-    let in_line: Vec<P> = line
-        .terms
-        .iter()
-        .filter_map(|t| t.sum.as_ref())
-        .flat_map(|(ps, _)| ps.iter().copied())
-        .collect();
+    let in_line: Vec<P> =
+        line.terms.iter().filter_map(|t| t.sum.as_ref()).flat_map(|(ps, _)| ps.iter().copied()).collect();
     for (k, t) in line.terms.iter().enumerate() {
         out.push(Edit::FlipSign(k));
         if line.terms.len() > 1 {
@@ -80,11 +72,7 @@ pub fn candidate_edits(line: &Line) -> Vec<Edit> {
             }
         }
     }
-    if line
-        .terms
-        .iter()
-        .any(|t| t.sum.as_ref().is_some_and(|(_, k)| k.has_gradient()))
-    {
+    if line.terms.iter().any(|t| t.sum.as_ref().is_some_and(|(_, k)| k.has_gradient())) {
         out.push(Edit::ParticleGradient);
     }
     out
@@ -138,15 +126,9 @@ pub fn apply(line: &Line, edits: &[Edit]) -> Variant {
         }
     }
     let terms: Vec<Term> = terms.into_iter().flatten().collect();
-    let mut edited = Line {
-        terms,
-        ..line.clone()
-    };
+    let mut edited = Line { terms, ..line.clone() };
     edited.latex = render_line(&edited.terms);
-    Variant {
-        line: edited,
-        particle_gradient,
-    }
+    Variant { line: edited, particle_gradient }
 }
 
 /// A term's LaTeX from its structure (used once an edit has changed it).
@@ -186,17 +168,13 @@ pub fn render_line(terms: &[Term]) -> String {
 pub fn search(line: &Line, holds: impl Fn(&Variant) -> bool + Sync) -> Vec<Vec<Edit>> {
     use rayon::prelude::*;
     let singles = candidate_edits(line);
-    let found: Vec<Vec<Edit>> = singles
-        .par_iter()
-        .filter(|e| holds(&apply(line, std::slice::from_ref(e))))
-        .map(|e| vec![e.clone()])
-        .collect();
+    let found: Vec<Vec<Edit>> =
+        singles.par_iter().filter(|e| holds(&apply(line, std::slice::from_ref(e)))).map(|e| vec![e.clone()]).collect();
     if !found.is_empty() {
         return found;
     }
-    let pairs: Vec<(usize, usize)> = (0..singles.len())
-        .flat_map(|a| (a + 1..singles.len()).map(move |b| (a, b)))
-        .collect();
+    let pairs: Vec<(usize, usize)> =
+        (0..singles.len()).flat_map(|a| (a + 1..singles.len()).map(move |b| (a, b))).collect();
     pairs
         .par_iter()
         .filter(|(a, b)| !conflicting(&singles[*a], &singles[*b]))

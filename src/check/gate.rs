@@ -9,23 +9,16 @@ use std::path::Path;
 
 pub fn load(path: &Path) -> Result<Vec<String>, GateError> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| GateError::Unreadable {
-        file: file.clone(),
-        message: e.to_string(),
-    })?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| GateError::Unreadable { file: file.clone(), message: e.to_string() })?;
     parse(&text, &file)
 }
 
 pub fn parse(text: &str, file: &str) -> Result<Vec<String>, GateError> {
-    let malformed = |m: String| GateError::Malformed {
-        file: file.to_string(),
-        message: m,
-    };
+    let malformed = |m: String| GateError::Malformed { file: file.to_string(), message: m };
     let table: toml::Table = toml::from_str(text).map_err(|e| malformed(e.to_string()))?;
     if let Some(k) = table.keys().find(|k| *k != "errata") {
-        return Err(malformed(format!(
-            "unknown key `{k}` (expected only `errata`)"
-        )));
+        return Err(malformed(format!("unknown key `{k}` (expected only `errata`)")));
     }
     let list = table
         .get("errata")
@@ -33,14 +26,9 @@ pub fn parse(text: &str, file: &str) -> Result<Vec<String>, GateError> {
         .ok_or_else(|| malformed("expected `errata = [\"307\", ...]`".into()))?;
     let mut ids = Vec::new();
     for v in list {
-        let id = v
-            .as_str()
-            .ok_or_else(|| malformed(format!("errata entries are strings, got {v}")))?;
+        let id = v.as_str().ok_or_else(|| malformed(format!("errata entries are strings, got {v}")))?;
         if !EQUATION_IDS.contains(&id) {
-            return Err(GateError::UnknownId {
-                file: file.to_string(),
-                id: id.to_string(),
-            });
+            return Err(GateError::UnknownId { file: file.to_string(), id: id.to_string() });
         }
         ids.push(id.to_string());
     }
@@ -73,11 +61,7 @@ pub fn judge(report: &Report, errata: &[String]) -> GateOutcome {
         }
     }
     // Unnumbered identities (Appendix A) gate too: any failure there is a regression.
-    for e in report
-        .equations
-        .iter()
-        .filter(|e| !e.numbered && e.verdict == Verdict::Fails)
-    {
+    for e in report.equations.iter().filter(|e| !e.numbered && e.verdict == Verdict::Fails) {
         out.unlisted_failures.push(e.id.to_string());
     }
     out

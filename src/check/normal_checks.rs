@@ -33,11 +33,7 @@ pub fn prepare(samples: &[SphSample]) -> Vec<NormalSample> {
                 return None;
             }
             let rounding: f64 = s.ctx.rounding[0].iter().sum();
-            Some(NormalSample {
-                grad,
-                rotated_grad: rotated.grads[0],
-                tol: tolerance() * (1.0 + rounding / norm),
-            })
+            Some(NormalSample { grad, rotated_grad: rotated.grads[0], tol: tolerance() * (1.0 + rounding / norm) })
         })
         .collect()
 }
@@ -51,19 +47,12 @@ pub fn residuals(samples: &[NormalSample], signs: [f64; 3]) -> (f64, f64, f64) {
 
 /// As `residuals`; `in_tolerances` false gives the plain largest |n·t| and |Δn| (n and t
 /// are unit vectors, so these are relative residuals).
-pub fn raw_residuals(
-    samples: &[NormalSample],
-    signs: [f64; 3],
-    in_tolerances: bool,
-) -> (f64, f64, f64) {
+pub fn raw_residuals(samples: &[NormalSample], signs: [f64; 3], in_tolerances: bool) -> (f64, f64, f64) {
     let (mut cov, mut contra, mut rot) = (0.0f64, 0.0f64, 0.0f64);
     let (sn, cs) = ROTATION_ANGLE.sin_cos();
     for s in samples {
         let unit = if in_tolerances { s.tol } else { 1.0 };
-        let (Ok(n), Ok(nr)) = (
-            normal_with_signs(s.grad, signs),
-            normal_with_signs(s.rotated_grad, signs),
-        ) else {
+        let (Ok(n), Ok(nr)) = (normal_with_signs(s.grad, signs), normal_with_signs(s.rotated_grad, signs)) else {
             continue;
         };
         for t in tangents(s.grad) {
@@ -71,9 +60,7 @@ pub fn raw_residuals(
             contra = contra.max((n[0] * t[0] - n[1] * t[1] - n[2] * t[2]).abs() / unit);
         }
         let expected = [n[0], cs * n[1] - sn * n[2], sn * n[1] + cs * n[2]];
-        let d = (0..3)
-            .map(|k| (nr[k] - expected[k]).abs())
-            .fold(0.0, f64::max);
+        let d = (0..3).map(|k| (nr[k] - expected[k]).abs()).fold(0.0, f64::max);
         rot = rot.max(d / (2.0 * unit));
     }
     (cov, contra, rot)
@@ -109,8 +96,7 @@ pub fn tangents(grad: [f64; 3]) -> [[f64; 3]; 2] {
 pub fn normalization(samples: &[NormalSample]) -> (f64, f64) {
     let (mut euclid, mut minkowski) = (0.0f64, 0.0f64);
     for s in samples {
-        let Ok(n) = normal_with_signs(s.grad, crate::catalogue::normal_vector::PRINTED_SIGNS)
-        else {
+        let Ok(n) = normal_with_signs(s.grad, crate::catalogue::normal_vector::PRINTED_SIGNS) else {
             continue;
         };
         let e2 = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];

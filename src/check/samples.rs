@@ -35,9 +35,7 @@ pub const MAX_SPEED: f64 = 0.95;
 
 /// A per-scene seed from the run's seed (SplitMix64 of seed, index and kind).
 pub fn scene_seed(seed: u64, index: usize, kind: u64) -> u64 {
-    let mut z = seed
-        ^ (index as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
-        ^ kind.wrapping_mul(0xD1B5_4A32_D192_ED03);
+    let mut z = seed ^ (index as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ kind.wrapping_mul(0xD1B5_4A32_D192_ED03);
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
     z ^ (z >> 31)
@@ -52,11 +50,7 @@ fn sph_samples(seed: u64, scenes: usize, points: usize, bulk: bool) -> Vec<SphSa
             let mut r = rng(s);
             let scene = Arc::new(random_scene(
                 &mut r,
-                SceneOptions {
-                    max_particles: MAX_PARTICLES,
-                    bulk,
-                    max_speed: MAX_SPEED,
-                },
+                SceneOptions { max_particles: MAX_PARTICLES, bulk, max_speed: MAX_SPEED },
             ));
             random_points(&scene, &mut r, points)
                 .into_iter()
@@ -64,10 +58,7 @@ fn sph_samples(seed: u64, scenes: usize, points: usize, bulk: bool) -> Vec<SphSa
                     // Points where the fields are undefined (ṽ ≥ 1 …) are not samples.
                     let ctx = SphCtx::new(&scene, p).ok()?;
                     Some(SphSample {
-                        origin: format!(
-                            "{} scene {i} (scene seed {s})",
-                            if bulk { "bulk" } else { "ideal" }
-                        ),
+                        origin: format!("{} scene {i} (scene seed {s})", if bulk { "bulk" } else { "ideal" }),
                         scene: scene.clone(),
                         point: p,
                         ctx,
@@ -85,10 +76,7 @@ fn projector_samples(seed: u64, count: usize) -> Vec<AppCtx> {
     let mut out = Vec::with_capacity(2 * count);
     for _ in 0..count {
         let gamma = 100f64.powf(r.random_range(0.0..1.0));
-        let (z, phi) = (
-            r.random_range(-1.0..1.0f64),
-            r.random_range(0.0..std::f64::consts::TAU),
-        );
+        let (z, phi) = (r.random_range(-1.0..1.0f64), r.random_range(0.0..std::f64::consts::TAU));
         let rho = (1.0 - z * z).sqrt();
         let dir = [rho * phi.cos(), rho * phi.sin(), z];
         out.push(AppCtx::minkowski(gamma, dir));
@@ -130,20 +118,11 @@ impl Samples {
         let mut samples = Vec::new();
         for &p in points {
             match SphCtx::new(&scene, p) {
-                Ok(ctx) => samples.push(SphSample {
-                    origin: file.to_string(),
-                    scene: scene.clone(),
-                    point: p,
-                    ctx,
-                }),
+                Ok(ctx) => samples.push(SphSample { origin: file.to_string(), scene: scene.clone(), point: p, ctx }),
                 Err(e) => skipped.push((p, e.to_string())),
             }
         }
-        let ideal = if is_ideal(&scene) {
-            samples.clone()
-        } else {
-            Vec::new()
-        };
+        let ideal = if is_ideal(&scene) { samples.clone() } else { Vec::new() };
         (
             Samples {
                 description: format!(
@@ -162,8 +141,5 @@ impl Samples {
 
 /// The ideal case of Section VII A: (s/σ)_i = 1 and no rates.
 pub fn is_ideal(scene: &Scene) -> bool {
-    scene
-        .particles
-        .iter()
-        .all(|p| p.s_over_sigma == 1.0 && p.s_over_sigma_rate == 0.0)
+    scene.particles.iter().all(|p| p.s_over_sigma == 1.0 && p.s_over_sigma_rate == 0.0)
 }

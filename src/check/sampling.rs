@@ -28,41 +28,21 @@ pub fn random_scene(rng: &mut ChaCha8Rng, opts: SceneOptions) -> Scene {
     let spread = 0.8 * h * (n as f64).sqrt();
     let mut particles = Vec::with_capacity(n);
     for _ in 0..n {
-        let (r, a) = (
-            spread * rng.random_range(0.0..1.0f64).sqrt(),
-            rng.random_range(0.0..2.0 * PI),
-        );
+        let (r, a) = (spread * rng.random_range(0.0..1.0f64).sqrt(), rng.random_range(0.0..2.0 * PI));
         let at_rest = rng.random_bool(0.05);
-        let speed = if at_rest {
-            0.0
-        } else {
-            opts.max_speed * rng.random_range(0.2..1.0f64).sqrt()
-        };
+        let speed = if at_rest { 0.0 } else { opts.max_speed * rng.random_range(0.2..1.0f64).sqrt() };
         let va = rng.random_range(0.0..2.0 * PI);
         let (am, aa) = (rng.random_range(0.0..0.3), rng.random_range(0.0..2.0 * PI));
         particles.push(Particle {
             position: [r * a.cos(), r * a.sin()],
             velocity: [speed * va.cos(), speed * va.sin()],
-            acceleration: if at_rest {
-                [0.0; 2]
-            } else {
-                [am * aa.cos(), am * aa.sin()]
-            },
+            acceleration: if at_rest { [0.0; 2] } else { [am * aa.cos(), am * aa.sin()] },
             nu: rng.random_range(0.3..2.0),
-            s_over_sigma: if opts.bulk {
-                rng.random_range(0.5..1.5)
-            } else {
-                1.0
-            },
-            s_over_sigma_rate: if opts.bulk {
-                rng.random_range(-0.3..0.3)
-            } else {
-                0.0
-            },
+            s_over_sigma: if opts.bulk { rng.random_range(0.5..1.5) } else { 1.0 },
+            s_over_sigma_rate: if opts.bulk { rng.random_range(-0.3..0.3) } else { 0.0 },
         });
     }
-    Scene::new(tau0, h, Eos::Conformal(Conformal { kappa }), particles)
-        .expect("sampler makes valid scenes")
+    Scene::new(tau0, h, Eos::Conformal(Conformal { kappa }), particles).expect("sampler makes valid scenes")
 }
 
 /// Points near the scene's particles at τ0 + Δ (|Δ| ≤ 0.1, so |v_i(τ)| stays < 1): on a
@@ -80,11 +60,7 @@ pub fn random_points(scene: &Scene, rng: &mut ChaCha8Rng, count: usize) -> Vec<[
                 _ => rng.random_range(0.0..1.99),
             };
             let dir = rng.random_range(0.0..2.0 * PI);
-            [
-                scene.tau0 + dt,
-                r[0] + q * scene.h * dir.cos(),
-                r[1] + q * scene.h * dir.sin(),
-            ]
+            [scene.tau0 + dt, r[0] + q * scene.h * dir.cos(), r[1] + q * scene.h * dir.sin()]
         })
         .collect()
 }
@@ -96,19 +72,9 @@ pub fn uniform_scene(rng: &mut ChaCha8Rng, n: usize, max_speed: f64) -> Scene {
     let radius = h * (n as f64 / PI).sqrt();
     let particles = (0..n)
         .map(|_| {
-            let (r, a) = (
-                radius * rng.random_range(0.0..1.0f64).sqrt(),
-                rng.random_range(0.0..2.0 * PI),
-            );
-            let (speed, va) = (
-                max_speed * rng.random_range(0.0..1.0f64),
-                rng.random_range(0.0..2.0 * PI),
-            );
-            Particle::new(
-                [r * a.cos(), r * a.sin()],
-                [speed * va.cos(), speed * va.sin()],
-                rng.random_range(0.5..1.5),
-            )
+            let (r, a) = (radius * rng.random_range(0.0..1.0f64).sqrt(), rng.random_range(0.0..2.0 * PI));
+            let (speed, va) = (max_speed * rng.random_range(0.0..1.0f64), rng.random_range(0.0..2.0 * PI));
+            Particle::new([r * a.cos(), r * a.sin()], [speed * va.cos(), speed * va.sin()], rng.random_range(0.5..1.5))
         })
         .collect();
     Scene::new(1.3, h, Eos::Conformal(Conformal { kappa: 2.5 }), particles).expect("valid scene")

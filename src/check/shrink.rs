@@ -4,12 +4,7 @@
 
 use crate::model::{Particle, Scene};
 
-pub fn shrink(
-    scene: &Scene,
-    _point: [f64; 3],
-    bulk: bool,
-    fails: impl Fn(&Scene) -> bool,
-) -> Scene {
+pub fn shrink(scene: &Scene, _point: [f64; 3], bulk: bool, fails: impl Fn(&Scene) -> bool) -> Scene {
     let mut current = scene.clone();
     let mut i = current.particles.len();
     while i > 0 {
@@ -23,8 +18,7 @@ pub fn shrink(
             current = candidate;
         }
     }
-    let simplifications: [fn(&mut Particle); 2] =
-        [|p| p.acceleration = [0.0; 2], |p| p.s_over_sigma_rate = 0.0];
+    let simplifications: [fn(&mut Particle); 2] = [|p| p.acceleration = [0.0; 2], |p| p.s_over_sigma_rate = 0.0];
     for (k, simplify) in simplifications.iter().enumerate() {
         if k == 1 && !bulk {
             continue;

@@ -156,35 +156,16 @@ pub fn holds_on(v: &Variant, ctxs: &[Ctx]) -> bool {
 }
 
 fn as_printed(line: &Line) -> Variant {
-    Variant {
-        line: line.clone(),
-        particle_gradient: false,
-    }
+    Variant { line: line.clone(), particle_gradient: false }
 }
 
 /// Verdict of a list of lines under one convention.
 fn lines_verdict(lines: &[Line], ctxs: &[Ctx], particle_gradient: bool) -> (Verdict, f64) {
     let worst = lines
         .iter()
-        .map(|l| {
-            worst_residual(
-                &Variant {
-                    line: l.clone(),
-                    particle_gradient,
-                },
-                ctxs,
-            )
-            .0
-        })
+        .map(|l| worst_residual(&Variant { line: l.clone(), particle_gradient }, ctxs).0)
         .fold(0.0, f64::max);
-    (
-        if worst <= tolerance() {
-            Verdict::Holds
-        } else {
-            Verdict::Fails
-        },
-        worst,
-    )
+    (if worst <= tolerance() { Verdict::Holds } else { Verdict::Fails }, worst)
 }
 
 /// Everything the report needs for one entry.
@@ -219,18 +200,15 @@ pub fn check_entry(entry: &Entry, samples: &Samples, fresh: &Samples) -> Equatio
     r
 }
 
-fn check_lines(
-    r: &mut EquationReport,
-    entry: &Entry,
-    lines: &[Line],
-    samples: &Samples,
-    fresh: &Samples,
-) {
+fn check_lines(r: &mut EquationReport, entry: &Entry, lines: &[Line], samples: &Samples, fresh: &Samples) {
     let ctxs = contexts(samples, entry.domain);
     r.samples = ctxs.len();
     if ctxs.is_empty() {
         r.reason = Some(match entry.domain {
-            Domain::Ideal => "no sample of the ideal case: the scene has (s/σ)_i ≠ 1 or rates (Section VII A assumes (s/σ) = 1)".into(),
+            Domain::Ideal => {
+                "no sample of the ideal case: the scene has (s/σ)_i ≠ 1 or rates (Section VII A assumes (s/σ) = 1)"
+                    .into()
+            }
             _ => "no point where the fields are defined".into(),
         });
         return;
@@ -244,8 +222,7 @@ fn check_lines(
         let chained = k > 0 && !line.side_claim;
         let consistent = chained.then(|| {
             let prev = as_printed(&lines[k - 1]);
-            ctxs.iter()
-                .all(|c| relative_step(&prev, &v, c) <= tolerance())
+            ctxs.iter().all(|c| relative_step(&prev, &v, c) <= tolerance())
         });
         r.lines.push(LineReport {
             index: k + 1,
@@ -257,26 +234,16 @@ fn check_lines(
         });
     }
     r.max_rel_residual = Some(worst_all);
-    r.verdict = if r.lines.iter().all(|l| l.holds) {
-        Verdict::Holds
-    } else {
-        Verdict::Fails
-    };
+    r.verdict = if r.lines.iter().all(|l| l.holds) { Verdict::Holds } else { Verdict::Fails };
     r.enters = r.lines.iter().find(|l| !l.holds).map(|l| l.index);
-    let has_kernel_gradient = lines
-        .iter()
-        .flat_map(|l| &l.terms)
-        .any(|t| t.sum.as_ref().is_some_and(|(_, k)| k.has_gradient()));
+    let has_kernel_gradient =
+        lines.iter().flat_map(|l| &l.terms).any(|t| t.sum.as_ref().is_some_and(|(_, k)| k.has_gradient()));
     if has_kernel_gradient {
         r.particle_gradient = Some(lines_verdict(lines, &ctxs, true).0);
     }
     for alt in &entry.alternatives {
         let (verdict, worst) = lines_verdict(&alt.lines, &ctxs, false);
-        r.alternatives.push(Alternative {
-            name: alt.name.to_string(),
-            verdict,
-            max_rel_residual: worst,
-        });
+        r.alternatives.push(Alternative { name: alt.name.to_string(), verdict, max_rel_residual: worst });
     }
     if entry.domain == Domain::Projector {
         r.gamma_profile = gamma_profile(lines, samples);
@@ -328,11 +295,7 @@ fn gamma_profile(lines: &[Line], samples: &Samples) -> Vec<GammaBin> {
     edges
         .windows(2)
         .map(|w| {
-            let in_bin: Vec<_> = samples
-                .projector
-                .iter()
-                .filter(|c| c.gamma >= w[0] && c.gamma < w[1])
-                .collect();
+            let in_bin: Vec<_> = samples.projector.iter().filter(|c| c.gamma >= w[0] && c.gamma < w[1]).collect();
             let (mut abs, mut rel) = (0.0f64, 0.0f64);
             for c in &in_bin {
                 for l in lines {
@@ -341,13 +304,7 @@ fn gamma_profile(lines: &[Line], samples: &Samples) -> Vec<GammaBin> {
                     rel = rel.max(relative_residual(&v, &Ctx::App(c)));
                 }
             }
-            GammaBin {
-                lo: w[0],
-                hi: w[1].floor(),
-                samples: in_bin.len(),
-                max_abs_residual: abs,
-                max_rel_residual: rel,
-            }
+            GammaBin { lo: w[0], hi: w[1].floor(), samples: in_bin.len(), max_abs_residual: abs, max_rel_residual: rel }
         })
         .collect()
 }
@@ -371,18 +328,10 @@ fn check_normal(r: &mut EquationReport, samples: &Samples, fresh: &Samples) {
     let (raw_cov, raw_contra, raw_rot) = normal_checks::raw_residuals(&ns, PRINTED_SIGNS, false);
     let worst = raw_cov.max(raw_rot);
     r.max_rel_residual = Some(worst);
-    r.verdict = if cov || contra {
-        Verdict::Holds
-    } else {
-        Verdict::Fails
-    };
+    r.verdict = if cov || contra { Verdict::Holds } else { Verdict::Fails };
     r.alternatives.push(Alternative {
         name: "contravariant reading: g_{μν} n^μ t^ν = 0".into(),
-        verdict: if contra {
-            Verdict::Holds
-        } else {
-            Verdict::Fails
-        },
+        verdict: if contra { Verdict::Holds } else { Verdict::Fails },
         max_rel_residual: raw_contra.max(raw_rot),
     });
     // Single sign flips, as the diagnosis edits.
@@ -403,9 +352,7 @@ fn check_normal(r: &mut EquationReport, samples: &Samples, fresh: &Samples) {
             .map(|j| {
                 let sign = if signs[j] < 0.0 { "-" } else { "" };
                 let (lo, d) = [(r"\tau", r"\tau"), ("x", "x"), ("y", "y")][j];
-                format!(
-                    r"(n_{lo})_\alpha = {sign}c_\alpha \frac{{\partial T_\alpha}}{{\partial {d}}}"
-                )
+                format!(r"(n_{lo})_\alpha = {sign}c_\alpha \frac{{\partial T_\alpha}}{{\partial {d}}}")
             })
             .collect();
         r.corrections.push(Correction {
@@ -413,11 +360,7 @@ fn check_normal(r: &mut EquationReport, samples: &Samples, fresh: &Samples) {
             edits: vec![format!(
                 "flip the sign of {} ({} reading holds)",
                 names[k],
-                if c {
-                    "covariant n_μ = c ∂_μT"
-                } else {
-                    "contravariant n^μ = c g^{μν}∂_νT"
-                }
+                if c { "covariant n_μ = c ∂_μT" } else { "contravariant n^μ = c g^{μν}∂_νT" }
             )],
             latex: comps.join(r",\quad "),
             holds_on_fresh_samples: if c { fc } else { fct },
@@ -429,11 +372,7 @@ fn check_normal(r: &mut EquationReport, samples: &Samples, fresh: &Samples) {
             latex: latex.to_string(),
             side_claim: true,
             holds: r.verdict == Verdict::Holds || repairs_printed != Some(k),
-            max_rel_residual: if repairs_printed == Some(k) {
-                worst
-            } else {
-                0.0
-            },
+            max_rel_residual: if repairs_printed == Some(k) { worst } else { 0.0 },
             consistent_with_previous: None,
         });
     }
@@ -451,11 +390,7 @@ fn check_normalization(r: &mut EquationReport, samples: &Samples) {
     r.samples = ns.len();
     let (euclid, minkowski) = normal_checks::normalization(&ns);
     r.max_rel_residual = Some(euclid * tolerance());
-    r.verdict = if euclid <= 1.0 {
-        Verdict::Holds
-    } else {
-        Verdict::Fails
-    };
+    r.verdict = if euclid <= 1.0 { Verdict::Holds } else { Verdict::Fails };
     r.lines.push(LineReport {
         index: 1,
         latex: r"\sum_\mu n_\mu^2 = 1".into(),
@@ -472,10 +407,7 @@ fn check_normalization(r: &mut EquationReport, samples: &Samples) {
 /// The whole report over `samples`; corrections are re-checked on `fresh`.
 pub fn verify(samples: &Samples, fresh: &Samples) -> Report {
     let entries = catalogue();
-    let equations: Vec<EquationReport> = entries
-        .par_iter()
-        .map(|e| check_entry(e, samples, fresh))
-        .collect();
+    let equations: Vec<EquationReport> = entries.par_iter().map(|e| check_entry(e, samples, fresh)).collect();
     let sph_fails = |pick: &dyn Fn(&EquationReport) -> Option<Verdict>| -> Vec<&'static str> {
         equations
             .iter()
@@ -496,11 +428,7 @@ pub fn verify(samples: &Samples, fresh: &Samples) -> Report {
     Report {
         samples: samples.description.clone(),
         equations,
-        conventions: ConventionSummary {
-            field_point_fails,
-            particle_position_fails,
-            consistent,
-        },
+        conventions: ConventionSummary { field_point_fails, particle_position_fails, consistent },
     }
 }
 

@@ -15,19 +15,9 @@ pub fn run(scene_path: &Path, at: &str, as_json: bool) -> Result<(), Failure> {
     let d = dual::gradients(&scene, point)?;
     // fd needs its stencil inside the domain; near its edge it may not fit.
     let f = fd::richardson(&scene, point);
-    let rounding: [[f64; 3]; 6] = a
-        .error
-        .map(|e| e.map(|x| AGREEMENT_ULPS * f64::EPSILON * x));
+    let rounding: [[f64; 3]; 6] = a.error.map(|e| e.map(|x| AGREEMENT_ULPS * f64::EPSILON * x));
     let problems = match &f {
-        Ok(f) => disagreements(
-            &scene,
-            point,
-            &ThreeWays {
-                analytic: a,
-                dual: d,
-                fd: *f,
-            },
-        ),
+        Ok(f) => disagreements(&scene, point, &ThreeWays { analytic: a, dual: d, fd: *f }),
         Err(_) => Vec::new(),
     };
     let grad_t = d.grad_T();
@@ -39,10 +29,7 @@ pub fn run(scene_path: &Path, at: &str, as_json: bool) -> Result<(), Failure> {
             let mut grad = serde_json::Map::new();
             grad.insert("analytic".into(), json!(a.result.grads[k]));
             grad.insert("dual".into(), json!(d.grads[k]));
-            grad.insert(
-                "fd".into(),
-                f.as_ref().map_or(Value::Null, |f| json!(f.result.grads[k])),
-            );
+            grad.insert("fd".into(), f.as_ref().map_or(Value::Null, |f| json!(f.result.grads[k])));
             let mut entry = serde_json::Map::new();
             entry.insert("value".into(), json!(d.values[k]));
             entry.insert("grad".into(), Value::Object(grad));
@@ -65,10 +52,7 @@ pub fn run(scene_path: &Path, at: &str, as_json: bool) -> Result<(), Failure> {
                 "error": covariant.as_ref().err().map(|e| e.to_string()),
             },
         });
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&out).expect("JSON of finite numbers")
-        );
+        println!("{}", serde_json::to_string_pretty(&out).expect("JSON of finite numbers"));
         return Ok(());
     }
     println!(
@@ -80,36 +64,15 @@ pub fn run(scene_path: &Path, at: &str, as_json: bool) -> Result<(), Failure> {
         point[2]
     );
     println!();
-    println!(
-        "{:<11} {:>13}  {:<9} {:>23} {:>23} {:>23}",
-        "field", "value", "method", "d_tau", "d_x", "d_y"
-    );
+    println!("{:<11} {:>13}  {:<9} {:>23} {:>23} {:>23}", "field", "value", "method", "d_tau", "d_x", "d_y");
     let row = |g: [f64; 3]| format!("{:>23.15e} {:>23.15e} {:>23.15e}", g[0], g[1], g[2]);
     for (k, name) in FIELD_NAMES.iter().enumerate() {
-        println!(
-            "{:<11} {:>13.6e}  {:<9} {}",
-            name,
-            d.values[k],
-            "analytic",
-            row(a.result.grads[k])
-        );
+        println!("{:<11} {:>13.6e}  {:<9} {}", name, d.values[k], "analytic", row(a.result.grads[k]));
         println!("{:<11} {:>13}  {:<9} {}", "", "", "dual", row(d.grads[k]));
         match &f {
             Ok(f) => {
-                println!(
-                    "{:<11} {:>13}  {:<9} {}",
-                    "",
-                    "",
-                    "fd",
-                    row(f.result.grads[k])
-                );
-                println!(
-                    "{:<11} {:>13}  {:<9} {}",
-                    "",
-                    "",
-                    "fd ± est",
-                    row(f.error[k])
-                );
+                println!("{:<11} {:>13}  {:<9} {}", "", "", "fd", row(f.result.grads[k]));
+                println!("{:<11} {:>13}  {:<9} {}", "", "", "fd ± est", row(f.error[k]));
             }
             Err(e) => println!("{:<11} {:>13}  {:<9} not available: {e}", "", "", "fd"),
         }
@@ -123,18 +86,12 @@ pub fn run(scene_path: &Path, at: &str, as_json: bool) -> Result<(), Failure> {
         (Ok(_), false) => {
             println!("agreement: DISAGREEMENT");
             for p in &problems {
-                println!(
-                    "  {} {} ({} vs dual): bound {:e}",
-                    p.field, p.component, p.method, p.bound
-                );
+                println!("  {} {} ({} vs dual): bound {:e}", p.field, p.component, p.method, p.bound);
             }
         }
     }
     match printed {
-        Ok(n) => println!(
-            "normal as printed (Eqs. 307-308): [{:.12e}, {:.12e}, {:.12e}]",
-            n[0], n[1], n[2]
-        ),
+        Ok(n) => println!("normal as printed (Eqs. 307-308): [{:.12e}, {:.12e}, {:.12e}]", n[0], n[1], n[2]),
         Err(e) => println!("normal as printed (Eqs. 307-308): undefined: {e}"),
     }
     match covariant {

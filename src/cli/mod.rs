@@ -11,11 +11,7 @@ use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 
 #[derive(Parser, Debug)]
-#[command(
-    name = "derivcheck",
-    version,
-    about = "Checks the SPH freeze-out normal derivation numerically"
-)]
+#[command(name = "derivcheck", version, about = "Checks the SPH freeze-out normal derivation numerically")]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Option<Command>,
@@ -41,6 +37,11 @@ pub enum Command {
         method: crate::diff::Method,
         #[arg(long)]
         json: bool,
+    },
+    /// SVG charts: accuracy against cost, the fd V curve, the stability regimes.
+    Chart {
+        #[arg(long, default_value = "charts")]
+        out: PathBuf,
     },
     /// The report over built-in random scenes (the default command).
     Verify(VerifyArgs),
@@ -75,14 +76,8 @@ pub struct VerifyArgs {
 
 /// Parses `TAU,X,Y` (three finite numbers, TAU > 0).
 pub fn parse_point(s: &str) -> Result<[f64; 3], PointError> {
-    let err = || PointError {
-        input: s.to_string(),
-    };
-    let parts: Vec<f64> = s
-        .split(',')
-        .map(|p| p.trim().parse::<f64>())
-        .collect::<Result<_, _>>()
-        .map_err(|_| err())?;
+    let err = || PointError { input: s.to_string() };
+    let parts: Vec<f64> = s.split(',').map(|p| p.trim().parse::<f64>()).collect::<Result<_, _>>().map_err(|_| err())?;
     match parts[..] {
         [t, x, y] if t.is_finite() && x.is_finite() && y.is_finite() && t > 0.0 => Ok([t, x, y]),
         _ => Err(err()),
@@ -97,10 +92,7 @@ pub struct Failure {
 
 impl<E: std::error::Error> From<E> for Failure {
     fn from(e: E) -> Self {
-        Failure {
-            message: e.to_string(),
-            code: 2,
-        }
+        Failure { message: e.to_string(), code: 2 }
     }
 }
 
@@ -120,12 +112,15 @@ where
     let result = match cli.command {
         Some(Command::Eval { scene, at, json }) => eval::run(&scene, &at, json),
         Some(Command::Verify(args)) => verify::run(&args),
-        Some(Command::Normals {
-            scene,
-            method,
-            json,
-        }) => normals::run(&scene, method, json),
+        Some(Command::Normals { scene, method, json }) => normals::run(&scene, method, json),
         Some(Command::Check { scene, at, json }) => verify::check(&scene, &at, json),
+        Some(Command::Chart { out }) => match crate::study::chart::write_all(&out) {
+            Ok(files) => {
+                files.iter().for_each(|f| println!("{}", f.display()));
+                Ok(())
+            }
+            Err(e) => Err(Failure { message: format!("{}: {e}", out.display()), code: 2 }),
+        },
         None => verify::run(&VerifyArgs {
             scenes: crate::check::verify::DEFAULT_SCENES,
             seed: crate::check::verify::DEFAULT_SEED,

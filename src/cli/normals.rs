@@ -18,10 +18,7 @@ pub fn run(scene_path: &Path, method: Method, as_json: bool) -> Result<(), Failu
     let n = scene.particles.len();
     let loaded = start.elapsed().as_secs_f64();
     if loaded > PROGRESS_AFTER_SECONDS {
-        eprintln!(
-            "derivcheck: read {n} particles from {} in {loaded:.1} s",
-            scene_path.display()
-        );
+        eprintln!("derivcheck: read {n} particles from {} in {loaded:.1} s", scene_path.display());
     }
     let rows = normals_at_particles(&scene, method, |done| {
         if start.elapsed().as_secs_f64() > PROGRESS_AFTER_SECONDS {
@@ -30,10 +27,7 @@ pub fn run(scene_path: &Path, method: Method, as_json: bool) -> Result<(), Failu
     });
     let stdout = std::io::stdout();
     let mut out = std::io::BufWriter::new(stdout.lock());
-    let write_err = |e: std::io::Error| Failure {
-        message: format!("writing output: {e}"),
-        code: 2,
-    };
+    let write_err = |e: std::io::Error| Failure { message: format!("writing output: {e}"), code: 2 };
     if as_json {
         let particles: Vec<Value> = rows
             .iter()
@@ -46,31 +40,16 @@ pub fn run(scene_path: &Path, method: Method, as_json: bool) -> Result<(), Failu
                 Err(e) => json!({"index": i, "T": null, "grad": null, "normal": null, "error": e.to_string()}),
             })
             .collect();
-        serde_json::to_writer(
-            &mut out,
-            &json!({"method": method.name(), "tau": scene.tau0, "particles": particles}),
-        )
-        .map_err(|e| Failure {
-            message: format!("writing output: {e}"),
-            code: 2,
-        })?;
+        serde_json::to_writer(&mut out, &json!({"method": method.name(), "tau": scene.tau0, "particles": particles}))
+            .map_err(|e| Failure { message: format!("writing output: {e}"), code: 2 })?;
         writeln!(out).map_err(write_err)?;
     } else {
-        writeln!(
-            out,
-            "# method {}, tau0 = {}, {n} particles",
-            method.name(),
-            scene.tau0
-        )
-        .map_err(write_err)?;
+        writeln!(out, "# method {}, tau0 = {}, {n} particles", method.name(), scene.tau0).map_err(write_err)?;
         writeln!(out, "# index T d_tau_T d_x_T d_y_T n_tau n_x n_y kind").map_err(write_err)?;
         for (i, r) in rows.iter().enumerate() {
             let line = match r {
                 Ok(p) => {
-                    let head = format!(
-                        "{i} {:.12e} {:.12e} {:.12e} {:.12e}",
-                        p.T, p.grad[0], p.grad[1], p.grad[2]
-                    );
+                    let head = format!("{i} {:.12e} {:.12e} {:.12e} {:.12e}", p.T, p.grad[0], p.grad[1], p.grad[2]);
                     match &p.normal {
                         Ok(nm) => format!(
                             "{head} {:.12e} {:.12e} {:.12e} {}",
@@ -89,10 +68,7 @@ pub fn run(scene_path: &Path, method: Method, as_json: bool) -> Result<(), Failu
     }
     out.flush().map_err(write_err)?;
     if start.elapsed().as_secs_f64() > PROGRESS_AFTER_SECONDS {
-        eprintln!(
-            "derivcheck: normals: done, {n} particles in {:.1} s",
-            start.elapsed().as_secs_f64()
-        );
+        eprintln!("derivcheck: normals: done, {n} particles in {:.1} s", start.elapsed().as_secs_f64());
     }
     Ok(())
 }

@@ -49,13 +49,7 @@ fn abs_dot(a: [f64; 2], b: [f64; 2]) -> f64 {
 /// The size of the numbers that a particle's position at τ is computed from: separations
 /// r − r_i are formed by cancellation, so their rounding is ε times this, not ε|r − r_i|.
 fn position_scale(p: &crate::model::Particle, dt: f64) -> f64 {
-    (0..2)
-        .map(|k| {
-            p.position[k].abs()
-                + (p.velocity[k] * dt).abs()
-                + (0.5 * p.acceleration[k] * dt * dt).abs()
-        })
-        .sum()
+    (0..2).map(|k| p.position[k].abs() + (p.velocity[k] * dt).abs() + (0.5 * p.acceleration[k] * dt * dt).abs()).sum()
 }
 
 /// σ_i and dσ_i/dτ with the scale of the latter.
@@ -106,32 +100,18 @@ pub fn gradients(scene: &Scene, point: [f64; 3]) -> Result<Estimated, FieldError
 }
 
 /// `gradients`, with `fault` planted in the chain rule of s.
-pub fn gradients_with_fault(
-    scene: &Scene,
-    point: [f64; 3],
-    fault: Fault,
-) -> Result<Estimated, FieldError> {
+pub fn gradients_with_fault(scene: &Scene, point: [f64; 3], fault: Fault) -> Result<Estimated, FieldError> {
     gradients_with(scene, point, fault, None)
 }
 
 /// σ_i, dσ_i/dτ and its rounding scale for every particle at τ, by this path.
 pub fn own_densities(scene: &Scene, tau: f64) -> OwnDensities {
     use rayon::prelude::*;
-    let rows: Vec<(f64, f64, f64)> = (0..scene.particles.len())
-        .into_par_iter()
-        .map(|i| own_density_rate(scene, i, tau))
-        .collect();
-    let (sigma, rate, scale) = (
-        rows.iter().map(|r| r.0).collect(),
-        rows.iter().map(|r| r.1).collect(),
-        rows.iter().map(|r| r.2).collect(),
-    );
-    OwnDensities {
-        tau,
-        sigma,
-        rate: Some(rate),
-        rate_scale: Some(scale),
-    }
+    let rows: Vec<(f64, f64, f64)> =
+        (0..scene.particles.len()).into_par_iter().map(|i| own_density_rate(scene, i, tau)).collect();
+    let (sigma, rate, scale) =
+        (rows.iter().map(|r| r.0).collect(), rows.iter().map(|r| r.1).collect(), rows.iter().map(|r| r.2).collect());
+    OwnDensities { tau, sigma, rate: Some(rate), rate_scale: Some(scale) }
 }
 
 /// `gradients` with a fault, and with own densities precomputed at this τ (`own_densities`).
@@ -151,8 +131,7 @@ pub fn gradients_with(
     }
     let kernel = scene.kernel();
     let dt = tau - scene.tau0;
-    let (mut sigma_star, mut s_star, mut vtilde) =
-        (Carried::default(), Carried::default(), Carried::default());
+    let (mut sigma_star, mut s_star, mut vtilde) = (Carried::default(), Carried::default(), Carried::default());
     let mut kink = None;
     scene.for_each_candidate(tau, [x, y], kernel.support(), |i| {
         let p = &scene.particles[i];
@@ -170,11 +149,7 @@ pub fn gradients_with(
         let g_scale = [g[0].abs() + jac * pos, g[1].abs() + jac * pos];
         let vg_scale = vg_abs + jac * pos * (vi[0].abs() + vi[1].abs());
         let nu = p.nu;
-        sigma_star.add(
-            nu * w,
-            [-nu * vg, nu * g[0], nu * g[1]],
-            [nu * vg_scale, nu * g_scale[0], nu * g_scale[1]],
-        );
+        sigma_star.add(nu * w, [-nu * vg, nu * g[0], nu * g[1]], [nu * vg_scale, nu * g_scale[0], nu * g_scale[1]]);
         sigma_star.vs += nu * (w_scale - w);
         let sos = p.s_over_sigma_at(dt);
         let rate = p.s_over_sigma_rate;
@@ -200,11 +175,7 @@ pub fn gradients_with(
         let speed = speed2.sqrt();
         let dspeed = dot(vi, p.acceleration) / speed;
         let (sigma_i, dsigma_i, dsigma_i_scale) = match cache {
-            Some(c) => (
-                c.sigma[i],
-                c.rate.as_ref().map_or(0.0, |r| r[i]),
-                c.rate_scale.as_ref().map_or(0.0, |r| r[i]),
-            ),
+            Some(c) => (c.sigma[i], c.rate.as_ref().map_or(0.0, |r| r[i]), c.rate_scale.as_ref().map_or(0.0, |r| r[i])),
             None => own_density_rate(scene, i, tau),
         };
         let c = nu * speed / sigma_i;
@@ -213,11 +184,7 @@ pub fn gradients_with(
         vtilde.add(
             c * w,
             [dc * w - c * vg, c * g[0], c * g[1]],
-            [
-                dc_scale * w_scale + c * vg_scale,
-                c * g_scale[0],
-                c * g_scale[1],
-            ],
+            [dc_scale * w_scale + c * vg_scale, c * g_scale[0], c * g_scale[1]],
         );
         vtilde.vs += c * (w_scale - w);
     });
@@ -228,22 +195,13 @@ pub fn gradients_with(
         return Err(FieldError::OutsideSupport { tau, x, y });
     }
     if vtilde.v >= 1.0 {
-        return Err(FieldError::VtildeNotSubluminal {
-            tau,
-            x,
-            y,
-            vtilde: vtilde.v,
-        });
+        return Err(FieldError::VtildeNotSubluminal { tau, x, y, vtilde: vtilde.v });
     }
     // γ = (1 − ṽ²)^{-1/2}: γ' = γ³ṽ, γ'' = γ³ + 3γ⁵ṽ².
     let vt = vtilde.v;
     let g = 1.0 / (1.0 - vt * vt).sqrt();
     let (g1, g2) = (g * g * g * vt, g * g * g + 3.0 * g.powi(5) * vt * vt);
-    let mut gamma = Carried {
-        v: g,
-        vs: g1 * vtilde.vs + g,
-        ..Default::default()
-    };
+    let mut gamma = Carried { v: g, vs: g1 * vtilde.vs + g, ..Default::default() };
     for k in 0..3 {
         gamma.d[k] = g1 * vtilde.d[k];
         gamma.ds[k] = g1 * vtilde.ds[k] + g2 * vtilde.d[k].abs() * vtilde.vs + gamma.d[k].abs();
@@ -254,11 +212,7 @@ pub fn gradients_with(
         return Err(FieldError::EntropyNotPositive { tau, x, y, s: sv });
     }
     let rel_g = gamma.vs / g; // relative value scale of γ
-    let mut s = Carried {
-        v: sv,
-        vs: s_star.vs / (tau * g) + sv * rel_g + sv,
-        ..Default::default()
-    };
+    let mut s = Carried { v: sv, vs: s_star.vs / (tau * g) + sv * rel_g + sv, ..Default::default() };
     for k in 0..3 {
         let time = if k == 0 { sv / tau } else { 0.0 };
         let gamma_term = match fault {
@@ -281,21 +235,14 @@ pub fn gradients_with(
     let t1 = scene.eos.dtemperature_ds(sv);
     let t2 = (2.0 * t / (9.0 * sv * sv)).abs();
     #[allow(non_snake_case)]
-    let mut T = Carried {
-        v: t,
-        vs: t1 * s.vs + t,
-        ..Default::default()
-    };
+    let mut T = Carried { v: t, vs: t1 * s.vs + t, ..Default::default() };
     for k in 0..3 {
         T.d[k] = t1 * s.d[k];
         T.ds[k] = t1 * s.ds[k] + t2 * s.d[k].abs() * s.vs + T.d[k].abs();
     }
     let all = [T, s, s_star, sigma_star, vtilde, gamma];
     Ok(Estimated {
-        result: FieldGradients {
-            values: all.map(|c| c.v),
-            grads: all.map(|c| c.d),
-        },
+        result: FieldGradients { values: all.map(|c| c.v), grads: all.map(|c| c.d) },
         error: all.map(|c| c.ds),
     })
 }

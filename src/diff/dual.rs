@@ -25,10 +25,7 @@ pub fn gradients_with(
 ) -> Result<FieldGradients, FieldError> {
     let [tau, x, y] = [0, 1, 2].map(|k| D3::from_re(point[k]).derivative(k));
     let f = fields_with(scene, tau, x, y, cache)?;
-    let mut out = FieldGradients {
-        values: [0.0; 6],
-        grads: [[0.0; 3]; 6],
-    };
+    let mut out = FieldGradients { values: [0.0; 6], grads: [[0.0; 3]; 6] };
     for (k, d) in f.to_array().into_iter().enumerate() {
         (out.values[k], out.grads[k]) = split(d);
     }

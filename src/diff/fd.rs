@@ -16,9 +16,7 @@ const EPS: f64 = f64::EPSILON;
 
 /// Field values (f64 path) at a point, with a rounding scale from the value itself.
 fn eval(scene: &Scene, p: [f64; 3], cache: Option<&OwnDensities>) -> Result<[f64; 6], FieldError> {
-    fields_with(scene, p[0], p[1], p[2], cache)
-        .map(|f| f.to_array())
-        .map_err(|e| FieldError::FdDomain(Box::new(e)))
+    fields_with(scene, p[0], p[1], p[2], cache).map(|f| f.to_array()).map_err(|e| FieldError::FdDomain(Box::new(e)))
 }
 
 /// The three estimators.
@@ -38,15 +36,9 @@ pub fn estimate(
     cache: Option<&OwnDensities>,
 ) -> Result<Estimated, FieldError> {
     match stencil {
-        Stencil::Central => fixed(
-            scene,
-            point,
-            1.0 / 3.0,
-            &[(1.0, 1.0), (-1.0, -1.0)],
-            2.0,
-            |f, hl| f * hl * hl / 6.0,
-            cache,
-        ),
+        Stencil::Central => {
+            fixed(scene, point, 1.0 / 3.0, &[(1.0, 1.0), (-1.0, -1.0)], 2.0, |f, hl| f * hl * hl / 6.0, cache)
+        }
         Stencil::FivePoint => fixed(
             scene,
             point,
@@ -107,17 +99,10 @@ fn fixed(
         for f in 0..6 {
             grads[f][k] = acc[f] / (divisor * h);
             let rounding = VALUE_ROUNDING_ULPS * EPS * abs[f] / (divisor * h);
-            error[f][k] = rounding
-                + truncation(base[f].abs().max(abs[f] / taps.len() as f64), h / l[k]) / l[k];
+            error[f][k] = rounding + truncation(base[f].abs().max(abs[f] / taps.len() as f64), h / l[k]) / l[k];
         }
     }
-    Ok(Estimated {
-        result: FieldGradients {
-            values: base,
-            grads,
-        },
-        error,
-    })
+    Ok(Estimated { result: FieldGradients { values: base, grads }, error })
 }
 
 /// Central difference (f(x+h) − f(x−h))/(2h). Truncation h²f'''/6 ≈ |f| (h/L)²/6 / L.
@@ -152,9 +137,7 @@ fn central_at(
     let down = eval(scene, shifted(point, k, -h), cache)?;
     Ok((
         std::array::from_fn(|f| (up[f] - down[f]) / (2.0 * h)),
-        std::array::from_fn(|f| {
-            VALUE_ROUNDING_ULPS * EPS * (up[f].abs() + down[f].abs()) / (2.0 * h)
-        }),
+        std::array::from_fn(|f| VALUE_ROUNDING_ULPS * EPS * (up[f].abs() + down[f].abs()) / (2.0 * h)),
     ))
 }
 
@@ -172,11 +155,7 @@ pub fn richardson(scene: &Scene, point: [f64; 3]) -> Result<Estimated, FieldErro
     estimate(scene, point, Stencil::Richardson, None)
 }
 
-fn ridders(
-    scene: &Scene,
-    point: [f64; 3],
-    cache: Option<&OwnDensities>,
-) -> Result<Estimated, FieldError> {
+fn ridders(scene: &Scene, point: [f64; 3], cache: Option<&OwnDensities>) -> Result<Estimated, FieldError> {
     let base = eval(scene, point, cache)?;
     let l = scales(scene, point);
     let mut grads = [[0.0; 3]; 6];
@@ -199,16 +178,11 @@ fn ridders(
             first = central_at(scene, point, k, h, cache);
         }
         for i in 0..RIDDERS_DEPTH {
-            (table[i][0], rounding[i]) = if i == 0 {
-                first.clone()?
-            } else {
-                central_at(scene, point, k, h, cache)?
-            };
+            (table[i][0], rounding[i]) = if i == 0 { first.clone()? } else { central_at(scene, point, k, h, cache)? };
             let mut fac = shrink2;
             for j in 1..=i {
                 for f in 0..6 {
-                    table[i][j][f] =
-                        (table[i][j - 1][f] * fac - table[i - 1][j - 1][f]) / (fac - 1.0);
+                    table[i][j][f] = (table[i][j - 1][f] * fac - table[i - 1][j - 1][f]) / (fac - 1.0);
                 }
                 fac *= shrink2;
             }
@@ -222,15 +196,10 @@ fn ridders(
                 fac *= shrink2;
                 for f in 0..6 {
                     let t = table[i][j][f];
-                    let e = [
-                        table[i][j - 1][f],
-                        table[i - 1][j - 1][f],
-                        table[i - 1][j][f],
-                        table[i + 1][j][f],
-                    ]
-                    .iter()
-                    .map(|n| (t - n).abs())
-                    .fold(0.0, f64::max);
+                    let e = [table[i][j - 1][f], table[i - 1][j - 1][f], table[i - 1][j][f], table[i + 1][j][f]]
+                        .iter()
+                        .map(|n| (t - n).abs())
+                        .fold(0.0, f64::max);
                     let total = e * TAIL + rounding[i][f] * amplification;
                     if total < error[f][k] {
                         error[f][k] = total;
@@ -240,13 +209,7 @@ fn ridders(
             }
         }
     }
-    Ok(Estimated {
-        result: FieldGradients {
-            values: base,
-            grads,
-        },
-        error,
-    })
+    Ok(Estimated { result: FieldGradients { values: base, grads }, error })
 }
 
 /// The fd V curve: central (or 5-point) difference of T at an explicit step, for charts.
@@ -259,8 +222,7 @@ pub fn temperature_derivative_at_step(
 ) -> Result<f64, FieldError> {
     let t = |p| eval(scene, p, None).map(|v| v[0]);
     Ok(if five_point {
-        (-t(shifted(point, k, 2.0 * h))? + 8.0 * t(shifted(point, k, h))?
-            - 8.0 * t(shifted(point, k, -h))?
+        (-t(shifted(point, k, 2.0 * h))? + 8.0 * t(shifted(point, k, h))? - 8.0 * t(shifted(point, k, -h))?
             + t(shifted(point, k, -2.0 * h))?)
             / (12.0 * h)
     } else {

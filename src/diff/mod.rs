@@ -28,10 +28,7 @@ impl FieldGradients {
 }
 
 pub fn field_index(name: &str) -> usize {
-    FIELD_NAMES
-        .iter()
-        .position(|n| *n == name)
-        .unwrap_or_else(|| panic!("no field {name}"))
+    FIELD_NAMES.iter().position(|n| *n == name).unwrap_or_else(|| panic!("no field {name}"))
 }
 
 /// A result together with a bound on its error, per field and component: for `analytic`

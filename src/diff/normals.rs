@@ -30,15 +30,9 @@ impl Densities {
         match method {
             Method::Analytic => Densities::Analytic(analytic::own_densities(scene, tau)),
             Method::Dual => Densities::Dual(OwnDensities::dual(scene, tau)),
-            Method::FdCentral => {
-                Densities::Fd(OwnDensities::values(scene, tau), fd::Stencil::Central)
-            }
-            Method::FdFivePoint => {
-                Densities::Fd(OwnDensities::values(scene, tau), fd::Stencil::FivePoint)
-            }
-            Method::FdRichardson => {
-                Densities::Fd(OwnDensities::values(scene, tau), fd::Stencil::Richardson)
-            }
+            Method::FdCentral => Densities::Fd(OwnDensities::values(scene, tau), fd::Stencil::Central),
+            Method::FdFivePoint => Densities::Fd(OwnDensities::values(scene, tau), fd::Stencil::FivePoint),
+            Method::FdRichardson => Densities::Fd(OwnDensities::values(scene, tau), fd::Stencil::Richardson),
         }
     }
 
@@ -63,11 +57,7 @@ impl Densities {
                 (f.result.values[0], f.result.grads[0], f.error[0])
             }
         };
-        Ok(ParticleNormal {
-            T: t,
-            grad,
-            normal: covariant_unit_normal(grad, uncertainty),
-        })
+        Ok(ParticleNormal { T: t, grad, normal: covariant_unit_normal(grad, uncertainty) })
     }
 }
 

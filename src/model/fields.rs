@@ -24,14 +24,7 @@ pub const FIELD_NAMES: [&str; 6] = ["T", "s", "s_star", "sigma_star", "vtilde", 
 
 impl<D: Copy> Fields<D> {
     pub fn to_array(&self) -> [D; 6] {
-        [
-            self.T,
-            self.s,
-            self.s_star,
-            self.sigma_star,
-            self.vtilde,
-            self.gamma,
-        ]
+        [self.T, self.s, self.s_star, self.sigma_star, self.vtilde, self.gamma]
     }
 }
 
@@ -98,17 +91,9 @@ impl OwnDensities {
     pub fn dual(scene: &Scene, tau: f64) -> Self {
         let t = num_dual::Dual64::from_re(tau).derivative();
         use rayon::prelude::*;
-        let (sigma, rate) = (0..scene.particles.len())
-            .into_par_iter()
-            .map(|i| own_density(scene, i, t))
-            .map(|s| (s.re, s.eps))
-            .unzip();
-        Self {
-            tau,
-            sigma,
-            rate: Some(rate),
-            rate_scale: None,
-        }
+        let (sigma, rate) =
+            (0..scene.particles.len()).into_par_iter().map(|i| own_density(scene, i, t)).map(|s| (s.re, s.eps)).unzip();
+        Self { tau, sigma, rate: Some(rate), rate_scale: None }
     }
 
     /// Values only, in f64 (the finite-difference path).
@@ -116,10 +101,7 @@ impl OwnDensities {
         use rayon::prelude::*;
         Self {
             tau,
-            sigma: (0..scene.particles.len())
-                .into_par_iter()
-                .map(|i| own_density(scene, i, tau))
-                .collect(),
+            sigma: (0..scene.particles.len()).into_par_iter().map(|i| own_density(scene, i, tau)).collect(),
             rate: None,
             rate_scale: None,
         }
@@ -177,38 +159,17 @@ pub fn fields_with<D: DualF64>(
         return Err(e);
     }
     if sigma_star.re() == 0.0 {
-        return Err(FieldError::OutsideSupport {
-            tau: tau_re,
-            x: x_re,
-            y: y_re,
-        });
+        return Err(FieldError::OutsideSupport { tau: tau_re, x: x_re, y: y_re });
     }
     if vtilde.re() >= 1.0 {
-        return Err(FieldError::VtildeNotSubluminal {
-            tau: tau_re,
-            x: x_re,
-            y: y_re,
-            vtilde: vtilde.re(),
-        });
+        return Err(FieldError::VtildeNotSubluminal { tau: tau_re, x: x_re, y: y_re, vtilde: vtilde.re() });
     }
     let gamma = (D::one() - vtilde * vtilde).sqrt().recip();
     let s = s_star / (tau * gamma);
     if s.re() <= 0.0 {
-        return Err(FieldError::EntropyNotPositive {
-            tau: tau_re,
-            x: x_re,
-            y: y_re,
-            s: s.re(),
-        });
+        return Err(FieldError::EntropyNotPositive { tau: tau_re, x: x_re, y: y_re, s: s.re() });
     }
     #[allow(non_snake_case)]
     let T = scene.eos.temperature(s);
-    Ok(Fields {
-        T,
-        s,
-        s_star,
-        sigma_star,
-        vtilde,
-        gamma,
-    })
+    Ok(Fields { T, s, s_star, sigma_star, vtilde, gamma })
 }

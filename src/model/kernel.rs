@@ -12,10 +12,7 @@ pub struct CubicSpline2D {
 
 impl CubicSpline2D {
     pub fn new(h: f64) -> Self {
-        Self {
-            h,
-            norm: 10.0 / (7.0 * PI * h * h),
-        }
+        Self { h, norm: 10.0 / (7.0 * PI * h * h) }
     }
 
     pub fn h(&self) -> f64 {
@@ -82,18 +79,12 @@ impl CubicSpline2D {
             (self.norm * (-3.0 + 2.25 * q), self.norm * 2.25 / self.h)
         } else if q < 2.0 {
             let t = 2.0 - q;
-            (
-                -self.norm * 0.75 * t * t / q,
-                self.norm * 0.75 * (2.0 * t / q + t * t / (q * q)) / self.h,
-            )
+            (-self.norm * 0.75 * t * t / q, self.norm * 0.75 * (2.0 * t / q + t * t / (q * q)) / self.h)
         } else {
             (0.0, 0.0)
         };
         let h2 = self.h * self.h;
-        (
-            self.dw_dq(q).abs() / self.h,
-            (f.abs() + df_dr.abs() * r) / h2,
-        )
+        (self.dw_dq(q).abs() / self.h, (f.abs() + df_dr.abs() * r) / h2)
     }
 
     /// W as a function of the squared separation, generic over dual numbers.
@@ -104,11 +95,7 @@ impl CubicSpline2D {
         let q2 = d2 / (self.h * self.h);
         let q2_re = q2.re();
         if q2_re < 1.0 {
-            let q3 = if q2_re == 0.0 {
-                D::zero()
-            } else {
-                q2 * q2.sqrt()
-            };
+            let q3 = if q2_re == 0.0 { D::zero() } else { q2 * q2.sqrt() };
             (D::one() - q2 * 1.5 + q3 * 0.75) * self.norm
         } else if q2_re < 4.0 {
             let t = -q2.sqrt() + 2.0;

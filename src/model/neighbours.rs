@@ -20,12 +20,7 @@ pub struct CellList {
 
 impl CellList {
     /// `positions` at τ0, `cell` the preferred cell size (the kernel support).
-    pub fn build(
-        positions: &[[f64; 2]],
-        velocities: &[[f64; 2]],
-        accels: &[[f64; 2]],
-        cell: f64,
-    ) -> Self {
+    pub fn build(positions: &[[f64; 2]], velocities: &[[f64; 2]], accels: &[[f64; 2]], cell: f64) -> Self {
         let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
         for p in positions {
             for k in 0..2 {
@@ -36,8 +31,7 @@ impl CellList {
         // Cap the grid at ~4 cells a particle, so a sparse, wide scene stays cheap.
         let n = positions.len();
         let mut cell = cell;
-        let cells_for =
-            |c: f64| ((hi[0] - lo[0]) / c + 1.0).floor() * ((hi[1] - lo[1]) / c + 1.0).floor();
+        let cells_for = |c: f64| ((hi[0] - lo[0]) / c + 1.0).floor() * ((hi[1] - lo[1]) / c + 1.0).floor();
         while cells_for(cell) > (4 * n + 16) as f64 {
             cell *= 2.0;
         }
@@ -83,16 +77,11 @@ impl CellList {
         let range = |x: f64, o: f64, n: usize| {
             let lo = ((x - r - o) / self.cell).floor();
             let hi = ((x + r - o) / self.cell).floor();
-            if hi < 0.0 || lo > (n - 1) as f64 {
-                None
-            } else {
-                Some((lo.max(0.0) as usize, (hi as usize).min(n - 1)))
-            }
+            if hi < 0.0 || lo > (n - 1) as f64 { None } else { Some((lo.max(0.0) as usize, (hi as usize).min(n - 1))) }
         };
-        let (Some((x0, x1)), Some((y0, y1))) = (
-            range(p[0], self.origin[0], self.nx),
-            range(p[1], self.origin[1], self.ny),
-        ) else {
+        let (Some((x0, x1)), Some((y0, y1))) =
+            (range(p[0], self.origin[0], self.nx), range(p[1], self.origin[1], self.ny))
+        else {
             return;
         };
         for iy in y0..=y1 {

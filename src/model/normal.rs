@@ -19,10 +19,7 @@ pub struct UnitNormal {
 /// `grad` = (∂τT, ∂xT, ∂yT); `grad_uncertainty` bounds each component's absolute error
 /// (0 for exact input). The normal is undefined where |∂T| or the Minkowski square is zero
 /// within that uncertainty.
-pub fn covariant_unit_normal(
-    grad: [f64; 3],
-    grad_uncertainty: [f64; 3],
-) -> Result<UnitNormal, NormalError> {
+pub fn covariant_unit_normal(grad: [f64; 3], grad_uncertainty: [f64; 3]) -> Result<UnitNormal, NormalError> {
     let euclid2: f64 = grad.iter().map(|g| g * g).sum();
     let unc2: f64 = grad_uncertainty.iter().map(|u| u * u).sum();
     if euclid2 <= unc2 || euclid2 == 0.0 || !euclid2.is_normal() {
@@ -30,23 +27,13 @@ pub fn covariant_unit_normal(
     }
     let minkowski2 = grad[0] * grad[0] - grad[1] * grad[1] - grad[2] * grad[2];
     // First-order error of the Minkowski square: 2 Σ |g_k| δ_k, plus its own rounding.
-    let slack = 2.0
-        * grad
-            .iter()
-            .zip(grad_uncertainty)
-            .map(|(g, u)| g.abs() * u)
-            .sum::<f64>()
+    let slack = 2.0 * grad.iter().zip(grad_uncertainty).map(|(g, u)| g.abs() * u).sum::<f64>()
         + SQUARE_ROUNDING_ULPS * f64::EPSILON * euclid2;
     if minkowski2.abs() <= slack {
-        return Err(NormalError::NullSurface {
-            minkowski_square: minkowski2,
-        });
+        return Err(NormalError::NullSurface { minkowski_square: minkowski2 });
     }
     let c = 1.0 / minkowski2.abs().sqrt();
-    Ok(UnitNormal {
-        n: grad.map(|g| c * g),
-        timelike: minkowski2 > 0.0,
-    })
+    Ok(UnitNormal { n: grad.map(|g| c * g), timelike: minkowski2 > 0.0 })
 }
 
 /// g^{μν} a_μ b_ν in (τ, x, y).

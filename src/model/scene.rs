@@ -23,14 +23,7 @@ pub struct Particle {
 impl Particle {
     /// An ideal-fluid particle ((s/σ) = 1, no rate) with no acceleration.
     pub fn new(position: [f64; 2], velocity: [f64; 2], nu: f64) -> Self {
-        Self {
-            position,
-            velocity,
-            acceleration: [0.0; 2],
-            nu,
-            s_over_sigma: 1.0,
-            s_over_sigma_rate: 0.0,
-        }
+        Self { position, velocity, acceleration: [0.0; 2], nu, s_over_sigma: 1.0, s_over_sigma_rate: 0.0 }
     }
 
     /// r_i(τ) = p_i + v_i Δ + a_i Δ²/2, Δ = τ − τ0.
@@ -53,10 +46,7 @@ impl Particle {
         } else if self.acceleration == [0.0; 2] {
             Ok(D::zero())
         } else {
-            Err(FieldError::SpeedKink {
-                particle: index,
-                tau: dt.re(),
-            })
+            Err(FieldError::SpeedKink { particle: index, tau: dt.re() })
         }
     }
 
@@ -84,17 +74,7 @@ impl PartialEq for Scene {
 
 const TOP_KEYS: [&str; 4] = ["tau0", "h", "eos", "particles"];
 const EOS_KEYS: [&str; 2] = ["kind", "kappa"];
-const PARTICLE_KEYS: [&str; 9] = [
-    "x",
-    "y",
-    "vx",
-    "vy",
-    "ax",
-    "ay",
-    "nu",
-    "s_over_sigma",
-    "s_over_sigma_rate",
-];
+const PARTICLE_KEYS: [&str; 9] = ["x", "y", "vx", "vy", "ax", "ay", "nu", "s_over_sigma", "s_over_sigma_rate"];
 
 /// A parsed document, TOML or JSON, reduced to what a scene file may contain.
 enum Raw {
@@ -112,9 +92,7 @@ impl From<toml::Value> for Raw {
             toml::Value::Float(f) => Raw::Num(f),
             toml::Value::String(s) => Raw::Str(s),
             toml::Value::Array(a) => Raw::Array(a.into_iter().map(Raw::from).collect()),
-            toml::Value::Table(t) => {
-                Raw::Table(t.into_iter().map(|(k, v)| (k, Raw::from(v))).collect())
-            }
+            toml::Value::Table(t) => Raw::Table(t.into_iter().map(|(k, v)| (k, Raw::from(v))).collect()),
             _ => Raw::Other,
         }
     }
@@ -126,9 +104,7 @@ impl From<serde_json::Value> for Raw {
             serde_json::Value::Number(n) => n.as_f64().map_or(Raw::Other, Raw::Num),
             serde_json::Value::String(s) => Raw::Str(s),
             serde_json::Value::Array(a) => Raw::Array(a.into_iter().map(Raw::from).collect()),
-            serde_json::Value::Object(t) => {
-                Raw::Table(t.into_iter().map(|(k, v)| (k, Raw::from(v))).collect())
-            }
+            serde_json::Value::Object(t) => Raw::Table(t.into_iter().map(|(k, v)| (k, Raw::from(v))).collect()),
             _ => Raw::Other,
         }
     }
@@ -140,11 +116,7 @@ struct Reader<'a> {
 
 impl Reader<'_> {
     fn at(&self, particle: Option<usize>, key: &str) -> Location {
-        Location {
-            file: self.file.to_string(),
-            particle,
-            key: Some(key.to_string()),
-        }
+        Location { file: self.file.to_string(), particle, key: Some(key.to_string()) }
     }
 
     fn table<'t>(
@@ -155,20 +127,11 @@ impl Reader<'_> {
         ctx: &str,
     ) -> Result<&'t [(String, Raw)], SceneError> {
         let Raw::Table(t) = raw else {
-            return Err(SceneError::WrongType {
-                at: self.at(particle, ctx),
-                expected: "a table",
-            });
+            return Err(SceneError::WrongType { at: self.at(particle, ctx), expected: "a table" });
         };
         if let Some((k, _)) = t.iter().find(|(k, _)| !allowed.contains(&k.as_str())) {
-            let key = if ctx.is_empty() {
-                k.clone()
-            } else {
-                format!("{ctx}.{k}")
-            };
-            return Err(SceneError::UnknownKey {
-                at: self.at(particle, &key),
-            });
+            let key = if ctx.is_empty() { k.clone() } else { format!("{ctx}.{k}") };
+            return Err(SceneError::UnknownKey { at: self.at(particle, &key) });
         }
         Ok(t)
     }
@@ -181,17 +144,10 @@ impl Reader<'_> {
         particle: Option<usize>,
     ) -> Result<f64, SceneError> {
         match t.iter().find(|(k, _)| k == key) {
-            None => default.ok_or_else(|| SceneError::MissingKey {
-                at: self.at(particle, key),
-            }),
+            None => default.ok_or_else(|| SceneError::MissingKey { at: self.at(particle, key) }),
             Some((_, Raw::Num(x))) if x.is_finite() => Ok(*x),
-            Some((_, Raw::Num(_))) => Err(SceneError::NonFinite {
-                at: self.at(particle, key),
-            }),
-            Some(_) => Err(SceneError::WrongType {
-                at: self.at(particle, key),
-                expected: "a number",
-            }),
+            Some((_, Raw::Num(_))) => Err(SceneError::NonFinite { at: self.at(particle, key) }),
+            Some(_) => Err(SceneError::WrongType { at: self.at(particle, key), expected: "a number" }),
         }
     }
 
@@ -203,14 +159,7 @@ impl Reader<'_> {
         particle: Option<usize>,
     ) -> Result<f64, SceneError> {
         let x = self.number(t, key, default, particle)?;
-        if x > 0.0 {
-            Ok(x)
-        } else {
-            Err(SceneError::NotPositive {
-                at: self.at(particle, key),
-                value: x,
-            })
-        }
+        if x > 0.0 { Ok(x) } else { Err(SceneError::NotPositive { at: self.at(particle, key), value: x }) }
     }
 }
 
@@ -218,14 +167,7 @@ impl Scene {
     /// A validated scene. Use the loaders for files; this checks the same rules.
     pub fn new(tau0: f64, h: f64, eos: Eos, particles: Vec<Particle>) -> Result<Self, SceneError> {
         // Validation lives in one place, the file reader: round-trip through it.
-        let scene = Scene {
-            tau0,
-            h,
-            eos,
-            particles,
-            kernel: CubicSpline2D::new(h),
-            cells: None,
-        };
+        let scene = Scene { tau0, h, eos, particles, kernel: CubicSpline2D::new(h), cells: None };
         let text = scene.to_toml();
         let mut checked = Scene::from_toml_str(&text, "<scene>")?;
         // to_toml prints shortest round-trip floats, so the values are bit-identical.
@@ -236,35 +178,22 @@ impl Scene {
 
     pub fn load(path: &Path) -> Result<Self, SceneError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| SceneError::Unreadable {
-            file: file.clone(),
-            message: e.to_string(),
-        })?;
-        let is_json = path
-            .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("json"))
-            || text.trim_start().starts_with('{');
-        if is_json {
-            Self::from_json_str(&text, &file)
-        } else {
-            Self::from_toml_str(&text, &file)
-        }
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| SceneError::Unreadable { file: file.clone(), message: e.to_string() })?;
+        let is_json =
+            path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json")) || text.trim_start().starts_with('{');
+        if is_json { Self::from_json_str(&text, &file) } else { Self::from_toml_str(&text, &file) }
     }
 
     pub fn from_toml_str(text: &str, file: &str) -> Result<Self, SceneError> {
-        let table: toml::Table = toml::from_str(text).map_err(|e| SceneError::Malformed {
-            file: file.to_string(),
-            message: e.to_string(),
-        })?;
+        let table: toml::Table = toml::from_str(text)
+            .map_err(|e| SceneError::Malformed { file: file.to_string(), message: e.to_string() })?;
         Self::from_raw(Raw::from(toml::Value::Table(table)), file)
     }
 
     pub fn from_json_str(text: &str, file: &str) -> Result<Self, SceneError> {
-        let value: serde_json::Value =
-            serde_json::from_str(text).map_err(|e| SceneError::Malformed {
-                file: file.to_string(),
-                message: e.to_string(),
-            })?;
+        let value: serde_json::Value = serde_json::from_str(text)
+            .map_err(|e| SceneError::Malformed { file: file.to_string(), message: e.to_string() })?;
         Self::from_raw(Raw::from(value), file)
     }
 
@@ -277,62 +206,40 @@ impl Scene {
             .iter()
             .find(|(k, _)| k == "eos")
             .map(|(_, v)| v)
-            .ok_or_else(|| SceneError::MissingKey {
-                at: r.at(None, "eos"),
-            })?;
+            .ok_or_else(|| SceneError::MissingKey { at: r.at(None, "eos") })?;
         let eos_t = r.table(eos_raw, &EOS_KEYS, None, "eos")?;
         let kind = match eos_t.iter().find(|(k, _)| k == "kind") {
             None => {
-                return Err(SceneError::MissingKey {
-                    at: r.at(None, "eos.kind"),
-                });
+                return Err(SceneError::MissingKey { at: r.at(None, "eos.kind") });
             }
             Some((_, Raw::Str(s))) => s.clone(),
             Some(_) => {
-                return Err(SceneError::WrongType {
-                    at: r.at(None, "eos.kind"),
-                    expected: "a string",
-                });
+                return Err(SceneError::WrongType { at: r.at(None, "eos.kind"), expected: "a string" });
             }
         };
         let eos = match kind.as_str() {
             "conformal" => {
-                let kappa = r
-                    .number(eos_t, "kappa", None, None)
-                    .map_err(|e| rename_key(e, "eos.kappa"))?;
+                let kappa = r.number(eos_t, "kappa", None, None).map_err(|e| rename_key(e, "eos.kappa"))?;
                 if kappa <= 0.0 {
-                    return Err(SceneError::NotPositive {
-                        at: r.at(None, "eos.kappa"),
-                        value: kappa,
-                    });
+                    return Err(SceneError::NotPositive { at: r.at(None, "eos.kappa"), value: kappa });
                 }
                 Eos::Conformal(Conformal { kappa })
             }
             _ => {
-                return Err(SceneError::UnknownEos {
-                    file: file.to_string(),
-                    kind,
-                });
+                return Err(SceneError::UnknownEos { file: file.to_string(), kind });
             }
         };
         let parts = match top.iter().find(|(k, _)| k == "particles") {
             None => {
-                return Err(SceneError::NoParticles {
-                    file: file.to_string(),
-                });
+                return Err(SceneError::NoParticles { file: file.to_string() });
             }
             Some((_, Raw::Array(a))) => a,
             Some(_) => {
-                return Err(SceneError::WrongType {
-                    at: r.at(None, "particles"),
-                    expected: "an array of tables",
-                });
+                return Err(SceneError::WrongType { at: r.at(None, "particles"), expected: "an array of tables" });
             }
         };
         if parts.is_empty() {
-            return Err(SceneError::NoParticles {
-                file: file.to_string(),
-            });
+            return Err(SceneError::NoParticles { file: file.to_string() });
         }
         let mut particles = Vec::with_capacity(parts.len());
         for (i, p) in parts.iter().enumerate() {
@@ -341,10 +248,7 @@ impl Scene {
             let velocity = [n("vx", None)?, n("vy", None)?];
             let speed = (velocity[0] * velocity[0] + velocity[1] * velocity[1]).sqrt();
             if speed >= 1.0 {
-                return Err(SceneError::Superluminal {
-                    at: r.at(Some(i), "vx, vy"),
-                    speed,
-                });
+                return Err(SceneError::Superluminal { at: r.at(Some(i), "vx, vy"), speed });
             }
             particles.push(Particle {
                 position: [n("x", None)?, n("y", None)?],
@@ -355,14 +259,7 @@ impl Scene {
                 s_over_sigma_rate: n("s_over_sigma_rate", Some(0.0))?,
             });
         }
-        let mut scene = Scene {
-            tau0,
-            h,
-            eos,
-            particles,
-            kernel: CubicSpline2D::new(h),
-            cells: None,
-        };
+        let mut scene = Scene { tau0, h, eos, particles, kernel: CubicSpline2D::new(h), cells: None };
         scene.build_cells();
         Ok(scene)
     }
@@ -429,30 +326,21 @@ impl Scene {
                 ..*p
             })
             .collect();
-        let mut s = Scene {
-            particles,
-            ..self.clone()
-        };
+        let mut s = Scene { particles, ..self.clone() };
         s.build_cells();
         s
     }
 
     /// The scene with particle subset `keep` (for shrinking a failing scene).
     pub fn subset(&self, keep: &[usize]) -> Scene {
-        let mut s = Scene {
-            particles: keep.iter().map(|&i| self.particles[i]).collect(),
-            ..self.clone()
-        };
+        let mut s = Scene { particles: keep.iter().map(|&i| self.particles[i]).collect(), ..self.clone() };
         s.build_cells();
         s
     }
 
     /// A copy with its particles replaced (cells rebuilt); the caller keeps them valid.
     pub fn with_particles(&self, particles: Vec<Particle>) -> Scene {
-        let mut s = Scene {
-            particles,
-            ..self.clone()
-        };
+        let mut s = Scene { particles, ..self.clone() };
         s.build_cells();
         s
     }
@@ -478,9 +366,5 @@ fn rename_key(e: SceneError, key: &str) -> SceneError {
 
 /// Shortest round-trip float, spelled as TOML spells the non-finite ones.
 fn toml_float(x: f64) -> String {
-    if x.is_nan() {
-        "nan".into()
-    } else {
-        format!("{x:?}")
-    }
+    if x.is_nan() { "nan".into() } else { format!("{x:?}") }
 }

@@ -10,30 +10,18 @@ use std::fmt::Write;
 use std::path::Path;
 
 fn residual(x: f64) -> String {
-    if x <= tolerance() {
-        format!("≤ {} (rounding)", sci(tolerance()))
-    } else {
-        sci(x)
-    }
+    if x <= tolerance() { format!("≤ {} (rounding)", sci(tolerance())) } else { sci(x) }
 }
 
 fn equation(s: &mut String, e: &EquationReport) {
-    let title = if e.numbered {
-        format!("Eq. {}", e.id)
-    } else {
-        format!("Identity `{}`", e.id)
-    };
+    let title = if e.numbered { format!("Eq. {}", e.id) } else { format!("Identity `{}`", e.id) };
     let _ = writeln!(s, "## {title}: {}\n", e.verdict.word());
     let _ = writeln!(s, "As printed:\n\n$$\n{}\n$$\n", e.latex);
     let _ = writeln!(s, "- **Claim:** {}", e.claim);
     let _ = writeln!(s, "- **Reading chosen:** {}", e.reading);
     match e.verdict {
         Verdict::NotCheckable => {
-            let _ = writeln!(
-                s,
-                "- **Verdict:** not-checkable: {}\n",
-                e.reason.as_deref().unwrap_or("")
-            );
+            let _ = writeln!(s, "- **Verdict:** not-checkable: {}\n", e.reason.as_deref().unwrap_or(""));
             return;
         }
         _ => {
@@ -50,11 +38,7 @@ fn equation(s: &mut String, e: &EquationReport) {
         let _ = writeln!(s, "- **The error enters at line {k}.**");
     }
     if let Some(pg) = e.particle_gradient {
-        let _ = writeln!(
-            s,
-            "- **With ∇W read as the particle-position gradient ∂/∂r_i:** {}.",
-            pg.word()
-        );
+        let _ = writeln!(s, "- **With ∇W read as the particle-position gradient ∂/∂r_i:** {}.", pg.word());
     }
     for a in &e.alternatives {
         let _ = writeln!(
@@ -90,29 +74,19 @@ fn equation(s: &mut String, e: &EquationReport) {
     }
     s.push('\n');
     if !e.corrections.is_empty() {
-        let _ = writeln!(
-            s,
-            "Proposed corrections (found by the edit search; each re-checked on fresh scenes):\n"
-        );
+        let _ = writeln!(s, "Proposed corrections (found by the edit search; each re-checked on fresh scenes):\n");
         for c in &e.corrections {
             let _ = writeln!(
                 s,
                 "- line {}: {} — {}\n\n  $$\n  {}\n  $$\n",
                 c.line,
                 c.edits.join("; "),
-                if c.holds_on_fresh_samples {
-                    "holds on fresh scenes"
-                } else {
-                    "does not hold on fresh scenes"
-                },
+                if c.holds_on_fresh_samples { "holds on fresh scenes" } else { "does not hold on fresh scenes" },
                 c.latex
             );
         }
     } else if e.verdict == Verdict::Fails {
-        let _ = writeln!(
-            s,
-            "No single edit or pair of edits of the printed form makes it hold.\n"
-        );
+        let _ = writeln!(s, "No single edit or pair of edits of the printed form makes it hold.\n");
     }
     if let Some(w) = &e.worst {
         let _ = writeln!(

@@ -4,16 +4,11 @@ use super::sci;
 use crate::check::verify::{EquationReport, Report, Verdict};
 use std::fmt::Write;
 
-const CONVENTIONS: &str =
-    "∇ = ∂/∂r at fixed τ (field point); signature (+,−,−,−); Milne coordinates (τ, x, y, η)";
+const CONVENTIONS: &str = "∇ = ∂/∂r at fixed τ (field point); signature (+,−,−,−); Milne coordinates (τ, x, y, η)";
 
 pub fn summary_table(report: &Report) -> String {
     let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "{:<13} {:<14} {:>10}  {}",
-        "equation", "verdict", "residual", "where"
-    );
+    let _ = writeln!(s, "{:<13} {:<14} {:>10}  {}", "equation", "verdict", "residual", "where");
     for e in &report.equations {
         let residual = e.max_rel_residual.map_or("-".into(), sci);
         let place = match (e.verdict, e.enters) {
@@ -21,19 +16,8 @@ pub fn summary_table(report: &Report) -> String {
             (Verdict::NotCheckable, _) => "see reason".into(),
             _ => String::new(),
         };
-        let id = if e.numbered {
-            e.id.to_string()
-        } else {
-            format!("  {}", e.id)
-        };
-        let _ = writeln!(
-            s,
-            "{:<13} {:<14} {:>10}  {}",
-            id,
-            e.verdict.word(),
-            residual,
-            place
-        );
+        let id = if e.numbered { e.id.to_string() } else { format!("  {}", e.id) };
+        let _ = writeln!(s, "{:<13} {:<14} {:>10}  {}", id, e.verdict.word(), residual, place);
     }
     s
 }
@@ -74,27 +58,16 @@ fn details(s: &mut String, e: &EquationReport) {
             s,
             "  proposed correction of line {} ({}): {}\n      {}",
             c.line,
-            if c.holds_on_fresh_samples {
-                "holds on fresh scenes"
-            } else {
-                "does NOT hold on fresh scenes"
-            },
+            if c.holds_on_fresh_samples { "holds on fresh scenes" } else { "does NOT hold on fresh scenes" },
             c.edits.join("; "),
             c.latex
         );
     }
     if e.corrections.is_empty() && e.verdict == Verdict::Fails {
-        let _ = writeln!(
-            s,
-            "  no single edit or pair of edits of the printed form makes it hold"
-        );
+        let _ = writeln!(s, "  no single edit or pair of edits of the printed form makes it hold");
     }
     if let Some(pg) = e.particle_gradient {
-        let _ = writeln!(
-            s,
-            "  with ∇W read as ∂/∂r_i (particle position): {}",
-            pg.word()
-        );
+        let _ = writeln!(s, "  with ∇W read as ∂/∂r_i (particle position): {}", pg.word());
     }
     for a in &e.alternatives {
         let _ = writeln!(
@@ -141,16 +114,9 @@ pub fn render(report: &Report) -> String {
     );
     s += &summary_table(report);
     let c = &report.conventions;
-    let _ = writeln!(
-        s,
-        "\nconventions: with ∇W at the field point, fails: {}",
-        c.field_point_fails.join(", ")
-    );
-    let _ = writeln!(
-        s,
-        "             with ∇W at the particle position, fails: {}",
-        c.particle_position_fails.join(", ")
-    );
+    let _ = writeln!(s, "\nconventions: with ∇W at the field point, fails: {}", c.field_point_fails.join(", "));
+    let _ =
+        writeln!(s, "             with ∇W at the particle position, fails: {}", c.particle_position_fails.join(", "));
     let _ = writeln!(
         s,
         "             {}",
@@ -159,18 +125,10 @@ pub fn render(report: &Report) -> String {
             None => "no single gradient convention makes the whole excerpt consistent".into(),
         }
     );
-    for e in report
-        .equations
-        .iter()
-        .filter(|e| e.verdict != Verdict::Holds)
-    {
+    for e in report.equations.iter().filter(|e| e.verdict != Verdict::Holds) {
         details(&mut s, e);
     }
-    let appendix: Vec<_> = report
-        .equations
-        .iter()
-        .filter(|e| !e.gamma_profile.is_empty())
-        .collect();
+    let appendix: Vec<_> = report.equations.iter().filter(|e| !e.gamma_profile.is_empty()).collect();
     if !appendix.is_empty() {
         let _ = writeln!(
             s,
@@ -184,11 +142,7 @@ pub fn render(report: &Report) -> String {
         for e in appendix {
             let _ = write!(s, "{:<13}", e.id);
             for b in &e.gamma_profile {
-                let _ = write!(
-                    s,
-                    " {:>20}",
-                    format!("{} ({})", sci(b.max_abs_residual), sci(b.max_rel_residual))
-                );
+                let _ = write!(s, " {:>20}", format!("{} ({})", sci(b.max_abs_residual), sci(b.max_rel_residual)));
             }
             s.push('\n');
         }

@@ -1,1 +1,263 @@
-//! charts
+//! `derivcheck chart`: SVG charts (plotters) of cost against accuracy, the fd V curve, and
+//! the stability regimes.
+
+use super::cost::{chart_scene, cost_and_accuracy, step_sweep, v_curve};
+use super::regimes::{self, Regime};
+use super::{COMPARED, Outcome};
+use crate::diff::Method;
+use plotters::prelude::*;
+use std::path::{Path, PathBuf};
+
+/// Values at or below this are drawn at it (a log axis has no 0).
+const DRAWN_ZERO: f64 = 1e-17;
+
+struct Series {
+    name: String,
+    points: Vec<(f64, f64)>,
+    color: RGBColor,
+    line: bool,
+}
+
+const COLORS: [RGBColor; 6] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(90, 90, 90),
+];
+
+fn color(m: Method) -> RGBColor {
+    match m {
+        Method::Analytic => COLORS[0],
+        Method::Dual => COLORS[5],
+        Method::FdCentral => COLORS[1],
+        Method::FdFivePoint => COLORS[2],
+        Method::FdRichardson => COLORS[3],
+    }
+}
+
+fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) =
+        values.filter(|v| v.is_finite() && *v > 0.0).fold((f64::INFINITY, 0.0f64), |(a, b), v| (a.min(v), b.max(v)));
+    if lo > hi { (1e-17, 1.0) } else { (lo / 3.0, hi * 3.0) }
+}
+
+type Draw = Result<(), Box<dyn std::error::Error>>;
+
+/// A log–log chart; `vlines` are marked steps, `hline` the rounding floor, `named` the
+/// points where a method returned a named error (drawn as triangles on the top edge).
+fn log_log(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+    vlines: &[(f64, String, RGBColor)],
+    hline: Option<(f64, String)>,
+    named: &[(f64, String, RGBColor)],
+) -> Draw {
+    let root = SVGBackend::new(path, (900, 600)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let xs = series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.0))
+        .chain(vlines.iter().map(|v| v.0))
+        .chain(named.iter().map(|n| n.0));
+    let ys = series.iter().flat_map(|s| s.points.iter().map(|p| p.1)).chain(hline.iter().map(|h| h.0));
+    let (x0, x1) = range(xs);
+    let (y0, y1) = range(ys);
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 22))
+        .margin(12)
+        .x_label_area_size(50)
+        .y_label_area_size(80)
+        .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())?;
+    chart
+        .configure_mesh()
+        .x_desc(x_label)
+        .y_desc(y_label)
+        .x_label_formatter(&|x| format!("{x:.0e}"))
+        .y_label_formatter(&|y| format!("{y:.0e}"))
+        .draw()?;
+    for s in series {
+        let c = s.color;
+        let pts: Vec<(f64, f64)> =
+            s.points.iter().filter(|p| p.0 > 0.0 && p.1.is_finite()).map(|&(x, y)| (x, y.max(y0))).collect();
+        if s.line {
+            chart
+                .draw_series(LineSeries::new(pts.clone(), c.stroke_width(2)))?
+                .label(s.name.clone())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+            chart.draw_series(pts.iter().map(|p| Circle::new(*p, 3, c.filled())))?;
+        } else {
+            chart
+                .draw_series(pts.iter().map(|p| Circle::new(*p, 6, c.filled())))?
+                .label(s.name.clone())
+                .legend(move |(x, y)| Circle::new((x + 10, y), 5, c.filled()));
+        }
+    }
+    for (x, label, c) in vlines {
+        let c = *c;
+        chart
+            .draw_series(LineSeries::new(vec![(*x, y0), (*x, y1)], c.stroke_width(1)))?
+            .label(label.clone())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c));
+    }
+    if let Some((y, label)) = hline {
+        chart
+            .draw_series(LineSeries::new(vec![(x0, y), (x1, y)], BLACK.stroke_width(1)))?
+            .label(label)
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
+    }
+    if !named.is_empty() {
+        for (x, label, c) in named {
+            let c = *c;
+            chart
+                .draw_series(std::iter::once(TriangleMarker::new((*x, y1 / 1.5), 6, c.filled())))?
+                .label(label.clone())
+                .legend(move |(x, y)| TriangleMarker::new((x + 10, y), 5, c.filled()));
+        }
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::LowerRight)
+        .draw()?;
+    root.present()?;
+    Ok(())
+}
+
+fn regime_chart(dir: &Path, r: &Regime) -> Result<PathBuf, Box<dyn std::error::Error>> {
+    let path = dir.join(format!("stability-{}.svg", r.name));
+    // Signed parameters (the knots): plot |x|, inside and outside as separate series.
+    let signed = r.points.iter().any(|p| p.x < 0.0);
+    let mut series = Vec::new();
+    let mut named = Vec::new();
+    for (mi, &m) in COMPARED.iter().enumerate() {
+        for side in if signed { vec![-1.0, 1.0] } else { vec![1.0] } {
+            let pts: Vec<(f64, f64)> = r
+                .points
+                .iter()
+                .filter(|p| !signed || p.x * side > 0.0 || (p.x == 0.0 && side < 0.0))
+                .filter_map(|p| {
+                    let o = p.outcomes.as_ref().ok()?;
+                    match &o[mi].1 {
+                        Outcome::Value { error, .. } => {
+                            Some((if p.x == 0.0 { DRAWN_ZERO * 10.0 } else { p.x.abs() }, error.max(DRAWN_ZERO)))
+                        }
+                        Outcome::Named(_) => None,
+                    }
+                })
+                .collect();
+            let name = if signed {
+                format!("{} ({})", m.name(), if side < 0.0 { "inside" } else { "outside" })
+            } else {
+                m.name().to_string()
+            };
+            let mut c = color(m);
+            if side > 0.0 && signed {
+                c = RGBColor(c.0 / 2, c.1 / 2, c.2 / 2);
+            }
+            series.push(Series { name, points: pts, color: c, line: true });
+        }
+        if let Some(p) = r
+            .points
+            .iter()
+            .filter(|p| p.x.is_finite())
+            .find(|p| p.outcomes.as_ref().is_ok_and(|o| matches!(o[mi].1, Outcome::Named(_))))
+        {
+            let Ok(o) = &p.outcomes else { unreachable!() };
+            let Outcome::Named(e) = &o[mi].1 else { unreachable!() };
+            let short: String = e.split(':').next().unwrap_or(e).chars().take(48).collect();
+            named.push((
+                if p.x == 0.0 { DRAWN_ZERO * 10.0 } else { p.x.abs() },
+                format!("{} from here on: {short}", m.name()),
+                color(m),
+            ));
+        }
+    }
+    let floor = Series {
+        name: "rounding floor of the reference".into(),
+        points: r
+            .points
+            .iter()
+            .filter(|p| p.floor > 0.0 && p.x.is_finite())
+            .map(|p| (if p.x == 0.0 { DRAWN_ZERO * 10.0 } else { p.x.abs() }, p.floor))
+            .collect(),
+        color: BLACK,
+        line: true,
+    };
+    series.push(floor);
+    log_log(&path, r.title, r.x_label, r.y_label, &series, &[], None, &named)?;
+    Ok(path)
+}
+
+/// Writes every chart into `dir`; returns the files written.
+pub fn write_all(dir: &Path) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
+    std::fs::create_dir_all(dir)?;
+    let mut written = Vec::new();
+    let (scene, points) = chart_scene();
+    let (costs, floor) = cost_and_accuracy(&scene, &points, 0.2);
+    let central_ns = costs.iter().find(|c| c.method == Method::FdCentral).map_or(1.0, |c| c.ns_per_point);
+    let sweep = step_sweep(&scene, &points[..16]);
+    let mut series = vec![Series {
+        name: "fd-central over its step (×2⁻¹² … ×2¹²)".into(),
+        points: sweep.iter().map(|(_, c, _)| (central_ns, c.max(DRAWN_ZERO))).collect(),
+        color: RGBColor(255, 200, 150),
+        line: false,
+    }];
+    series.extend(costs.iter().filter(|c| c.method != Method::Dual).map(|c| Series {
+        name: format!("{} (median)", c.method.name()),
+        points: vec![(c.ns_per_point, c.median_error.max(DRAWN_ZERO))],
+        color: color(c.method),
+        line: false,
+    }));
+    let path = dir.join("accuracy-vs-cost.svg");
+    log_log(
+        &path,
+        "Accuracy against cost: ∇T on 1,000 particles, 64 points (dual is the reference)",
+        "ns per point",
+        "relative error of ∇T against dual",
+        &series,
+        &[],
+        Some((floor, "rounding floor (32 ε × scale of the terms)".into())),
+        &[],
+    )?;
+    written.push(path);
+
+    let (rows, chosen_c, chosen_5) = v_curve(&scene, points[0], 1);
+    let path = dir.join("fd-v-curve.svg");
+    log_log(
+        &path,
+        "fd error against step (∂T/∂x at one point)",
+        "step h / L",
+        "relative error",
+        &[
+            Series {
+                name: "central".into(),
+                points: rows.iter().map(|r| (r.0, r.1.max(DRAWN_ZERO))).collect(),
+                color: color(Method::FdCentral),
+                line: true,
+            },
+            Series {
+                name: "5-point".into(),
+                points: rows.iter().map(|r| (r.0, r.2.max(DRAWN_ZERO))).collect(),
+                color: color(Method::FdFivePoint),
+                line: true,
+            },
+        ],
+        &[
+            (chosen_c, "central: chosen step ε^(1/3) L".into(), color(Method::FdCentral)),
+            (chosen_5, "5-point: chosen step ε^(1/5) L".into(), color(Method::FdFivePoint)),
+        ],
+        None,
+        &[],
+    )?;
+    written.push(path);
+    for r in regimes::all() {
+        written.push(regime_chart(dir, &r)?);
+    }
+    Ok(written)
+}

@@ -11,12 +11,7 @@ use crate::error::FieldError;
 use crate::model::Scene;
 
 /// The methods compared against the dual reference.
-pub const COMPARED: [Method; 4] = [
-    Method::Analytic,
-    Method::FdCentral,
-    Method::FdFivePoint,
-    Method::FdRichardson,
-];
+pub const COMPARED: [Method; 4] = [Method::Analytic, Method::FdCentral, Method::FdFivePoint, Method::FdRichardson];
 
 /// |g − g_ref|_∞ / |g_ref|_∞ for the gradient of T.
 pub fn relative_error(g: [f64; 3], reference: [f64; 3]) -> f64 {
@@ -35,23 +30,14 @@ pub enum Outcome {
 }
 
 /// The reference and every compared method at `point`.
-pub fn compare(
-    scene: &Scene,
-    point: [f64; 3],
-) -> Result<(FieldGradients, f64, Vec<(Method, Outcome)>), FieldError> {
+pub fn compare(scene: &Scene, point: [f64; 3]) -> Result<(FieldGradients, f64, Vec<(Method, Outcome)>), FieldError> {
     let reference = dual::gradients(scene, point)?;
     let g = reference.grad_T();
     let norm = g.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     let a = analytic::gradients(scene, point)?;
-    let floor =
-        AGREEMENT_ULPS * f64::EPSILON * a.error[0].iter().fold(0.0f64, |m, x| m.max(*x)) / norm;
-    let mut out = vec![(
-        Method::Analytic,
-        Outcome::Value {
-            error: relative_error(a.result.grad_T(), g),
-            bound: floor,
-        },
-    )];
+    let floor = AGREEMENT_ULPS * f64::EPSILON * a.error[0].iter().fold(0.0f64, |m, x| m.max(*x)) / norm;
+    let mut out =
+        vec![(Method::Analytic, Outcome::Value { error: relative_error(a.result.grad_T(), g), bound: floor })];
     for (m, stencil) in [
         (Method::FdCentral, fd::Stencil::Central),
         (Method::FdFivePoint, fd::Stencil::FivePoint),

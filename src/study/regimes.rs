@@ -36,16 +36,8 @@ fn eos() -> Eos {
 
 fn gradient_point(x: f64, scene: &Scene, p: [f64; 3]) -> RegimePoint {
     match compare(scene, p) {
-        Ok((_, floor, outcomes)) => RegimePoint {
-            x,
-            floor,
-            outcomes: Ok(outcomes),
-        },
-        Err(e) => RegimePoint {
-            x,
-            floor: 0.0,
-            outcomes: Err(e.to_string()),
-        },
+        Ok((_, floor, outcomes)) => RegimePoint { x, floor, outcomes: Ok(outcomes) },
+        Err(e) => RegimePoint { x, floor: 0.0, outcomes: Err(e.to_string()) },
     }
 }
 
@@ -67,9 +59,7 @@ pub const RING_POINT: [f64; 3] = [TAU0, 0.05 * H, 0.03 * H];
 /// (a) γ at the point from 1.5 to 10⁴, by bisection on the ring's speed; then one speed
 /// past ṽ = 1, where every method meets the named error.
 pub fn vtilde_to_one() -> Regime {
-    let vt = |speed: f64| {
-        fields(&ring(speed), RING_POINT[0], RING_POINT[1], RING_POINT[2]).map(|f| f.vtilde)
-    };
+    let vt = |speed: f64| fields(&ring(speed), RING_POINT[0], RING_POINT[1], RING_POINT[2]).map(|f| f.vtilde);
     let mut points = Vec::new();
     for gamma in [1.5f64, 3.0, 10.0, 30.0, 100.0, 300.0, 1e3, 3e3, 1e4] {
         let target = (1.0 - 1.0 / (gamma * gamma)).sqrt();
@@ -82,28 +72,19 @@ pub fn vtilde_to_one() -> Regime {
             }
         }
         let scene = ring(lo);
-        let g = fields(&scene, RING_POINT[0], RING_POINT[1], RING_POINT[2])
-            .map(|f| f.gamma)
-            .unwrap_or(gamma);
+        let g = fields(&scene, RING_POINT[0], RING_POINT[1], RING_POINT[2]).map(|f| f.gamma).unwrap_or(gamma);
         points.push(gradient_point(g, &scene, RING_POINT));
     }
     points.push(gradient_point(f64::INFINITY, &ring(0.95), RING_POINT));
     Regime {
-        name: "vtilde",
-        title: "(a) ṽ → 1",
-        x_label: "γ at the point",
-        y_label: "relative error of ∇T",
-        points,
+        name: "vtilde", title: "(a) ṽ → 1", x_label: "γ at the point", y_label: "relative error of ∇T", points
     }
 }
 
 /// A few particles; the point approaches the first along a fixed direction.
 pub fn cluster() -> Scene {
     let ps = vec![
-        Particle {
-            acceleration: [0.1, -0.05],
-            ..Particle::new([0.0, 0.0], [0.6, 0.3], 1.0)
-        },
+        Particle { acceleration: [0.1, -0.05], ..Particle::new([0.0, 0.0], [0.6, 0.3], 1.0) },
         Particle::new([0.5, 0.2], [-0.3, 0.5], 0.8),
         Particle::new([-0.4, 0.5], [0.2, -0.6], 1.2),
         Particle::new([0.3, -0.6], [0.0, 0.0], 0.9),
@@ -119,11 +100,7 @@ pub fn approach_particle() -> Regime {
     let mut points: Vec<RegimePoint> = (1..=14)
         .map(|k| {
             let d = 10f64.powi(-k);
-            gradient_point(
-                d,
-                &scene,
-                [TAU0, d * H * DIRECTION[0], d * H * DIRECTION[1]],
-            )
+            gradient_point(d, &scene, [TAU0, d * H * DIRECTION[0], d * H * DIRECTION[1]])
         })
         .collect();
     points.push(gradient_point(0.0, &scene, [TAU0, 0.0, 0.0]));
@@ -154,11 +131,7 @@ pub fn cross_knot(knot: f64) -> Regime {
         .collect();
     Regime {
         name: if knot < 2.0 { "knot1" } else { "knot2" },
-        title: if knot < 2.0 {
-            "(c) crossing the knot q = 1"
-        } else {
-            "(c) approaching the support edge q = 2"
-        },
+        title: if knot < 2.0 { "(c) crossing the knot q = 1" } else { "(c) approaching the support edge q = 2" },
         x_label: "q − knot (signed)",
         y_label: "relative error of ∇T",
         points,
@@ -169,26 +142,15 @@ pub fn cross_knot(knot: f64) -> Regime {
 /// or the named error. Uncertainty handed to the normal as in `derivcheck normals`.
 fn normal_point(x: f64, scene: &Scene, p: [f64; 3]) -> RegimePoint {
     let Ok(reference) = dual::gradients(scene, p) else {
-        return RegimePoint {
-            x,
-            floor: 0.0,
-            outcomes: Err("reference undefined".into()),
-        };
+        return RegimePoint { x, floor: 0.0, outcomes: Err("reference undefined".into()) };
     };
     let Ok(a) = analytic::gradients(scene, p) else {
-        return RegimePoint {
-            x,
-            floor: 0.0,
-            outcomes: Err("analytic undefined".into()),
-        };
+        return RegimePoint { x, floor: 0.0, outcomes: Err("analytic undefined".into()) };
     };
     let rounding = a.error[0].map(|e| AGREEMENT_ULPS * f64::EPSILON * e);
     let n_ref = covariant_unit_normal(reference.grad_T(), rounding);
-    let floor = rounding.iter().fold(0.0f64, |m, x| m.max(*x))
-        / reference
-            .grad_T()
-            .iter()
-            .fold(0.0f64, |m, x| m.max(x.abs()));
+    let floor =
+        rounding.iter().fold(0.0f64, |m, x| m.max(*x)) / reference.grad_T().iter().fold(0.0f64, |m, x| m.max(x.abs()));
     let mut outcomes = Vec::new();
     let mut judge = |m: Method, grad: Result<([f64; 3], [f64; 3]), String>| {
         let outcome = match grad {
@@ -202,9 +164,7 @@ fn normal_point(x: f64, scene: &Scene, p: [f64; 3]) -> RegimePoint {
                     }
                 }
                 (Err(e), _) => Outcome::Named(e.to_string()),
-                (Ok(_), Err(e)) => {
-                    Outcome::Named(format!("defined, but the reference normal is not: {e}"))
-                }
+                (Ok(_), Err(e)) => Outcome::Named(format!("defined, but the reference normal is not: {e}")),
             },
         };
         outcomes.push((m, outcome));
@@ -217,17 +177,11 @@ fn normal_point(x: f64, scene: &Scene, p: [f64; 3]) -> RegimePoint {
     ] {
         judge(
             m,
-            fd::estimate(scene, p, stencil, None)
-                .map(|f| (f.result.grad_T(), f.error[0]))
-                .map_err(|e| e.to_string()),
+            fd::estimate(scene, p, stencil, None).map(|f| (f.result.grad_T(), f.error[0])).map_err(|e| e.to_string()),
         );
     }
     match n_ref {
-        Ok(_) => RegimePoint {
-            x,
-            floor,
-            outcomes: Ok(outcomes),
-        },
+        Ok(_) => RegimePoint { x, floor, outcomes: Ok(outcomes) },
         Err(e) => RegimePoint {
             x,
             floor,
@@ -245,32 +199,22 @@ pub fn converging_ring(u: f64) -> Scene {
     let ps = (0..6)
         .map(|k| {
             let a = k as f64 * std::f64::consts::PI / 3.0;
-            Particle::new(
-                [0.9 * H * a.cos(), 0.9 * H * a.sin()],
-                [-u * a.cos(), -u * a.sin()],
-                1.0,
-            )
+            Particle::new([0.9 * H * a.cos(), 0.9 * H * a.sin()], [-u * a.cos(), -u * a.sin()], 1.0)
         })
         .collect();
     Scene::new(TAU0, H, eos(), ps).expect("valid ring")
 }
 
 /// The converging speed u* at which ∂τT = 0 at the centre (compression balancing the
-/// Bjorken 1/τ dilution); ∇T = 0 there by symmetry, so ∂T = 0.
+/// Bjorken 1/τ dilution); ∇T = 0 there by symmetry, so ∂T = 0. ∂τT < 0 at rest and > 0
+/// at u = 0.3; it turns negative again at high speed (γ grows), so the bracket is [0, 0.4].
 pub fn stationary_speed() -> f64 {
-    let d_tau_t = |u: f64| {
-        dual::gradients(&converging_ring(u), [TAU0, 0.0, 0.0])
-            .map(|g| g.grad_T()[0])
-            .unwrap_or(f64::NAN)
-    };
-    let (mut lo, mut hi) = (0.0, 0.85);
+    let d_tau_t =
+        |u: f64| dual::gradients(&converging_ring(u), [TAU0, 0.0, 0.0]).map(|g| g.grad_T()[0]).unwrap_or(f64::NAN);
+    let (mut lo, mut hi) = (0.0, 0.4);
     for _ in 0..200 {
         let mid = 0.5 * (lo + hi);
-        if d_tau_t(mid) < 0.0 {
-            lo = mid
-        } else {
-            hi = mid
-        }
+        if d_tau_t(mid) < 0.0 { lo = mid } else { hi = mid }
     }
     0.5 * (lo + hi)
 }
@@ -302,13 +246,7 @@ pub fn vanishing_gradient() -> Regime {
 
 /// One particle at rest: (∂τT)² − |∇T|² changes sign at q* where |∇W|/W = 1/τ.
 pub fn lone_particle() -> Scene {
-    Scene::new(
-        TAU0,
-        H,
-        eos(),
-        vec![Particle::new([0.0, 0.0], [0.0, 0.0], 1.0)],
-    )
-    .expect("valid")
+    Scene::new(TAU0, H, eos(), vec![Particle::new([0.0, 0.0], [0.0, 0.0], 1.0)]).expect("valid")
 }
 
 pub fn null_distance() -> f64 {
@@ -322,11 +260,7 @@ pub fn null_distance() -> f64 {
     let (mut lo, mut hi) = (0.01 * H, 1.999 * H);
     for _ in 0..200 {
         let mid = 0.5 * (lo + hi);
-        if m(mid).is_ok_and(|v| v > 0.0) {
-            lo = mid
-        } else {
-            hi = mid
-        }
+        if m(mid).is_ok_and(|v| v > 0.0) { lo = mid } else { hi = mid }
     }
     0.5 * (lo + hi)
 }
@@ -362,12 +296,5 @@ pub fn null_surface() -> Regime {
 }
 
 pub fn all() -> Vec<Regime> {
-    vec![
-        vtilde_to_one(),
-        approach_particle(),
-        cross_knot(1.0),
-        cross_knot(2.0),
-        vanishing_gradient(),
-        null_surface(),
-    ]
+    vec![vtilde_to_one(), approach_particle(), cross_knot(1.0), cross_knot(2.0), vanishing_gradient(), null_surface()]
 }

@@ -15,26 +15,20 @@ fn particle(spread: f64, bulk: bool) -> impl Strategy<Value = Particle> {
         0.3..2.0f64,
         (0.5..1.5f64, -0.3..0.3f64),
     )
-        .prop_map(
-            move |((rr, ra), (rest, speed, va), (am, aa), nu, (sos, rate))| {
-                let at_rest = rest < 0.1;
-                let r = spread * rr.sqrt();
-                let speed = if at_rest { 0.0 } else { speed };
-                Particle {
-                    position: [r * ra.cos(), r * ra.sin()],
-                    velocity: [speed * va.cos(), speed * va.sin()],
-                    // At rest with an acceleration |v(τ)| has a kink at τ0; that case has its own test.
-                    acceleration: if at_rest {
-                        [0.0; 2]
-                    } else {
-                        [am * aa.cos(), am * aa.sin()]
-                    },
-                    nu,
-                    s_over_sigma: if bulk { sos } else { 1.0 },
-                    s_over_sigma_rate: if bulk { rate } else { 0.0 },
-                }
-            },
-        )
+        .prop_map(move |((rr, ra), (rest, speed, va), (am, aa), nu, (sos, rate))| {
+            let at_rest = rest < 0.1;
+            let r = spread * rr.sqrt();
+            let speed = if at_rest { 0.0 } else { speed };
+            Particle {
+                position: [r * ra.cos(), r * ra.sin()],
+                velocity: [speed * va.cos(), speed * va.sin()],
+                // At rest with an acceleration |v(τ)| has a kink at τ0; that case has its own test.
+                acceleration: if at_rest { [0.0; 2] } else { [am * aa.cos(), am * aa.sin()] },
+                nu,
+                s_over_sigma: if bulk { sos } else { 1.0 },
+                s_over_sigma_rate: if bulk { rate } else { 0.0 },
+            }
+        })
 }
 
 /// Scenes of 1–`max_n` particles, τ0 in [0.2, 10], h in [0.3, 2], κ in [0.5, 5].
@@ -42,15 +36,8 @@ pub fn scene(max_n: usize, bulk: bool) -> impl Strategy<Value = Scene> {
     (1..=max_n, 0.2..10.0f64, 0.3..2.0f64, 0.5..5.0f64).prop_flat_map(move |(n, tau0, h, kappa)| {
         let spread = 0.8 * (n as f64).sqrt();
         proptest::collection::vec(particle(spread, bulk), n).prop_map(move |ps| {
-            let ps = ps
-                .into_iter()
-                .map(|p| Particle {
-                    position: p.position.map(|c| c * h),
-                    ..p
-                })
-                .collect();
-            Scene::new(tau0, h, Eos::Conformal(Conformal { kappa }), ps)
-                .expect("strategy makes valid scenes")
+            let ps = ps.into_iter().map(|p| Particle { position: p.position.map(|c| c * h), ..p }).collect();
+            Scene::new(tau0, h, Eos::Conformal(Conformal { kappa }), ps).expect("strategy makes valid scenes")
         })
     })
 }
@@ -78,26 +65,13 @@ pub fn spot() -> impl Strategy<Value = Spot> {
 
 /// (particle selector, spot, direction, Δτ as a fraction of its allowed range).
 pub fn point_spec() -> impl Strategy<Value = (prop::sample::Index, Spot, f64, f64)> {
-    (
-        any::<prop::sample::Index>(),
-        spot(),
-        0.0..2.0 * PI,
-        -1.0..1.0f64,
-    )
+    (any::<prop::sample::Index>(), spot(), 0.0..2.0 * PI, -1.0..1.0f64)
 }
 
 /// The point (τ, x, y) a spec names in a scene. Δτ stays within ±0.1 (and τ > 0.8 τ0), so
 /// |v_i(τ)| < 0.95 + 0.3·0.1 < 1.
-pub fn point(
-    scene: &Scene,
-    (idx, spot, dir, dtau): (prop::sample::Index, Spot, f64, f64),
-) -> [f64; 3] {
-    let dt = dtau
-        * if dtau < 0.0 {
-            (0.2 * scene.tau0).min(0.1)
-        } else {
-            0.1
-        };
+pub fn point(scene: &Scene, (idx, spot, dir, dtau): (prop::sample::Index, Spot, f64, f64)) -> [f64; 3] {
+    let dt = dtau * if dtau < 0.0 { (0.2 * scene.tau0).min(0.1) } else { 0.1 };
     let p = &scene.particles[idx.index(scene.particles.len())];
     let r = p.position_at(dt);
     let q = match spot {
@@ -105,11 +79,7 @@ pub fn point(
         Spot::Inside(q) => q,
         Spot::NearKnot { knot, offset } => knot * (1.0 + offset),
     };
-    [
-        scene.tau0 + dt,
-        r[0] + q * scene.h * dir.cos(),
-        r[1] + q * scene.h * dir.sin(),
-    ]
+    [scene.tau0 + dt, r[0] + q * scene.h * dir.cos(), r[1] + q * scene.h * dir.sin()]
 }
 
 pub fn conformal(kappa: f64) -> Eos {
