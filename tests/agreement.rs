@@ -9,6 +9,7 @@ use derivcheck::diff::{dual, fd};
 use derivcheck::error::FieldError;
 use derivcheck::model::{Particle, Scene};
 use proptest::prelude::*;
+use proptest::test_runner::TestCaseError;
 
 /// Points where a field is legitimately undefined (ṽ ≥ 1 from overlapping fast particles, or
 /// an fd stencil leaving the support) are skipped; every other outcome is checked.
@@ -16,31 +17,28 @@ fn skip(e: &FieldError) -> bool {
     matches!(e, FieldError::VtildeNotSubluminal { .. } | FieldError::FdDomain(_))
 }
 
+fn agree(scene: &Scene, p: [f64; 3]) -> Result<(), TestCaseError> {
+    match check_point(scene, p) {
+        Ok(d) => prop_assert!(d.is_empty(), "{}", d[0]),
+        Err(e) => {
+            prop_assert!(skip(&e), "unexpected error {}", e);
+            prop_assume!(false);
+        }
+    }
+    Ok(())
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 1000, ..ProptestConfig::default() })]
 
     #[test]
     fn analytic_dual_fd_agree_ideal(scene in scene(40, false), spec in point_spec()) {
-        let p = point(&scene, spec);
-        match check_point(&scene, p) {
-            Ok(d) => prop_assert!(d.is_empty(), "{}", d[0]),
-            Err(e) => {
-                prop_assert!(skip(&e), "unexpected error {}", e);
-                prop_assume!(false);
-            }
-        }
+        agree(&scene, point(&scene, spec))?;
     }
 
     #[test]
     fn analytic_dual_fd_agree_bulk(scene in scene(40, true), spec in point_spec()) {
-        let p = point(&scene, spec);
-        match check_point(&scene, p) {
-            Ok(d) => prop_assert!(d.is_empty(), "{}", d[0]),
-            Err(e) => {
-                prop_assert!(skip(&e), "unexpected error {}", e);
-                prop_assume!(false);
-            }
-        }
+        agree(&scene, point(&scene, spec))?;
     }
 }
 

@@ -3,7 +3,7 @@
 
 use super::ideal::{SUM_INDEX_READING, dvtilde_dtau_terms, spatial_gradient_lines, temporal_last_line};
 use super::terms::{G::*, K, P::*, term};
-use super::{Check, Domain, Entry, Group, Reading, Truth, line};
+use super::{Check, Domain, Entry, Group, Reading, Truth, line, single};
 
 const FIRST_TERM_321: &str = r"\frac{1}{\tau \gamma_\alpha} \sum_i \nu_i \left(\frac{s}{\sigma} \right)_i(t) \nabla_i W(|\mathbf{r} - \mathbf{r}_j|)";
 
@@ -12,15 +12,10 @@ fn first_term_321() -> super::terms::Term {
 }
 
 fn first_line_323() -> super::Line {
-    line(
+    single(
         r"\frac{\partial}{\partial \tau} \left[\sum_i \nu_i \left(\frac{s}{\sigma} \right)_i(t) W(|\mathbf{r} - \mathbf{r}_j|) \right]",
         Truth::Sph(DSStarDTau),
-        vec![term(
-            1.0,
-            &[DSStarDTau],
-            None,
-            r"\frac{\partial}{\partial \tau} \left[\sum_i \nu_i \left(\frac{s}{\sigma} \right)_i(t) W(|\mathbf{r} - \mathbf{r}_j|) \right]",
-        )],
+        &[DSStarDTau],
     )
 }
 

@@ -2,7 +2,7 @@
 //! (s/σ)_i = 1, so s* = σ*; checked on ideal scenes.
 
 use super::terms::{G::*, K, P::*, term};
-use super::{Check, Domain, Entry, Group, Line, Truth, line, side_claim};
+use super::{Check, Domain, Entry, Group, Line, Truth, line, side_claim, single};
 
 /// The reading of sums printed as Σ_i ν_i … W(|r − r_j|) (index j where i is meant).
 pub const SUM_INDEX_READING: &str = "Sums printed Σ_i ν_i … W(|r − r_j|) run over particles i with kernel W(|r − r_i|) (the j is read as i). ∇ and ∇_i W are the gradient with respect to the field point r at fixed τ (DESIGN.md); reading ∇_i as ∂/∂r_i, the particle position, flips every kernel gradient and is reported as the other convention. Unsubscripted |v⃗|, v⃗ and σ inside a sum over i are particle i's.";
@@ -10,30 +10,16 @@ pub const SUM_INDEX_READING: &str = "Sums printed Σ_i ν_i … W(|r − r_j|) r
 /// Eq. 309 (and 320): the spatial gradient of T.
 pub fn spatial_gradient_lines() -> Vec<Line> {
     vec![
-        line(
+        single(
             r"\left(\frac{\partial T_\alpha}{\partial x}, \frac{\partial T_\alpha}{\partial y} \right)",
             Truth::Sph(GradT),
-            vec![term(
-                1.0,
-                &[GradT],
-                None,
-                r"\left(\frac{\partial T_\alpha}{\partial x}, \frac{\partial T_\alpha}{\partial y} \right)",
-            )],
+            &[GradT],
         ),
-        line(
-            r"\frac{\partial T_\alpha}{\partial s} \nabla_\alpha s_\alpha",
-            Truth::Sph(GradT),
-            vec![term(1.0, &[DTdS, GradS], None, r"\frac{\partial T_\alpha}{\partial s} \nabla_\alpha s_\alpha")],
-        ),
-        line(
+        single(r"\frac{\partial T_\alpha}{\partial s} \nabla_\alpha s_\alpha", Truth::Sph(GradT), &[DTdS, GradS]),
+        single(
             r"\frac{\partial T_\alpha}{\partial s} \nabla_\alpha \left(\frac{1}{\tau \gamma_\alpha} s_\alpha^* \right)",
             Truth::Sph(GradT),
-            vec![term(
-                1.0,
-                &[DTdS, GradOfSStarOverTauGamma],
-                None,
-                r"\frac{\partial T_\alpha}{\partial s} \nabla_\alpha \left(\frac{1}{\tau \gamma_\alpha} s_\alpha^* \right)",
-            )],
+            &[DTdS, GradOfSStarOverTauGamma],
         ),
     ]
 }
@@ -137,11 +123,7 @@ pub fn entries() -> Vec<Entry> {
             r"\gamma = \frac{1}{\sqrt{1 - \tilde{v}^2}}",
             "Definition of the field γ from ṽ.",
             "γ is the field built from ṽ (not particle α's own 1/sqrt(1 − |v_α|²), which differs from γ(r_α) in general). Checked: the printed form equals the γ the rest of the excerpt differentiates.",
-            Check::Lines(vec![line(
-                r"\frac{1}{\sqrt{1 - \tilde{v}^2}}",
-                Truth::Sph(Gamma),
-                vec![term(1.0, &[GammaOfVtilde], None, r"\frac{1}{\sqrt{1 - \tilde{v}^2}}")],
-            )]),
+            Check::Lines(vec![single(r"\frac{1}{\sqrt{1 - \tilde{v}^2}}", Truth::Sph(Gamma), &[GammaOfVtilde])]),
         ),
         e(
             "312",
@@ -197,15 +179,10 @@ pub fn entries() -> Vec<Entry> {
             "The spatial gradients of γ and of ṽ.",
             "As Eq. 313; the nested sum re-uses the index i and is read as a separate index j, Σ_j ν_j ∇W(|r − r_j|) = ∇σ*(r), multiplying W(|r − r_i|) inside the outer sum. The second line is a separate claim (∇ṽ), not a continuation of the first.",
             Check::Lines(vec![
-                line(
+                single(
                     r"\left[\frac{\tilde{v}}{(1 - \tilde{v}^2)^{3/2}} \right] \nabla \tilde{v}",
                     Truth::Sph(GradGamma),
-                    vec![term(
-                        1.0,
-                        &[VtildeFactor, GradVtilde],
-                        None,
-                        r"\left[\frac{\tilde{v}}{(1 - \tilde{v}^2)^{3/2}} \right] \nabla \tilde{v}",
-                    )],
+                    &[VtildeFactor, GradVtilde],
                 ),
                 side_claim(
                     r"\sum_i \nu_i \frac{1}{\sigma_i} \frac{\partial |\mathbf{v}_i|}{\partial \tau} \nabla W(|\mathbf{r} - \mathbf{r}_j|) - \left[\sum_i \nu_i \frac{|\vec{v}|}{\sigma_i^2} \left(\sum_i \nu_i \nabla W(|\mathbf{r} - \mathbf{r}_j|) \right) W(|\mathbf{r} - \mathbf{r}_j|) \right]",
@@ -233,25 +210,15 @@ pub fn entries() -> Vec<Entry> {
             "The time derivative of T through s = s*/(τγ).",
             "∂/∂τ at fixed field point. The brackets are distributed over ∂T/∂s, one term each; line 2's ∂τ(s*/(τγ)) is formed by the quotient rule from the reference ∂τs*, ∂τγ.",
             Check::Lines(vec![
-                line(
+                single(
                     r"\frac{\partial T_\alpha}{\partial s_\alpha} \frac{\partial s_\alpha}{\partial \tau}",
                     Truth::Sph(DTdTau),
-                    vec![term(
-                        1.0,
-                        &[DTdS, DsDTau],
-                        None,
-                        r"\frac{\partial T_\alpha}{\partial s_\alpha} \frac{\partial s_\alpha}{\partial \tau}",
-                    )],
+                    &[DTdS, DsDTau],
                 ),
-                line(
+                single(
                     r"\frac{\partial T_\alpha}{\partial s_\alpha} \frac{\partial}{\partial \tau} \left[\frac{1}{\tau \gamma_\alpha} s_\alpha^* \right]",
                     Truth::Sph(DTdTau),
-                    vec![term(
-                        1.0,
-                        &[DTdS, DTauOfSStarOverTauGamma],
-                        None,
-                        r"\frac{\partial T_\alpha}{\partial s_\alpha} \frac{\partial}{\partial \tau} \left[\frac{1}{\tau \gamma_\alpha} s_\alpha^* \right]",
-                    )],
+                    &[DTdS, DTauOfSStarOverTauGamma],
                 ),
                 line(
                     r"\frac{\partial T_\alpha}{\partial s_\alpha} \left[-\frac{s_\alpha^*}{\gamma_\alpha \tau^2} + \frac{s_\alpha^*}{\tau \gamma_\alpha^2} \frac{\partial \gamma}{\partial \tau} + \frac{1}{\tau \gamma_\alpha} \frac{\partial s_\alpha^*}{\partial \tau} \right]",
@@ -288,7 +255,7 @@ pub fn entries() -> Vec<Entry> {
             "In the ideal case s* = σ*, and its time derivative at a fixed field point.",
             "∇W(|r − r_α|) is the gradient with respect to the field point r (DESIGN.md); dr_α/dτ = v_α(τ). The first two lines and the last three are separate chains (values, then τ-derivatives).",
             Check::Lines(vec![
-                line(r"\sigma_\alpha^*", Truth::Sph(SStar), vec![term(1.0, &[SigmaStar], None, r"\sigma_\alpha^*")]),
+                single(r"\sigma_\alpha^*", Truth::Sph(SStar), &[SigmaStar]),
                 line(
                     r"\sum_i \nu_i W(|\mathbf{r} - \mathbf{r}_j|)",
                     Truth::Sph(SStar),
@@ -327,20 +294,11 @@ pub fn entries() -> Vec<Entry> {
             "A second expression for s, restating s = s*/(τγ) of Eq. 309.",
             "(s/σ)_i = 1 as the text states for the ideal case. Checked for consistency with s = s*/(τγ), the form Eqs. 309, 313 and 315 use.",
             Check::Lines(vec![
-                line(
-                    r"\frac{s_\alpha^*}{\gamma_\alpha}",
-                    Truth::Sph(S),
-                    vec![term(1.0, &[SStar, InvGamma], None, r"\frac{s_\alpha^*}{\gamma_\alpha}")],
-                ),
-                line(
+                single(r"\frac{s_\alpha^*}{\gamma_\alpha}", Truth::Sph(S), &[SStar, InvGamma]),
+                single(
                     r"\frac{\sigma_\alpha^*}{\gamma_\alpha} \left(\frac{s}{\sigma} \right)_i",
                     Truth::Sph(S),
-                    vec![term(
-                        1.0,
-                        &[SigmaStar, InvGamma],
-                        None,
-                        r"\frac{\sigma_\alpha^*}{\gamma_\alpha} \left(\frac{s}{\sigma} \right)_i",
-                    )],
+                    &[SigmaStar, InvGamma],
                 ),
             ]),
         ),
@@ -349,15 +307,10 @@ pub fn entries() -> Vec<Entry> {
             r"\frac{\partial \gamma}{\partial \tau} = \left[\frac{\tilde{v}}{(1 - \tilde{v}^2)^{3/2}} \right] \frac{\partial \tilde{v}}{\partial \tau}",
             "The time derivative of γ.",
             "∂/∂τ at fixed field point.",
-            Check::Lines(vec![line(
+            Check::Lines(vec![single(
                 r"\left[\frac{\tilde{v}}{(1 - \tilde{v}^2)^{3/2}} \right] \frac{\partial \tilde{v}}{\partial \tau}",
                 Truth::Sph(DGammaDTau),
-                vec![term(
-                    1.0,
-                    &[VtildeFactor, DVtildeDTau],
-                    None,
-                    r"\left[\frac{\tilde{v}}{(1 - \tilde{v}^2)^{3/2}} \right] \frac{\partial \tilde{v}}{\partial \tau}",
-                )],
+                &[VtildeFactor, DVtildeDTau],
             )]),
         ),
         e(

@@ -59,6 +59,11 @@ pub fn line(latex: &str, truth: Truth, terms: Vec<Term>) -> Line {
     Line { latex: latex.to_string(), terms, truth, side_claim: false }
 }
 
+/// A line that is one product of reference quantities, printed as `latex`.
+pub fn single(latex: &str, truth: Truth, globals: &[terms::G]) -> Line {
+    line(latex, truth, vec![terms::term(1.0, globals, None, latex)])
+}
+
 pub fn side_claim(latex: &str, truth: Truth, terms: Vec<Term>) -> Line {
     Line { latex: latex.to_string(), terms, truth, side_claim: true }
 }

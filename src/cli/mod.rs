@@ -115,8 +115,9 @@ where
         Some(Command::Normals { scene, method, json }) => normals::run(&scene, method, json),
         Some(Command::Check { scene, at, json }) => verify::check(&scene, &at, json),
         Some(Command::Chart { out }) => match crate::study::chart::write_all(&out) {
-            Ok(files) => {
+            Ok((files, table)) => {
                 files.iter().for_each(|f| println!("{}", f.display()));
+                eprint!("{table}");
                 Ok(())
             }
             Err(e) => Err(Failure { message: format!("{}: {e}", out.display()), code: 2 }),

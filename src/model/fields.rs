@@ -41,12 +41,14 @@ pub fn own_density<D: DualF64>(scene: &Scene, i: usize, tau: D) -> D {
             return;
         }
         let pj = &scene.particles[j];
+        let rj_re = pj.position_at(dt.re());
+        let (dx_re, dy_re) = (ri[0].re() - rj_re[0], ri[1].re() - rj_re[1]);
+        if dx_re * dx_re + dy_re * dy_re >= support2 {
+            return;
+        }
         let rj = pj.position_at(dt);
         let (dx, dy) = (ri[0] - rj[0], ri[1] - rj[1]);
-        let d2 = dx * dx + dy * dy;
-        if d2.re() < support2 {
-            sigma += kernel.w_of_d2(d2) * pj.nu;
-        }
+        sigma += kernel.w_of_d2(dx * dx + dy * dy) * pj.nu;
     });
     sigma
 }
@@ -135,12 +137,16 @@ pub fn fields_with<D: DualF64>(
     let mut kink = None;
     scene.for_each_candidate(tau_re, [x_re, y_re], kernel.support(), |i| {
         let p = &scene.particles[i];
+        // Decide in f64 first (the same operations as the real part below), so that a
+        // dual type pays only for particles in support.
+        let ri_re = p.position_at(dt.re());
+        let (dx_re, dy_re) = (x_re - ri_re[0], y_re - ri_re[1]);
+        if dx_re * dx_re + dy_re * dy_re >= support2 {
+            return;
+        }
         let ri = p.position_at(dt);
         let (dx, dy) = (x - ri[0], y - ri[1]);
         let d2 = dx * dx + dy * dy;
-        if d2.re() >= support2 {
-            return;
-        }
         let nu_w = kernel.w_of_d2(d2) * p.nu;
         sigma_star += nu_w;
         s_star += nu_w * p.s_over_sigma_at(dt);

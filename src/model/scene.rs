@@ -150,30 +150,56 @@ impl Reader<'_> {
             Some(_) => Err(SceneError::WrongType { at: self.at(particle, key), expected: "a number" }),
         }
     }
-
-    fn positive(
-        &self,
-        t: &[(String, Raw)],
-        key: &str,
-        default: Option<f64>,
-        particle: Option<usize>,
-    ) -> Result<f64, SceneError> {
-        let x = self.number(t, key, default, particle)?;
-        if x > 0.0 { Ok(x) } else { Err(SceneError::NotPositive { at: self.at(particle, key), value: x }) }
-    }
 }
 
 impl Scene {
-    /// A validated scene. Use the loaders for files; this checks the same rules.
+    /// A validated scene, by the same rules as a scene file (errors name "<scene>").
     pub fn new(tau0: f64, h: f64, eos: Eos, particles: Vec<Particle>) -> Result<Self, SceneError> {
-        // Validation lives in one place, the file reader: round-trip through it.
-        let scene = Scene { tau0, h, eos, particles, kernel: CubicSpline2D::new(h), cells: None };
-        let text = scene.to_toml();
-        let mut checked = Scene::from_toml_str(&text, "<scene>")?;
-        // to_toml prints shortest round-trip floats, so the values are bit-identical.
-        checked.particles = scene.particles;
-        checked.build_cells();
-        Ok(checked)
+        let file = "<scene>";
+        let at = |particle, key: &str| Location { file: file.into(), particle, key: Some(key.into()) };
+        let Eos::Conformal(Conformal { kappa }) = eos;
+        for (key, x) in [("tau0", tau0), ("h", h), ("eos.kappa", kappa)] {
+            if !x.is_finite() {
+                return Err(SceneError::NonFinite { at: at(None, key) });
+            }
+        }
+        for (i, p) in particles.iter().enumerate() {
+            let values =
+                [p.position[0], p.position[1], p.velocity[0], p.velocity[1], p.acceleration[0], p.acceleration[1]];
+            let values = values.into_iter().chain([p.nu, p.s_over_sigma, p.s_over_sigma_rate]);
+            if let Some((key, _)) = PARTICLE_KEYS.iter().zip(values).find(|(_, x)| !x.is_finite()) {
+                return Err(SceneError::NonFinite { at: at(Some(i), key) });
+            }
+        }
+        Self::validated(tau0, h, eos, particles, file)
+    }
+
+    /// The value rules of DESIGN.md, for files and for `new` alike.
+    fn validated(tau0: f64, h: f64, eos: Eos, particles: Vec<Particle>, file: &str) -> Result<Self, SceneError> {
+        let at = |particle, key: &str| Location { file: file.into(), particle, key: Some(key.into()) };
+        let Eos::Conformal(Conformal { kappa }) = eos;
+        for (key, value) in [("tau0", tau0), ("h", h), ("eos.kappa", kappa)] {
+            if value <= 0.0 {
+                return Err(SceneError::NotPositive { at: at(None, key), value });
+            }
+        }
+        if particles.is_empty() {
+            return Err(SceneError::NoParticles { file: file.to_string() });
+        }
+        for (i, p) in particles.iter().enumerate() {
+            let speed = (p.velocity[0] * p.velocity[0] + p.velocity[1] * p.velocity[1]).sqrt();
+            if speed >= 1.0 {
+                return Err(SceneError::Superluminal { at: at(Some(i), "vx, vy"), speed });
+            }
+            for (key, value) in [("nu", p.nu), ("s_over_sigma", p.s_over_sigma)] {
+                if value <= 0.0 {
+                    return Err(SceneError::NotPositive { at: at(Some(i), key), value });
+                }
+            }
+        }
+        let mut scene = Scene { tau0, h, eos, particles, kernel: CubicSpline2D::new(h), cells: None };
+        scene.build_cells();
+        Ok(scene)
     }
 
     pub fn load(path: &Path) -> Result<Self, SceneError> {
@@ -200,8 +226,8 @@ impl Scene {
     fn from_raw(raw: Raw, file: &str) -> Result<Self, SceneError> {
         let r = Reader { file };
         let top = r.table(&raw, &TOP_KEYS, None, "")?;
-        let tau0 = r.positive(top, "tau0", None, None)?;
-        let h = r.positive(top, "h", None, None)?;
+        let tau0 = r.number(top, "tau0", None, None)?;
+        let h = r.number(top, "h", None, None)?;
         let eos_raw = top
             .iter()
             .find(|(k, _)| k == "eos")
@@ -220,9 +246,6 @@ impl Scene {
         let eos = match kind.as_str() {
             "conformal" => {
                 let kappa = r.number(eos_t, "kappa", None, None).map_err(|e| rename_key(e, "eos.kappa"))?;
-                if kappa <= 0.0 {
-                    return Err(SceneError::NotPositive { at: r.at(None, "eos.kappa"), value: kappa });
-                }
                 Eos::Conformal(Conformal { kappa })
             }
             _ => {
@@ -245,23 +268,16 @@ impl Scene {
         for (i, p) in parts.iter().enumerate() {
             let t = r.table(p, &PARTICLE_KEYS, Some(i), "")?;
             let n = |k: &str, d: Option<f64>| r.number(t, k, d, Some(i));
-            let velocity = [n("vx", None)?, n("vy", None)?];
-            let speed = (velocity[0] * velocity[0] + velocity[1] * velocity[1]).sqrt();
-            if speed >= 1.0 {
-                return Err(SceneError::Superluminal { at: r.at(Some(i), "vx, vy"), speed });
-            }
             particles.push(Particle {
                 position: [n("x", None)?, n("y", None)?],
-                velocity,
+                velocity: [n("vx", None)?, n("vy", None)?],
                 acceleration: [n("ax", Some(0.0))?, n("ay", Some(0.0))?],
-                nu: r.positive(t, "nu", None, Some(i))?,
-                s_over_sigma: r.positive(t, "s_over_sigma", Some(1.0), Some(i))?,
+                nu: n("nu", None)?,
+                s_over_sigma: n("s_over_sigma", Some(1.0))?,
                 s_over_sigma_rate: n("s_over_sigma_rate", Some(0.0))?,
             });
         }
-        let mut scene = Scene { tau0, h, eos, particles, kernel: CubicSpline2D::new(h), cells: None };
-        scene.build_cells();
-        Ok(scene)
+        Self::validated(tau0, h, eos, particles, file)
     }
 
     fn build_cells(&mut self) {

@@ -179,7 +179,7 @@ fn regime_chart(dir: &Path, r: &Regime) -> Result<PathBuf, Box<dyn std::error::E
         }
     }
     let floor = Series {
-        name: "rounding floor of the reference".into(),
+        name: "rounding bound of the reference".into(),
         points: r
             .points
             .iter()
@@ -194,12 +194,28 @@ fn regime_chart(dir: &Path, r: &Regime) -> Result<PathBuf, Box<dyn std::error::E
     Ok(path)
 }
 
-/// Writes every chart into `dir`; returns the files written.
-pub fn write_all(dir: &Path) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
+/// Writes every chart into `dir`; returns the files written and the measured cost table.
+pub fn write_all(dir: &Path) -> Result<(Vec<PathBuf>, String), Box<dyn std::error::Error>> {
     std::fs::create_dir_all(dir)?;
     let mut written = Vec::new();
     let (scene, points) = chart_scene();
     let (costs, floor) = cost_and_accuracy(&scene, &points, 0.2);
+    let analytic_ns = costs.iter().find(|c| c.method == Method::Analytic).map_or(1.0, |c| c.ns_per_point);
+    let mut table = format!(
+        "{:<11} {:>12} {:>14} {:>13} {:>13}\n",
+        "method", "ns/point", "× analytic", "median error", "max error"
+    );
+    for c in &costs {
+        table += &format!(
+            "{:<11} {:>12.0} {:>14.2} {:>13.1e} {:>13.1e}\n",
+            c.method.name(),
+            c.ns_per_point,
+            c.ns_per_point / analytic_ns,
+            c.median_error,
+            c.max_error
+        );
+    }
+    table += &format!("rounding bound of the reference (median): {floor:.1e}\n");
     let central_ns = costs.iter().find(|c| c.method == Method::FdCentral).map_or(1.0, |c| c.ns_per_point);
     let sweep = step_sweep(&scene, &points[..16]);
     let mut series = vec![Series {
@@ -222,7 +238,7 @@ pub fn write_all(dir: &Path) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>>
         "relative error of ∇T against dual",
         &series,
         &[],
-        Some((floor, "rounding floor (32 ε × scale of the terms)".into())),
+        Some((floor, "rounding bound of the reference (32 ε × scale of the terms, median)".into())),
         &[],
     )?;
     written.push(path);
@@ -259,5 +275,5 @@ pub fn write_all(dir: &Path) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>>
     for r in regimes::all() {
         written.push(regime_chart(dir, &r)?);
     }
-    Ok(written)
+    Ok((written, table))
 }
