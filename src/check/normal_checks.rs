@@ -14,6 +14,8 @@ pub const ROTATION_ANGLE: f64 = 2.0;
 /// rounding of those gradients.
 #[derive(Clone, Debug)]
 pub struct NormalSample {
+    /// Index into the samples it was prepared from.
+    pub sample: usize,
     pub grad: [f64; 3],
     pub rotated_grad: [f64; 3],
     pub tol: f64,
@@ -22,7 +24,8 @@ pub struct NormalSample {
 pub fn prepare(samples: &[SphSample]) -> Vec<NormalSample> {
     samples
         .iter()
-        .filter_map(|s| {
+        .enumerate()
+        .filter_map(|(index, s)| {
             let grad = s.ctx.reference.grads[0];
             let (sn, cs) = ROTATION_ANGLE.sin_cos();
             let p = s.point;
@@ -33,9 +36,27 @@ pub fn prepare(samples: &[SphSample]) -> Vec<NormalSample> {
                 return None;
             }
             let rounding: f64 = s.ctx.rounding[0].iter().sum();
-            Some(NormalSample { grad, rotated_grad: rotated.grads[0], tol: tolerance() * (1.0 + rounding / norm) })
+            Some(NormalSample {
+                sample: index,
+                grad,
+                rotated_grad: rotated.grads[0],
+                tol: tolerance() * (1.0 + rounding / norm),
+            })
         })
         .collect()
+}
+
+/// The sample where the properties fail worst for `signs` (its covariant or rotation
+/// residual, in tolerances), if any fails.
+pub fn worst(samples: &[NormalSample], signs: [f64; 3]) -> Option<(&NormalSample, f64)> {
+    samples
+        .iter()
+        .map(|s| {
+            let (c, _, r) = residuals(std::slice::from_ref(s), signs);
+            (s, c.max(r))
+        })
+        .filter(|(_, r)| *r > 1.0)
+        .max_by(|a, b| a.1.total_cmp(&b.1))
 }
 
 /// Largest residuals, relative to the tolerance of each sample, of the three properties

@@ -378,6 +378,32 @@ fn check_normal(r: &mut EquationReport, samples: &Samples, fresh: &Samples) {
     }
     if r.verdict == Verdict::Fails {
         r.enters = repairs_printed.map(|k| k + 1);
+        if let Some((w, rel)) = normal_checks::worst(&ns, PRINTED_SIGNS) {
+            let s = &samples.bulk[w.sample];
+            // A sub-scene still fails if, at the same point, the printed normal is orthogonal
+            // under neither reading or does not rotate with the scene.
+            let small = shrink(&s.scene, s.point, true, |scene| {
+                crate::catalogue::context::SphCtx::new(scene, s.point).is_ok_and(|ctx| {
+                    let one = SphSample {
+                        origin: String::new(),
+                        scene: std::sync::Arc::new(scene.clone()),
+                        point: s.point,
+                        ctx,
+                    };
+                    let prepared = normal_checks::prepare(std::slice::from_ref(&one));
+                    let (c, ct, _) = normal_readings(&prepared, PRINTED_SIGNS);
+                    !prepared.is_empty() && !(c || ct)
+                })
+            });
+            r.worst = Some(Worst {
+                origin: s.origin.clone(),
+                point: s.point,
+                rel_residual: rel * w.tol,
+                particles: s.scene.particles.len(),
+                shrunk_particles: small.particles.len(),
+                shrunk_toml: small.to_toml(),
+            });
+        }
         r.notes.push(format!(
             "the printed normal is orthogonal to the isotherm under neither reading, and rotating the scene by {} rad does not rotate (n_x, n_y) with it",
             normal_checks::ROTATION_ANGLE
