@@ -47,23 +47,26 @@ fn the_cell_list_finds_every_neighbour_at_any_tau() {
             })
             .sum();
         let f = fields(&scene, tau, point[0], point[1]).unwrap();
-        assert!((f.sigma_star - brute).abs() <= 1e-14 * brute, "{} vs {brute}", f.sigma_star);
+        // The same ≤ 400 positive terms summed in another order: at most 400 ε apart.
+        assert!((f.sigma_star - brute).abs() <= 400.0 * f64::EPSILON * brute, "{} vs {brute}", f.sigma_star);
     }
 }
 
+/// The per-scene caches of own densities change nothing: every method's rows are the
+/// uncached gradients to the bit, and the three paths agree within their bounds there.
 #[test]
 fn normals_by_every_method_agree_and_have_the_promised_shape() {
     let scene = uniform_scene(&mut rng(5), 150, 0.8);
-    let rows: Vec<_> = [Method::Analytic, Method::Dual, Method::FdRichardson]
-        .iter()
-        .map(|m| normals_at_particles(&scene, *m, |_| {}))
-        .collect();
-    for i in 0..scene.particles.len() {
-        let (a, d, f) = (rows[0][i].as_ref().unwrap(), rows[1][i].as_ref().unwrap(), rows[2][i].as_ref().unwrap());
-        for k in 0..3 {
-            assert!((a.grad[k] - d.grad[k]).abs() <= 1e-12 * d.grad.iter().fold(0.0f64, |m, x| m.max(x.abs())));
-            assert!((f.grad[k] - d.grad[k]).abs() <= 1e-7 * d.grad.iter().fold(0.0f64, |m, x| m.max(x.abs())));
+    for m in [Method::Analytic, Method::Dual, Method::FdCentral, Method::FdFivePoint, Method::FdRichardson] {
+        let rows = normals_at_particles(&scene, m, |_| {});
+        for (row, p) in rows.iter().zip(&scene.particles) {
+            let point = [scene.tau0, p.position[0], p.position[1]];
+            assert_eq!(row.as_ref().unwrap().grad, m.gradients(&scene, point).unwrap().grad_T(), "{}", m.name());
         }
+    }
+    for p in scene.particles.iter().step_by(5) {
+        let point = [scene.tau0, p.position[0], p.position[1]];
+        assert_eq!(derivcheck::check::agreement::check_point(&scene, point).unwrap(), vec![]);
     }
     let path = temp("normals.toml");
     std::fs::write(&path, scene.to_toml()).unwrap();

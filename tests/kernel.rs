@@ -19,13 +19,19 @@ fn known_values() {
     assert_eq!(k.grad([0.0, 0.0]), [0.0, 0.0]);
 }
 
+/// Across a knot, W and W' change by no more than their slope (W', W'') times the step:
+/// a jump in either would exceed that bound.
 #[test]
 fn value_and_slope_are_continuous_at_the_knots() {
     let k = CubicSpline2D::new(1.0);
+    let norm = k.w_q(0.0);
+    let d = 1e-9;
+    // |W''| ≤ 3·norm, |W'| ≤ 3/4·norm on [0, 2]; rounding adds a few ε·norm.
+    let slack = 8.0 * f64::EPSILON * norm;
     for knot in [1.0, 2.0] {
-        let (below, above) = (knot - 1e-9, knot + 1e-9);
-        assert!((k.w_q(below) - k.w_q(above)).abs() < 1e-8);
-        assert!((k.dw_dq(below) - k.dw_dq(above)).abs() < 1e-8);
+        let (below, above) = (knot - d, knot + d);
+        assert!((k.w_q(below) - k.w_q(above)).abs() <= 2.0 * d * 0.75 * norm + slack);
+        assert!((k.dw_dq(below) - k.dw_dq(above)).abs() <= 2.0 * d * 3.0 * norm + slack);
     }
 }
 

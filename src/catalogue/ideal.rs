@@ -7,6 +7,16 @@ use super::{Check, Domain, Entry, Group, Line, Truth, line, side_claim, single};
 /// The reading of sums printed as Σ_i ν_i … W(|r − r_j|) (index j where i is meant).
 pub const SUM_INDEX_READING: &str = "Sums printed Σ_i ν_i … W(|r − r_j|) run over particles i with kernel W(|r − r_i|) (the j is read as i). ∇ and ∇_i W are the gradient with respect to the field point r at fixed τ (DESIGN.md); reading ∇_i as ∂/∂r_i, the particle position, flips every kernel gradient and is reported as the other convention. Unsubscripted |v⃗|, v⃗ and σ inside a sum over i are particle i's.";
 
+/// The first term of both lines of Eq. 313.
+fn first_term_313() -> super::terms::Term {
+    term(
+        1.0,
+        &[InvTau, InvGamma],
+        Some((&[], K::GradW)),
+        r"\frac{1}{\tau \gamma_\alpha} \sum_i \nu_i \nabla_i W(|\mathbf{r} - \mathbf{r}_j|)",
+    )
+}
+
 /// Eq. 309 (and 320): the spatial gradient of T.
 pub fn spatial_gradient_lines() -> Vec<Line> {
     vec![
@@ -144,12 +154,7 @@ pub fn entries() -> Vec<Entry> {
                     r"\frac{1}{\tau \gamma_\alpha} \sum_i \nu_i \nabla_i W(|\mathbf{r} - \mathbf{r}_j|) - \frac{\nabla \gamma}{\tau \gamma_\alpha} \sum_i \nu_i W(|\mathbf{r} - \mathbf{r}_j|)",
                     Truth::Sph(GradS),
                     vec![
-                        term(
-                            1.0,
-                            &[InvTau, InvGamma],
-                            Some((&[], K::GradW)),
-                            r"\frac{1}{\tau \gamma_\alpha} \sum_i \nu_i \nabla_i W(|\mathbf{r} - \mathbf{r}_j|)",
-                        ),
+                        first_term_313(),
                         term(
                             -1.0,
                             &[GradGamma, InvTau, InvGamma],
@@ -161,15 +166,7 @@ pub fn entries() -> Vec<Entry> {
                 line(
                     r"\frac{1}{\tau \gamma_\alpha} \sum_i \nu_i \nabla_i W(|\mathbf{r} - \mathbf{r}_j|) - s \nabla \gamma",
                     Truth::Sph(GradS),
-                    vec![
-                        term(
-                            1.0,
-                            &[InvTau, InvGamma],
-                            Some((&[], K::GradW)),
-                            r"\frac{1}{\tau \gamma_\alpha} \sum_i \nu_i \nabla_i W(|\mathbf{r} - \mathbf{r}_j|)",
-                        ),
-                        term(-1.0, &[S, GradGamma], None, r"s \nabla \gamma"),
-                    ],
+                    vec![first_term_313(), term(-1.0, &[S, GradGamma], None, r"s \nabla \gamma")],
                 ),
             ]),
         ),
