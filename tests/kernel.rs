@@ -26,7 +26,7 @@ fn value_and_slope_are_continuous_at_the_knots() {
     let k = CubicSpline2D::new(1.0);
     let norm = k.w_q(0.0);
     let d = 1e-9;
-    // |W''| ≤ 3·norm, |W'| ≤ 3/4·norm on [0, 2]; rounding adds a few ε·norm.
+    // Near the knots |W'| ≤ 3/4·norm and |W''| ≤ 3·norm; rounding adds a few ε·norm.
     let slack = 8.0 * f64::EPSILON * norm;
     for knot in [1.0, 2.0] {
         let (below, above) = (knot - d, knot + d);
