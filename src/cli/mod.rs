@@ -40,7 +40,7 @@ pub enum Command {
     },
     /// SVG charts: accuracy against cost, the fd V curve, the stability regimes.
     Chart {
-        #[arg(long, default_value = "charts")]
+        #[arg(long, default_value = "benches/charts")]
         out: PathBuf,
     },
     /// The report over built-in random scenes (the default command).
