@@ -14,8 +14,9 @@ pub const AGREEMENT_ULPS: f64 = 32.0;
 
 /// How far an fd error estimate is trusted: the project's stated accuracy target for
 /// Richardson is "actual error within 10× of its own estimate" (README, measured by
-/// `tests/stability.rs` and the charts: over ~34,000 sampled components the largest ratio
-/// was 1.4 and 0.02% exceeded 1).
+/// `tests/stability.rs`: over ~36,000 sampled components the largest ratio was 7.0, at
+/// points just inside the support edge, where W ∝ (2 − q)³ rounds far worse than the fd
+/// rounding model assumes; elsewhere 1.4).
 pub const FD_ESTIMATE_TRUST: f64 = 10.0;
 
 pub const COMPONENTS: [&str; 3] = ["d_tau", "d_x", "d_y"];
