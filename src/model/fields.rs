@@ -135,6 +135,13 @@ pub fn fields_with<D: DualF64>(
     let support2 = kernel.support() * kernel.support();
     let (mut sigma_star, mut s_star, mut vtilde) = (D::zero(), D::zero(), D::zero());
     let mut kink = None;
+    // Particle quantities depend on τ alone: for a first-order dual they are evaluated on a
+    // one-direction dual in τ and lifted, x + x'·(τ − τ.re), exact to first order (as
+    // `own_density_as` does for σ_i).
+    let first_order = D::NDERIV == 1;
+    let dt64 = num_dual::Dual64::from_re(tau_re).derivative() - scene.tau0;
+    let dtau = tau - tau_re;
+    let lift = |x: num_dual::Dual64| dtau * x.eps + x.re;
     scene.for_each_candidate(tau_re, [x_re, y_re], kernel.support(), |i| {
         let p = &scene.particles[i];
         // Decide in f64 first (the same operations as the real part below), so that a
@@ -144,13 +151,14 @@ pub fn fields_with<D: DualF64>(
         if dx_re * dx_re + dy_re * dy_re >= support2 {
             return;
         }
-        let ri = p.position_at(dt);
+        let ri = if first_order { p.position_at(dt64).map(lift) } else { p.position_at(dt) };
         let (dx, dy) = (x - ri[0], y - ri[1]);
         let d2 = dx * dx + dy * dy;
         let nu_w = kernel.w_of_d2(d2) * p.nu;
         sigma_star += nu_w;
         s_star += nu_w * p.s_over_sigma_at(dt);
-        match p.speed_at(dt, i) {
+        let speed = if first_order { p.speed_at(dt64, i).map(lift) } else { p.speed_at(dt, i) };
+        match speed {
             // A particle at rest for good adds exactly nothing to ṽ; skip its σ_i.
             Ok(speed) if speed.re() == 0.0 => {}
             Ok(speed) => vtilde += nu_w * speed / own_density_as(scene, i, tau, cache),

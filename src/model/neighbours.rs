@@ -14,6 +14,8 @@ pub struct CellList {
     /// `starts[c]..starts[c + 1]` indexes `members` for cell c (counting sort).
     starts: Vec<u32>,
     members: Vec<u32>,
+    /// Positions at τ0 in member order, so the search can reject by distance itself.
+    member_positions: Vec<[f64; 2]>,
     max_speed: f64,
     max_accel: f64,
 }
@@ -57,6 +59,7 @@ impl CellList {
             fill[c] += 1;
         }
         let norm = |v: &[f64; 2]| (v[0] * v[0] + v[1] * v[1]).sqrt();
+        let member_positions = members.iter().map(|&m| positions[m as usize]).collect();
         Self {
             origin: lo,
             cell,
@@ -64,13 +67,15 @@ impl CellList {
             ny,
             starts: counts,
             members,
+            member_positions,
             max_speed: velocities.iter().map(norm).fold(0.0, f64::max),
             max_accel: accels.iter().map(norm).fold(0.0, f64::max),
         }
     }
 
     /// Calls `f(i)` for every particle that may lie within `radius` of `p` at τ0 + `dt`
-    /// (a superset; the caller tests the exact distance).
+    /// (a superset: those within `radius` + the motion bound at τ0; the caller tests the
+    /// exact distance at τ).
     pub fn for_each_candidate(&self, dt: f64, p: [f64; 2], radius: f64, mut f: impl FnMut(usize)) {
         let margin = self.max_speed * dt.abs() + 0.5 * self.max_accel * dt * dt;
         let r = radius + margin;
@@ -84,11 +89,16 @@ impl CellList {
         else {
             return;
         };
+        let r2 = r * r;
         for iy in y0..=y1 {
             for ix in x0..=x1 {
                 let c = iy * self.nx + ix;
-                for &m in &self.members[self.starts[c] as usize..self.starts[c + 1] as usize] {
-                    f(m as usize);
+                let span = self.starts[c] as usize..self.starts[c + 1] as usize;
+                for (&m, q) in self.members[span.clone()].iter().zip(&self.member_positions[span]) {
+                    let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
+                    if dx * dx + dy * dy <= r2 {
+                        f(m as usize);
+                    }
                 }
             }
         }
