@@ -125,3 +125,33 @@ fn particles_exactly_at_the_point_and_on_knots_are_finite() {
     }
     assert_eq!(disagreements(&scene, p, &w), vec![]);
 }
+
+/// The definitions are generic over any dual type, not only the first-order ones that take
+/// the lifted shortcut for τ-only quantities: a second-order dual (the general path) gives
+/// the same first derivatives, in τ and in x, to rounding, and a second derivative that
+/// matches a central difference of the first.
+#[test]
+fn a_second_order_dual_takes_the_general_path_and_agrees() {
+    use derivcheck::model::fields;
+    use num_dual::Dual2_64;
+    let scene = relativistic_scene();
+    let p = [2.8, 0.1, 0.2];
+    let first = dual::gradients(&scene, p).unwrap();
+    let est = derivcheck::diff::analytic::gradients(&scene, p).unwrap();
+    let bound = |f: usize, k: usize| derivcheck::check::agreement::AGREEMENT_ULPS * f64::EPSILON * est.error[f][k];
+    let t =
+        fields(&scene, Dual2_64::from_re(p[0]).derivative(), Dual2_64::from_re(p[1]), Dual2_64::from_re(p[2])).unwrap();
+    let x =
+        fields(&scene, Dual2_64::from_re(p[0]), Dual2_64::from_re(p[1]).derivative(), Dual2_64::from_re(p[2])).unwrap();
+    for (f, (dt, dx)) in t.to_array().iter().zip(x.to_array().iter()).enumerate() {
+        assert!((dt.v1 - first.grads[f][0]).abs() <= bound(f, 0), "field {f} d_tau");
+        assert!((dx.v1 - first.grads[f][1]).abs() <= bound(f, 1), "field {f} d_x");
+    }
+    // ∂²T/∂x² against central differences of the dual's ∂T/∂x: no knot lies within the
+    // steps of this point, so the difference must shrink like h² (4× per halving).
+    let dtx = |xx: f64| dual::gradients(&scene, [p[0], xx, p[2]]).unwrap().grad_T()[1];
+    let err = |h: f64| (x.T.v2 - (dtx(p[1] + h) - dtx(p[1] - h)) / (2.0 * h)).abs();
+    let (e1, e2) = (err(2e-3), err(1e-3));
+    // A wrong second derivative would leave a constant error: the ratio would tend to 1.
+    assert!(e2 < e1 / 3.0, "{e1:e} {e2:e} (T'' = {})", x.T.v2);
+}
