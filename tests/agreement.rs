@@ -138,7 +138,7 @@ fn a_second_order_dual_takes_the_general_path_and_agrees() {
     let p = [2.8, 0.1, 0.2];
     let first = dual::gradients(&scene, p).unwrap();
     let est = derivcheck::diff::analytic::gradients(&scene, p).unwrap();
-    let bound = |f: usize, k: usize| derivcheck::check::agreement::AGREEMENT_ULPS * f64::EPSILON * est.error[f][k];
+    let bound = |f: usize, k: usize| derivcheck::check::agreement::rounding_bound(est.error[f][k]);
     let t =
         fields(&scene, Dual2_64::from_re(p[0]).derivative(), Dual2_64::from_re(p[1]), Dual2_64::from_re(p[2])).unwrap();
     let x =

@@ -12,6 +12,12 @@ use crate::model::{FIELD_NAMES, Scene};
 /// method, two methods: 32.
 pub const AGREEMENT_ULPS: f64 = 32.0;
 
+/// The bound on the rounding difference between two exact paths whose terms have rounding
+/// scale `scale` (see AGREEMENT_ULPS).
+pub fn rounding_bound(scale: f64) -> f64 {
+    AGREEMENT_ULPS * f64::EPSILON * scale
+}
+
 /// How far an fd error estimate is trusted: the project's stated accuracy target for
 /// Richardson is "actual error within 10× of its own estimate" (README, measured by
 /// `tests/stability.rs`: over ~36,000 sampled components the largest ratio was 7.0, at
@@ -77,7 +83,7 @@ pub fn disagreements(scene: &Scene, point: [f64; 3], w: &ThreeWays) -> Vec<Disag
     for f in 0..6 {
         for k in 0..3 {
             let (a, d, x) = (w.analytic.result.grads[f][k], w.dual.grads[f][k], w.fd.result.grads[f][k]);
-            let rounding = AGREEMENT_ULPS * f64::EPSILON * w.analytic.error[f][k];
+            let rounding = rounding_bound(w.analytic.error[f][k]);
             let checks = [("analytic", a, rounding), ("fd", x, FD_ESTIMATE_TRUST * w.fd.error[f][k] + rounding)];
             for (method, value, bound) in checks {
                 // `!(≤)` so that a NaN anywhere counts as disagreement.

@@ -31,8 +31,8 @@ pub fn eval(v: &Variant, ctx: &Ctx) -> (Value, f64) {
             Some(x) => x.add(tv),
         });
     }
-    let (truth, _) = v.line.truth.eval(ctx);
-    (value.unwrap_or_else(|| truth.zero_like()), scale)
+    // Only a line without terms needs the truth, for its shape.
+    (value.unwrap_or_else(|| v.line.truth.eval(ctx).0.zero_like()), scale)
 }
 
 /// |line − truth| relative to the rounding scale of both (0 where everything is 0).

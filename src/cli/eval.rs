@@ -2,7 +2,7 @@
 
 use super::{Failure, parse_point};
 use crate::catalogue::normal_vector::normal_as_printed;
-use crate::check::agreement::{AGREEMENT_ULPS, ThreeWays, disagreements};
+use crate::check::agreement::{ThreeWays, disagreements, rounding_bound};
 use crate::diff::{analytic, dual, fd};
 use crate::model::{FIELD_NAMES, Scene, normal::covariant_unit_normal};
 use serde_json::{Value, json};
@@ -15,7 +15,7 @@ pub fn run(scene_path: &Path, at: &str, as_json: bool) -> Result<(), Failure> {
     let d = dual::gradients(&scene, point)?;
     // fd needs its stencil inside the domain; near its edge it may not fit.
     let f = fd::richardson(&scene, point);
-    let rounding: [[f64; 3]; 6] = a.error.map(|e| e.map(|x| AGREEMENT_ULPS * f64::EPSILON * x));
+    let rounding: [[f64; 3]; 6] = a.error.map(|e| e.map(rounding_bound));
     let problems = match &f {
         Ok(f) => disagreements(&scene, point, &ThreeWays { analytic: a, dual: d, fd: *f }),
         Err(_) => Vec::new(),

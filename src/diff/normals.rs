@@ -3,7 +3,7 @@
 //! field point, so they are computed once per particle, not once per point.
 
 use super::{Method, analytic, dual, fd};
-use crate::check::agreement::AGREEMENT_ULPS;
+use crate::check::agreement::rounding_bound;
 use crate::error::{FieldError, NormalError};
 use crate::model::normal::{UnitNormal, covariant_unit_normal};
 use crate::model::{OwnDensities, Scene};
@@ -40,7 +40,7 @@ impl Densities {
     /// for analytic (and, as the same definitions' rounding, for dual), its error
     /// estimate for fd.
     fn at(&self, scene: &Scene, p: [f64; 3]) -> Result<ParticleNormal, FieldError> {
-        let rounding = |e: [f64; 3]| e.map(|x| AGREEMENT_ULPS * f64::EPSILON * x);
+        let rounding = |e: [f64; 3]| e.map(rounding_bound);
         let (t, grad, uncertainty) = match self {
             Densities::Analytic(c) => {
                 let a = analytic::gradients_with(scene, p, analytic::Fault::None, Some(c))?;

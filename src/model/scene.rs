@@ -342,21 +342,17 @@ impl Scene {
                 ..*p
             })
             .collect();
-        let mut s = Scene { particles, ..self.clone() };
-        s.build_cells();
-        s
+        self.with_particles(particles)
     }
 
     /// The scene with particle subset `keep` (for shrinking a failing scene).
     pub fn subset(&self, keep: &[usize]) -> Scene {
-        let mut s = Scene { particles: keep.iter().map(|&i| self.particles[i]).collect(), ..self.clone() };
-        s.build_cells();
-        s
+        self.with_particles(keep.iter().map(|&i| self.particles[i]).collect())
     }
 
     /// A copy with its particles replaced (cells rebuilt); the caller keeps them valid.
     pub fn with_particles(&self, particles: Vec<Particle>) -> Scene {
-        let mut s = Scene { particles, ..self.clone() };
+        let mut s = Scene { tau0: self.tau0, h: self.h, eos: self.eos, particles, kernel: self.kernel, cells: None };
         s.build_cells();
         s
     }

@@ -1,7 +1,7 @@
 //! Cost against accuracy of each method on one scene, and the fd V curve.
 
 use super::relative_error;
-use crate::check::agreement::AGREEMENT_ULPS;
+use crate::check::agreement::rounding_bound;
 use crate::check::sampling::{rng, uniform_scene};
 use crate::diff::{Method, analytic, dual, fd};
 use crate::model::Scene;
@@ -60,7 +60,7 @@ pub fn cost_and_accuracy(scene: &Scene, points: &[[f64; 3]], min_seconds: f64) -
             .zip(&refs)
             .map(|(p, g)| {
                 let a = analytic::gradients(scene, *p).expect("inside");
-                AGREEMENT_ULPS * f64::EPSILON * a.error[0].iter().fold(0.0f64, |m, x| m.max(*x))
+                rounding_bound(a.error[0].iter().fold(0.0f64, |m, x| m.max(*x)))
                     / g.iter().fold(0.0f64, |m, x| m.max(x.abs()))
             })
             .collect(),

@@ -5,7 +5,7 @@ pub mod chart;
 pub mod cost;
 pub mod regimes;
 
-use crate::check::agreement::AGREEMENT_ULPS;
+use crate::check::agreement::rounding_bound;
 use crate::diff::{FieldGradients, Method, analytic, dual, fd};
 use crate::error::FieldError;
 use crate::model::Scene;
@@ -35,7 +35,7 @@ pub fn compare(scene: &Scene, point: [f64; 3]) -> Result<(FieldGradients, f64, V
     let g = reference.grad_T();
     let norm = g.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     let a = analytic::gradients(scene, point)?;
-    let floor = AGREEMENT_ULPS * f64::EPSILON * a.error[0].iter().fold(0.0f64, |m, x| m.max(*x)) / norm;
+    let floor = rounding_bound(a.error[0].iter().fold(0.0f64, |m, x| m.max(*x))) / norm;
     let mut out =
         vec![(Method::Analytic, Outcome::Value { error: relative_error(a.result.grad_T(), g), bound: floor })];
     for (m, stencil) in [

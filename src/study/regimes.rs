@@ -4,7 +4,7 @@
 //! crosses the knots q = 1 and q = 2; (d) |∂T| → 0; (e) the isotherm becomes null.
 
 use super::{Outcome, compare};
-use crate::check::agreement::AGREEMENT_ULPS;
+use crate::check::agreement::rounding_bound;
 use crate::diff::{Method, analytic, dual, fd};
 use crate::model::normal::covariant_unit_normal;
 use crate::model::{Conformal, Eos, Particle, Scene, fields};
@@ -147,7 +147,7 @@ fn normal_point(x: f64, scene: &Scene, p: [f64; 3]) -> RegimePoint {
     let Ok(a) = analytic::gradients(scene, p) else {
         return RegimePoint { x, floor: 0.0, outcomes: Err("analytic undefined".into()) };
     };
-    let rounding = a.error[0].map(|e| AGREEMENT_ULPS * f64::EPSILON * e);
+    let rounding = a.error[0].map(rounding_bound);
     let n_ref = covariant_unit_normal(reference.grad_T(), rounding);
     let floor =
         rounding.iter().fold(0.0f64, |m, x| m.max(*x)) / reference.grad_T().iter().fold(0.0f64, |m, x| m.max(x.abs()));
