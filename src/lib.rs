@@ -1,11 +1,14 @@
 //! derivcheck: checks the freeze-out normal derivation of a 2+1D SPH relativistic
-//! hydrodynamics excerpt numerically. See README.md and ../shared/DESIGN.md.
+//! hydrodynamics excerpt numerically, reading the printed LaTeX (derivations/excerpt.md)
+//! through a notation file (derivations/notation.toml). See README.md.
 
 pub mod catalogue;
 pub mod check;
 pub mod cli;
 pub mod diff;
 pub mod error;
+pub mod eval;
 pub mod model;
+pub mod read;
 pub mod report;
 pub mod study;

@@ -8,7 +8,7 @@
 //! values of the products formed, which grow like γ⁴.
 
 use super::terms::{Value, app_term};
-use super::{Check, Domain, Entry, Group, Line, Truth, line, side_claim};
+use super::{Check, Entry, Line, Truth, line, side_claim};
 use nalgebra::{DMatrix, Matrix4, Vector4};
 
 /// A metric and a normalized timelike 4-velocity.
@@ -385,13 +385,10 @@ fn identity(id: &'static str, latex: &'static str, claim: &'static str, lines: V
     Entry {
         id,
         numbered: false,
-        group: Group::AppendixA,
         latex,
         claim,
         reading: "Follows from Δ^{μν} = g^{μν} − u^μ u^ν with u·u = 1; the appendix names it (Eqs. 34–37, 146) without showing it.",
-        domain: Domain::Projector,
         check: Check::Lines(lines),
-        alternatives: Vec::new(),
     }
 }
 
@@ -400,25 +397,19 @@ pub fn entries() -> Vec<Entry> {
         Entry {
             id: "A1",
             numbered: true,
-            group: Group::AppendixA,
-            latex: r"\Delta_{\alpha\beta} \Delta^{\alpha\beta} = (g_{\alpha\beta} - u_\alpha u_\beta) (g^{\alpha\beta} - u^\alpha u^\beta) = \underbrace{g_{\alpha\beta} g^{\alpha\beta}}_{=4} - u_\alpha u_\beta g^{\alpha\beta} - u^\alpha u^\beta g_{\alpha\beta} + \underbrace{u_\alpha u_\beta u^\alpha u^\beta}_{=1} = 5 - 2u^\alpha u_\alpha = 3",
+                latex: r"\Delta_{\alpha\beta} \Delta^{\alpha\beta} = (g_{\alpha\beta} - u_\alpha u_\beta) (g^{\alpha\beta} - u^\alpha u^\beta) = \underbrace{g_{\alpha\beta} g^{\alpha\beta}}_{=4} - u_\alpha u_\beta g^{\alpha\beta} - u^\alpha u^\beta g_{\alpha\beta} + \underbrace{u_\alpha u_\beta u^\alpha u^\beta}_{=1} = 5 - 2u^\alpha u_\alpha = 3",
             claim: "The projector's full contraction is 3 (Eq. 34).",
             reading: "Δ_{αβ} = g_{αβ} − u_α u_β, u·u = 1, signature (+,−,−,−); each underbraced value is checked as a side claim.",
-            domain: Domain::Projector,
-            check: Check::Lines(a1_lines()),
-            alternatives: Vec::new(),
-        },
+                check: Check::Lines(a1_lines()),
+            },
         Entry {
             id: "A2",
             numbered: true,
-            group: Group::AppendixA,
-            latex: r"\Delta_{\alpha\beta} \Delta^{\beta\nu} = (g_{\alpha\beta} - u_\alpha u_\beta) (g^{\beta\nu} - u^\beta u^\nu) = g_{\alpha\beta} g^{\beta\nu} - u_\alpha u_\beta g^{\beta\nu} - u^\beta u^\nu g_{\alpha\beta} + u_\alpha u_\beta u^\beta u^\nu = g_\alpha^\nu - u_\alpha u^\nu = \Delta_\alpha^\nu",
+                latex: r"\Delta_{\alpha\beta} \Delta^{\beta\nu} = (g_{\alpha\beta} - u_\alpha u_\beta) (g^{\beta\nu} - u^\beta u^\nu) = g_{\alpha\beta} g^{\beta\nu} - u_\alpha u_\beta g^{\beta\nu} - u^\beta u^\nu g_{\alpha\beta} + u_\alpha u_\beta u^\beta u^\nu = g_\alpha^\nu - u_\alpha u^\nu = \Delta_\alpha^\nu",
             claim: "The projector is idempotent (Eq. 35).",
             reading: "Free indices (α, ν) as a 4×4 matrix; Δ_α^ν = g_{αβ} Δ^{βν}.",
-            domain: Domain::Projector,
-            check: Check::Lines(a2_lines()),
-            alternatives: Vec::new(),
-        },
+                check: Check::Lines(a2_lines()),
+            },
         identity(
             "Delta.u=0",
             r"\Delta^{\mu\nu} u_\nu = g^{\mu\nu}u_\nu - u^\mu u^\nu u_\nu = 0",

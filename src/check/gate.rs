@@ -3,7 +3,6 @@
 //! fails (a stale list).
 
 use super::verify::{Report, Verdict};
-use crate::catalogue::EQUATION_IDS;
 use crate::error::GateError;
 use std::path::Path;
 
@@ -27,9 +26,6 @@ pub fn parse(text: &str, file: &str) -> Result<Vec<String>, GateError> {
     let mut ids = Vec::new();
     for v in list {
         let id = v.as_str().ok_or_else(|| malformed(format!("errata entries are strings, got {v}")))?;
-        if !EQUATION_IDS.contains(&id) {
-            return Err(GateError::UnknownId { file: file.to_string(), id: id.to_string() });
-        }
         ids.push(id.to_string());
     }
     Ok(ids)
@@ -50,10 +46,18 @@ impl GateOutcome {
     }
 }
 
+/// Errata ids that name no equation of the report (a typo would otherwise pass silently).
+pub fn unknown_ids(report: &Report, errata: &[String], file: &str) -> Result<(), GateError> {
+    match errata.iter().find(|x| report.equation(x).is_none()) {
+        Some(id) => Err(GateError::UnknownId { file: file.to_string(), id: id.clone() }),
+        None => Ok(()),
+    }
+}
+
 pub fn judge(report: &Report, errata: &[String]) -> GateOutcome {
     let mut out = GateOutcome::default();
     for e in report.equations.iter().filter(|e| e.numbered) {
-        let listed = errata.iter().any(|x| x == e.id);
+        let listed = errata.iter().any(|x| *x == e.id);
         match (e.verdict == Verdict::Fails, listed) {
             (true, false) => out.unlisted_failures.push(e.id.to_string()),
             (false, true) => out.stale.push(e.id.to_string()),

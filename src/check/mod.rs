@@ -1,9 +1,15 @@
-//! Checking: agreement of the derivative paths, and the catalogue's verdicts.
+//! Checking, one small checker per kind of claim behind `verify::check_compiled`: `chain`
+//! (a chain of equal expressions), `normal` (a normal's properties, its normalization),
+//! `appendix` (the transcribed Appendix A); `edits` is the diagnosis on the parsed tree;
+//! `agreement` checks the three derivative paths against each other.
 pub mod agreement;
-pub mod diagnosis;
+pub mod appendix;
+pub mod chain;
+pub mod edits;
 pub mod gate;
 pub mod lines;
-pub mod normal_checks;
+pub mod normal;
+pub mod program;
 pub mod samples;
 pub mod sampling;
 pub mod shrink;

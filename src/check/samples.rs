@@ -3,7 +3,7 @@
 
 use super::sampling::{SceneOptions, random_points, random_scene, rng};
 use crate::catalogue::appendix_a::AppCtx;
-use crate::catalogue::context::SphCtx;
+use crate::eval::Sample;
 use crate::model::Scene;
 use rand::RngExt;
 use rayon::prelude::*;
@@ -16,7 +16,7 @@ pub struct SphSample {
     pub origin: String,
     pub scene: Arc<Scene>,
     pub point: [f64; 3],
-    pub ctx: SphCtx,
+    pub sample: Sample,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -56,12 +56,12 @@ fn sph_samples(seed: u64, scenes: usize, points: usize, bulk: bool) -> Vec<SphSa
                 .into_iter()
                 .filter_map(|p| {
                     // Points where the fields are undefined (ṽ ≥ 1 …) are not samples.
-                    let ctx = SphCtx::new(&scene, p).ok()?;
+                    let sample = Sample::new(scene.clone(), p).ok()?;
                     Some(SphSample {
                         origin: format!("{} scene {i} (scene seed {s})", if bulk { "bulk" } else { "ideal" }),
                         scene: scene.clone(),
                         point: p,
-                        ctx,
+                        sample,
                     })
                 })
                 .collect()
@@ -117,8 +117,8 @@ impl Samples {
         let mut skipped = Vec::new();
         let mut samples = Vec::new();
         for &p in points {
-            match SphCtx::new(&scene, p) {
-                Ok(ctx) => samples.push(SphSample { origin: file.to_string(), scene: scene.clone(), point: p, ctx }),
+            match Sample::new(scene.clone(), p) {
+                Ok(sample) => samples.push(SphSample { origin: file.to_string(), scene: scene.clone(), point: p, sample }),
                 Err(e) => skipped.push((p, e.to_string())),
             }
         }

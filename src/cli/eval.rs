@@ -1,7 +1,6 @@
 //! `derivcheck eval`: the six fields and their gradients at one point, by each method.
 
 use super::{Failure, parse_point};
-use crate::catalogue::normal_vector::normal_as_printed;
 use crate::check::agreement::{ThreeWays, disagreements, rounding_bound};
 use crate::diff::{analytic, dual, fd};
 use crate::model::{FIELD_NAMES, Scene, normal::covariant_unit_normal};
@@ -21,7 +20,8 @@ pub fn run(scene_path: &Path, at: &str, as_json: bool) -> Result<(), Failure> {
         Err(_) => Vec::new(),
     };
     let grad_t = d.grad_T();
-    let printed = normal_as_printed(grad_t);
+    // Eqs. 307-308 as printed, read from the excerpt and evaluated at the point.
+    let printed = crate::check::normal::printed_normal(&crate::check::program::Program::excerpt(), &scene, point);
     let covariant = covariant_unit_normal(grad_t, rounding[0]);
     if as_json {
         let mut fields = serde_json::Map::new();

@@ -65,7 +65,7 @@ pub fn check(scene_path: &Path, at: &[String], as_json: bool) -> Result<(), Fail
     let mut report = verify(&samples, &fresh);
     let general = verify(&generic, &fresh);
     for e in report.equations.iter_mut() {
-        let in_general = general.equation(e.id).map(|g| g.verdict);
+        let in_general = general.equation(&e.id).map(|g| g.verdict);
         if e.verdict == Verdict::Holds && in_general == Some(Verdict::Fails) {
             e.notes.push("holds on this scene, but fails on generic scenes (derivcheck verify): the error term vanishes here (e.g. ∇γ = 0 when every particle is at rest)".into());
         }

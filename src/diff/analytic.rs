@@ -53,7 +53,7 @@ fn position_scale(p: &crate::model::Particle, dt: f64) -> f64 {
 }
 
 /// σ_i and dσ_i/dτ with the scale of the latter.
-fn own_density_rate(scene: &Scene, i: usize, tau: f64) -> (f64, f64, f64) {
+pub(crate) fn own_density_rate(scene: &Scene, i: usize, tau: f64) -> (f64, f64, f64) {
     let kernel = scene.kernel();
     let dt = tau - scene.tau0;
     let pi = &scene.particles[i];

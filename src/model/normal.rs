@@ -1,7 +1,7 @@
 //! The covariant unit normal of an isotherm, n_μ = ∂_μT / sqrt(|g^{μν} ∂_μT ∂_νT|), in the
 //! Milne metric g = diag(1, −1, −1, −τ²); ∂_ηT = 0 (boost invariance), so only (τ, x, y)
 //! enter and g^{μν}∂_μT∂_νT = (∂τT)² − (∂xT)² − (∂yT)². This is how production SPH codes
-//! normalize it. Eqs. 307–308 as printed are in `catalogue::normal_vector`.
+//! normalize it. Eqs. 307–308 as printed are read from the excerpt (`check::normal`).
 
 use crate::error::NormalError;
 

@@ -1,0 +1,257 @@
+//! The checker for a chain of equal expressions: each printed step against the chain's
+//! left-hand side (the truth, evaluated on the same dual point) and against the step
+//! before; where the error enters; the edits that repair a failing step, printed as the
+//! printed LaTeX with the smallest splice and re-checked, as re-read from that text, on
+//! fresh samples; the worst sample shrunk to a minimal scene.
+
+use super::edits::{self, Edit};
+use super::lines::tolerance;
+use super::program::{ChainRead, Compiled, Program, has_gradient_in_sum};
+use super::samples::SphSample;
+use super::shrink::shrink;
+use super::verify::{Correction, EquationReport, LineReport, Verdict, Worst};
+use crate::eval::num::relative_residual;
+use crate::eval::{Env, EvalError, Sample};
+use crate::read::{Expr, Span};
+use rayon::prelude::*;
+
+/// A line's outcome over a set of samples.
+#[derive(Clone, Debug)]
+pub enum Outcome {
+    /// Largest relative residual, and the sample where it occurs.
+    Residual(f64, usize),
+    /// The printed shapes do not fit: the line cannot hold as printed.
+    Shape(String),
+    /// Not evaluable (outside the evaluator, or defined at no sample).
+    Unsupported(String),
+}
+
+impl Outcome {
+    pub fn holds(&self) -> bool {
+        matches!(self, Outcome::Residual(r, _) if *r <= tolerance())
+    }
+}
+
+/// |rhs − lhs| relative to both scales at one sample.
+pub fn residual_at(s: &Sample, p: &Program, lhs: &Expr, rhs: &Expr, pg: bool) -> Result<f64, EvalError> {
+    let truth = Env::new(s, &p.defs, pg).eval(lhs)?;
+    let value = Env::new(s, &p.defs, pg).eval(rhs)?;
+    relative_residual(&truth, &value).map_err(|m| EvalError::Shape { span: rhs.span, message: m })
+}
+
+/// Over every sample (`stop_early`: at the first failing one).
+pub fn outcome(samples: &[&SphSample], p: &Program, lhs: &Expr, rhs: &Expr, pg: bool, stop_early: bool) -> Outcome {
+    let mut worst = (0.0f64, usize::MAX);
+    let mut undefined = None;
+    for (k, s) in samples.iter().enumerate() {
+        match residual_at(&s.sample, p, lhs, rhs, pg) {
+            Ok(r) => {
+                if r > worst.0 || worst.1 == usize::MAX {
+                    worst = (r.max(worst.0), if r >= worst.0 { k } else { worst.1 });
+                }
+                if stop_early && r > tolerance() {
+                    break;
+                }
+            }
+            Err(EvalError::Shape { message, .. }) => return Outcome::Shape(message),
+            Err(EvalError::Unsupported { message, .. }) => return Outcome::Unsupported(message),
+            Err(EvalError::Undefined { message }) => undefined = Some(message),
+        }
+    }
+    if worst.1 == usize::MAX {
+        return Outcome::Unsupported(undefined.unwrap_or_else(|| "no sample".into()));
+    }
+    Outcome::Residual(worst.0, worst.1)
+}
+
+fn holds_on(samples: &[&SphSample], p: &Program, lhs: &Expr, rhs: &Expr, pg: bool) -> bool {
+    outcome(samples, p, lhs, rhs, pg, true).holds()
+}
+
+struct Line<'a> {
+    index: usize,
+    span: Span,
+    lhs: &'a Expr,
+    rhs: &'a Expr,
+    /// The step before, in the same chain.
+    previous: Option<&'a Expr>,
+}
+
+pub fn check(
+    r: &mut EquationReport,
+    c: &Compiled,
+    p: &Program,
+    samples: &[&SphSample],
+    fresh: &[&SphSample],
+    bulk_scenes: bool,
+) {
+    r.samples = samples.len();
+    if samples.is_empty() {
+        r.reason = Some(match &c.ideal_only {
+            Some(why) => format!("checked on ideal scenes only ({why}), and no sample keeps the premise"),
+            None => "no point where the fields are defined".into(),
+        });
+        return;
+    }
+    // Lines that can be evaluated; the others are reported with their reason.
+    let mut lines: Vec<Line> = Vec::new();
+    let mut unreadable: Vec<(usize, String, String)> = Vec::new();
+    for ch in &c.chains {
+        let ChainRead { lhs, steps, .. } = ch;
+        let mut previous: Option<&Expr> = None;
+        for (index, span, step) in steps {
+            let text = p.source(*span).trim().to_string();
+            match (lhs, step) {
+                (Ok(l), Ok(s)) => {
+                    lines.push(Line { index: *index, span: *span, lhs: &l.expr, rhs: &s.expr, previous });
+                    previous = Some(&s.expr);
+                }
+                (Err(e), _) => {
+                    unreadable.push((*index, text, format!("its left side is unreadable: {}", p.located(e))));
+                    previous = None;
+                }
+                (_, Err(e)) => {
+                    unreadable.push((*index, text, p.located(e)));
+                    previous = None;
+                }
+            }
+        }
+    }
+    let mut worst_all = 0.0f64;
+    let mut outcomes = Vec::new();
+    for l in &lines {
+        let o = outcome(samples, p, l.lhs, l.rhs, false, false);
+        let consistent = l.previous.map(|prev| {
+            samples.iter().all(|s| residual_at(&s.sample, p, prev, l.rhs, false).is_ok_and(|x| x <= tolerance()))
+        });
+        let (holds, residual, note) = match &o {
+            Outcome::Residual(x, _) => {
+                worst_all = worst_all.max(*x);
+                (Some(*x <= tolerance()), *x, None)
+            }
+            Outcome::Shape(m) => (Some(false), f64::NAN, Some(format!("as printed: {m}"))),
+            Outcome::Unsupported(m) => (None, f64::NAN, Some(format!("not checkable: {m}"))),
+        };
+        r.lines.push(LineReport {
+            index: l.index,
+            latex: p.source(l.span).trim().to_string(),
+            side_claim: l.previous.is_none() && l.index > 1,
+            holds: holds.unwrap_or(false),
+            checkable: holds.is_some(),
+            max_rel_residual: residual,
+            consistent_with_previous: consistent,
+            note,
+        });
+        outcomes.push(o);
+    }
+    for (index, latex, why) in unreadable {
+        r.lines.push(LineReport {
+            index,
+            latex,
+            side_claim: false,
+            holds: false,
+            checkable: false,
+            max_rel_residual: f64::NAN,
+            consistent_with_previous: None,
+            note: Some(format!("not checkable: {why}")),
+        });
+    }
+    r.lines.sort_by_key(|l| l.index);
+    r.max_rel_residual = Some(worst_all);
+    let failing: Vec<usize> = r.lines.iter().filter(|l| l.checkable && !l.holds).map(|l| l.index).collect();
+    r.enters = failing.first().copied();
+    r.verdict = if !failing.is_empty() {
+        Verdict::Fails
+    } else if r.lines.iter().any(|l| !l.checkable) || r.lines.is_empty() {
+        Verdict::NotCheckable
+    } else {
+        Verdict::Holds
+    };
+    if r.verdict == Verdict::NotCheckable {
+        r.reason = r.lines.iter().find_map(|l| l.note.clone().map(|n| format!("line {}: {n}", l.index)));
+        if r.lines.is_empty() {
+            r.reason = Some("no step to check".into());
+        }
+    }
+    if lines.iter().any(|l| has_gradient_in_sum(l.rhs) || has_gradient_in_sum(l.lhs)) {
+        let all_hold = lines.iter().all(|l| holds_on(samples, p, l.lhs, l.rhs, true));
+        r.particle_gradient = Some(if all_hold { Verdict::Holds } else { Verdict::Fails });
+    }
+    if r.verdict != Verdict::Fails {
+        return;
+    }
+    for (l, o) in lines.iter().zip(&outcomes) {
+        if o.holds() || matches!(o, Outcome::Unsupported(_)) {
+            continue;
+        }
+        for edits in search(l, p, samples).into_iter().take(4) {
+            r.corrections.push(correction(l, p, c, &edits, fresh));
+        }
+    }
+    let entering = lines.iter().zip(&outcomes).find(|(l, _)| Some(l.index) == r.enters);
+    if let Some((l, Outcome::Residual(rel, at))) = entering {
+        let s = samples[*at];
+        let point = s.point;
+        let small = shrink(&s.scene, point, bulk_scenes, |scene| {
+            Sample::new(std::sync::Arc::new(scene.clone()), point)
+                .is_ok_and(|smp| residual_at(&smp, p, l.lhs, l.rhs, false).is_ok_and(|x| x > tolerance()))
+        });
+        r.worst = Some(Worst {
+            origin: s.origin.clone(),
+            point,
+            rel_residual: *rel,
+            particles: s.scene.particles.len(),
+            shrunk_particles: small.particles.len(),
+            shrunk_toml: small.to_toml(),
+        });
+    }
+}
+
+/// Edit sets under which the line holds: single edits first, pairs only where none works.
+fn search(l: &Line, p: &Program, samples: &[&SphSample]) -> Vec<Vec<Edit>> {
+    let singles = edits::candidates(l.rhs, &p.doc.text, &p.notation);
+    let works = |set: &[Edit]| {
+        let (e, pg) = edits::apply(l.rhs, set);
+        holds_on(samples, p, l.lhs, &e, pg)
+    };
+    let found: Vec<Vec<Edit>> =
+        singles.par_iter().filter(|e| works(std::slice::from_ref(e))).map(|e| vec![e.clone()]).collect();
+    if !found.is_empty() {
+        return found;
+    }
+    let pairs: Vec<(usize, usize)> =
+        (0..singles.len()).flat_map(|a| (a + 1..singles.len()).map(move |b| (a, b))).collect();
+    pairs
+        .par_iter()
+        .filter(|(a, b)| !edits::conflicting(&singles[*a], &singles[*b]))
+        .map(|(a, b)| vec![singles[*a].clone(), singles[*b].clone()])
+        .filter(|set| works(set))
+        .collect()
+}
+
+/// The correction as printed text, re-read through the notation and re-checked on fresh
+/// samples (so what is proposed is what was checked).
+fn correction(l: &Line, p: &Program, c: &Compiled, set: &[Edit], fresh: &[&SphSample]) -> Correction {
+    let text = &p.doc.text;
+    let latex = edits::splice(l.rhs, l.span, text, set);
+    let pg = set.contains(&Edit::ParticleGradient);
+    let reread = reread(&latex, p, c);
+    let edited = edits::apply(l.rhs, set).0;
+    let checked = reread.as_ref().unwrap_or(&edited);
+    let holds_fresh = holds_on(fresh, p, l.lhs, checked, pg);
+    Correction {
+        line: l.index,
+        edits: set.iter().map(|e| edits::describe(l.rhs, text, e)).collect(),
+        printed: text[l.span.start..l.span.end].trim().to_string(),
+        latex: latex.trim().to_string() + if pg { r" \quad (\nabla \equiv \partial/\partial \mathbf{r}_i)" } else { "" },
+        holds_on_fresh_samples: holds_fresh,
+        reread: reread.is_some(),
+    }
+}
+
+/// The corrected text read again with the notation, in the line's equation context.
+pub fn reread(latex: &str, p: &Program, c: &Compiled) -> Option<Expr> {
+    let toks = crate::read::lex::lex(latex, 0).ok()?;
+    let premise = c.premise.as_ref().and_then(|n| p.notation.premises.get(n));
+    crate::read::parse::parse_side(&toks, latex, &p.notation, premise, &c.point).ok().map(|(e, _)| e)
+}

@@ -1,0 +1,256 @@
+//! Evaluating a parsed side on the scene model by forward-mode differentiation: every
+//! value carries its three dual parts (∂τ, ∂x, ∂y) at the sample's point, so ∇(expression)
+//! and ∂τ(expression) of any parsed expression are the dual parts of the expression itself.
+//! Beside each part it carries a rounding scale, propagated to first order (the magnitudes
+//! of the products formed, with the cancellation in r − r_i counted at the size of the
+//! coordinates), against which a residual is judged.
+//!
+//! The inputs are the model's: the fields and their derivatives by the dual path
+//! (`diff::dual`, the generic definitions on a 3-direction num-dual), the kernel by its
+//! generic `w_of_d2` on a second-order num-dual, σ_i and dσ_i/dτ by a one-direction dual.
+
+pub mod num;
+pub mod sample;
+
+pub use num::{Num, Val};
+pub use sample::Sample;
+
+use crate::read::{Expr, Kind, Span, expr::ParticleQ};
+use std::collections::BTreeMap;
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum EvalError {
+    /// The printed expression combines shapes that do not fit (a scalar dotted into a
+    /// vector): as printed, the line cannot be right.
+    Shape { span: Span, message: String },
+    /// Outside what the evaluator does (a second derivative): not checkable.
+    Unsupported { span: Span, message: String },
+    /// Undefined at this sample (a kink, a division by zero, an overflow).
+    Undefined { message: String },
+}
+
+impl EvalError {
+    pub fn message(&self) -> &str {
+        match self {
+            EvalError::Shape { message, .. } | EvalError::Unsupported { message, .. } | EvalError::Undefined { message } => {
+                message
+            }
+        }
+    }
+}
+
+fn shape(span: Span, m: impl Into<String>) -> EvalError {
+    EvalError::Shape { span, message: m.into() }
+}
+fn unsupported(span: Span, m: impl Into<String>) -> EvalError {
+    EvalError::Unsupported { span, message: m.into() }
+}
+
+/// What an evaluation needs besides the tree: the sample, the document's definitions, and
+/// the gradient reading.
+pub struct Env<'a> {
+    pub sample: &'a Sample,
+    pub defs: &'a BTreeMap<String, Expr>,
+    /// ∇ inside a sum read as ∂/∂r_i (the particle position): every such ∇ flips.
+    pub particle_gradient: bool,
+    vars: Vec<(usize, usize)>,
+    def_depth: usize,
+}
+
+impl<'a> Env<'a> {
+    pub fn new(sample: &'a Sample, defs: &'a BTreeMap<String, Expr>, particle_gradient: bool) -> Self {
+        Env { sample, defs, particle_gradient, vars: Vec::new(), def_depth: 0 }
+    }
+
+    fn particle_of(&self, var: usize, span: Span) -> Result<usize, EvalError> {
+        self.vars
+            .iter()
+            .rev()
+            .find(|(v, _)| *v == var)
+            .map(|(_, i)| *i)
+            .ok_or_else(|| unsupported(span, "a particle quantity outside its sum"))
+    }
+
+    pub fn eval(&mut self, e: &Expr) -> Result<Val, EvalError> {
+        let v = self.eval_inner(e)?;
+        if !v.is_finite() {
+            return Err(EvalError::Undefined {
+                message: format!("the value overflows or is undefined at this point ({})", self.sample.describe()),
+            });
+        }
+        Ok(v)
+    }
+
+    fn eval_inner(&mut self, e: &Expr) -> Result<Val, EvalError> {
+        let s = self.sample;
+        Ok(match &e.kind {
+            Kind::Num(x) => Val::S(Num::constant(*x)),
+            Kind::Coord(k) => Val::S(Num::variable(s.point[*k], *k)),
+            Kind::Field(k) => Val::S(s.field(*k)),
+            Kind::Point => Val::V([Num::variable(s.point[1], 1), Num::variable(s.point[2], 2)]),
+            Kind::Particle(q, var) => {
+                let i = self.particle_of(*var, e.span)?;
+                let p = s.particle(i);
+                match q {
+                    ParticleQ::Nu => Val::S(Num::constant(p.nu)),
+                    ParticleQ::Sigma => Val::S(p.sigma),
+                    ParticleQ::SOverSigma => Val::S(p.s_over_sigma),
+                    ParticleQ::Velocity => Val::V(p.velocity),
+                    ParticleQ::Position => Val::V(p.position),
+                }
+            }
+            Kind::Def { symbol, equation } => {
+                let Some(def) = self.defs.get(equation) else {
+                    return Err(unsupported(e.span, format!("`{symbol}` is defined by Eq. {equation}, which is not in the document")));
+                };
+                if self.def_depth > 8 {
+                    return Err(unsupported(e.span, format!("`{symbol}`: definitions refer to each other in a circle")));
+                }
+                self.def_depth += 1;
+                let saved = std::mem::take(&mut self.vars);
+                let v = self.eval_inner(def);
+                self.vars = saved;
+                self.def_depth -= 1;
+                v?
+            }
+            Kind::Sum(ts) => {
+                let mut acc: Option<Val> = None;
+                for (neg, t) in ts {
+                    let v = self.eval_inner(t)?;
+                    let v = if *neg { v.neg() } else { v };
+                    acc = Some(match acc {
+                        None => v,
+                        Some(a) => a.add(&v).map_err(|m| shape(t.span, m))?,
+                    });
+                }
+                acc.expect("a sum has a term")
+            }
+            Kind::Prod(fs) => {
+                let mut acc = self.eval_inner(&fs[0])?;
+                for f in &fs[1..] {
+                    let v = self.eval_inner(f)?;
+                    acc = acc.mul(&v).map_err(|m| shape(f.span, m))?;
+                }
+                acc
+            }
+            Kind::Dot(a, b) => {
+                let (x, y) = (self.eval_inner(a)?, self.eval_inner(b)?);
+                match (&x, &y) {
+                    (Val::V(p), Val::V(q)) => Val::S(p[0].mul(&q[0]).add(&p[1].mul(&q[1]))),
+                    (Val::S(p), Val::S(q)) => Val::S(p.mul(q)),
+                    _ => {
+                        return Err(shape(
+                            e.span,
+                            format!(
+                                "`\\cdot` between a {} and a {}: a dot product needs two vectors",
+                                x.shape_name(),
+                                y.shape_name()
+                            ),
+                        ));
+                    }
+                }
+            }
+            Kind::Frac(a, b) => {
+                let (x, y) = (self.eval_inner(a)?, self.eval_inner(b)?);
+                let Val::S(d) = y else { return Err(shape(b.span, "a vector in a denominator")) };
+                if d.v == 0.0 {
+                    return Err(EvalError::Undefined { message: format!("a denominator is 0 ({})", s.describe()) });
+                }
+                x.scale(&d.recip())
+            }
+            Kind::Pow(a, b) => {
+                let x = self.eval_inner(a)?;
+                let Val::S(p) = self.eval_inner(b)? else { return Err(shape(b.span, "a vector exponent")) };
+                if p.d != [0.0; 3] {
+                    return Err(unsupported(b.span, "an exponent that varies: only constant exponents are read"));
+                }
+                let Val::S(x) = x else {
+                    return Err(shape(a.span, "a vector raised to a power: write |v|^2 or v \\cdot v"));
+                };
+                x.powf(p.v).ok_or_else(|| EvalError::Undefined {
+                    message: format!("a negative number to a fractional power ({})", s.describe()),
+                })?
+                .into()
+            }
+            Kind::Sqrt(a) => {
+                let Val::S(x) = self.eval_inner(a)? else { return Err(shape(a.span, "the square root of a vector")) };
+                x.powf(0.5)
+                    .ok_or_else(|| EvalError::Undefined { message: format!("the square root of a negative number ({})", s.describe()) })?
+                    .into()
+            }
+            Kind::Abs(a) => match self.eval_inner(a)? {
+                Val::S(x) => Val::S(x.abs().ok_or_else(|| kink(s))?),
+                Val::V(v) => Val::S(Num::norm(&v).ok_or_else(|| kink(s))?),
+            },
+            Kind::Tuple(items) => {
+                if items.len() != 2 {
+                    return Err(unsupported(e.span, format!("a tuple of {}: vectors are (x, y)", items.len())));
+                }
+                let (Val::S(a), Val::S(b)) = (self.eval_inner(&items[0])?, self.eval_inner(&items[1])?) else {
+                    return Err(shape(e.span, "a tuple of vectors"));
+                };
+                Val::V([a, b])
+            }
+            Kind::SphSum { var, body, kernel_weighted } => {
+                let particles = if *kernel_weighted { s.in_support() } else { s.all_particles() };
+                let mut acc: Option<Val> = None;
+                for &i in particles.iter() {
+                    self.vars.push((*var, i));
+                    let v = self.eval_inner(body);
+                    self.vars.pop();
+                    let v = v?;
+                    acc = Some(match acc {
+                        None => v,
+                        Some(a) => a.add(&v).map_err(|m| shape(body.span, m))?,
+                    });
+                }
+                match acc {
+                    Some(a) => a,
+                    None => Val::S(Num::constant(0.0)),
+                }
+            }
+            Kind::Kernel(arg) => {
+                // W(|d|) is evaluated as a function of |d|² (no square root at d = 0).
+                let inner = match &arg.kind {
+                    Kind::Abs(inner) => inner,
+                    _ => arg,
+                };
+                let d2 = match self.eval_inner(inner)? {
+                    Val::S(x) => x.mul(&x),
+                    Val::V(v) => v[0].mul(&v[0]).add(&v[1].mul(&v[1])),
+                };
+                Val::S(s.kernel_of_d2(&d2))
+            }
+            Kind::Grad { of, in_sum } => {
+                let x = self.eval_inner(of)?;
+                let Val::S(x) = x else { return Err(unsupported(e.span, "the gradient of a vector")) };
+                if !x.exact {
+                    return Err(unsupported(e.span, "a second derivative: the evaluator differentiates once"));
+                }
+                let flip = *in_sum && self.particle_gradient;
+                let g = [x.part(1), x.part(2)];
+                Val::V(if flip { [g[0].neg(), g[1].neg()] } else { g })
+            }
+            Kind::Deriv { wrt, of, .. } => match self.eval_inner(of)? {
+                Val::S(x) => {
+                    if !x.exact {
+                        return Err(unsupported(e.span, "a second derivative: the evaluator differentiates once"));
+                    }
+                    Val::S(x.part(*wrt))
+                }
+                Val::V(v) => {
+                    if !(v[0].exact && v[1].exact) {
+                        return Err(unsupported(e.span, "a second derivative: the evaluator differentiates once"));
+                    }
+                    Val::V([v[0].part(*wrt), v[1].part(*wrt)])
+                }
+            },
+            Kind::EosDeriv => Val::S(s.eos_derivative()),
+            Kind::Underbrace(a, _) => self.eval_inner(a)?,
+        })
+    }
+}
+
+fn kink(s: &Sample) -> EvalError {
+    EvalError::Undefined { message: format!("|…| of zero with a nonzero derivative (a kink) at {}", s.describe()) }
+}

@@ -1,0 +1,125 @@
+//! One sample: a scene and a point (τ, x, y), with what every evaluation there reads: the
+//! fields and their derivatives by the dual path, their rounding scales by the analytic
+//! path, and each particle's quantities at τ as numbers with a τ-derivative.
+
+use super::num::Num;
+use crate::diff::{FieldGradients, analytic, dual};
+use crate::error::FieldError;
+use crate::model::{EquationOfState, Scene};
+use std::sync::Arc;
+
+/// Particle i at the sample's τ: each quantity with its τ-derivative (particle quantities
+/// do not depend on the field point).
+#[derive(Clone, Copy, Debug)]
+pub struct ParticleVals {
+    pub nu: f64,
+    pub sigma: Num,
+    pub s_over_sigma: Num,
+    pub velocity: [Num; 2],
+    pub position: [Num; 2],
+}
+
+#[derive(Clone, Debug)]
+pub struct Sample {
+    pub scene: Arc<Scene>,
+    pub point: [f64; 3],
+    pub fields: FieldGradients,
+    /// Rounding scales of the fields' derivatives (analytic path), [field][τ, x, y].
+    pub rounding: [[f64; 3]; 6],
+    support: Vec<usize>,
+    cached: Vec<Option<ParticleVals>>,
+    all: Vec<usize>,
+}
+
+fn tau_num(v: f64, rate: f64, sv: f64, srate: f64) -> Num {
+    Num { v, d: [rate, 0.0, 0.0], sv, sd: [srate, 0.0, 0.0], exact: true }
+}
+
+impl Sample {
+    pub fn new(scene: Arc<Scene>, point: [f64; 3]) -> Result<Sample, FieldError> {
+        let fields = dual::gradients(&scene, point)?;
+        let rounding = analytic::gradients(&scene, point)?.error;
+        let [tau, x, y] = point;
+        let kernel = scene.kernel();
+        let dt = tau - scene.tau0;
+        let mut support = Vec::new();
+        scene.for_each_candidate(tau, [x, y], kernel.support(), |i| {
+            let r = scene.particles[i].position_at(dt);
+            let d = [x - r[0], y - r[1]];
+            if d[0] * d[0] + d[1] * d[1] < kernel.support() * kernel.support() {
+                support.push(i);
+            }
+        });
+        support.sort_unstable();
+        let mut cached = vec![None; scene.particles.len()];
+        for &i in &support {
+            cached[i] = Some(particle_vals(&scene, i, tau));
+        }
+        let all = (0..scene.particles.len()).collect();
+        Ok(Sample { scene, point, fields, rounding, support, cached, all })
+    }
+
+    pub fn describe(&self) -> String {
+        let [t, x, y] = self.point;
+        format!("(tau, x, y) = ({t}, {x}, {y})")
+    }
+
+    pub fn in_support(&self) -> &[usize] {
+        &self.support
+    }
+    pub fn all_particles(&self) -> &[usize] {
+        &self.all
+    }
+
+    pub fn particle(&self, i: usize) -> ParticleVals {
+        self.cached[i].unwrap_or_else(|| particle_vals(&self.scene, i, self.point[0]))
+    }
+
+    /// Field k at the point with its derivatives (dual path) and their rounding scales.
+    pub fn field(&self, k: usize) -> Num {
+        let (v, d) = (self.fields.values[k], self.fields.grads[k]);
+        Num { v, d, sv: v.abs(), sd: [0, 1, 2].map(|c| d[c].abs() + self.rounding[k][c]), exact: true }
+    }
+
+    /// W(√d2) from the model's generic kernel on a second-order dual (W, W', W'').
+    pub fn kernel_of_d2(&self, d2: &Num) -> Num {
+        let w = self.scene.kernel().w_of_d2(num_dual::Dual2_64::from_re(d2.v).derivative());
+        d2.unary(w.re, w.v1, w.v2)
+    }
+
+    /// dT/ds along the EOS at the field s, with its own derivatives (second-order dual).
+    pub fn eos_derivative(&self) -> Num {
+        let s = self.field(1);
+        let t = self.scene.eos.temperature(num_dual::Dual3_64::from_re(s.v).derivative());
+        s.unary(t.v1, t.v2, t.v3)
+    }
+}
+
+fn particle_vals(scene: &Scene, i: usize, tau: f64) -> ParticleVals {
+    let p = &scene.particles[i];
+    let dt = tau - scene.tau0;
+    // σ_i and its rate by the dual path; the analytic one gives the rate's rounding scale.
+    let (_, _, rate_scale) = analytic::own_density_rate(scene, i, tau);
+    let sigma_dual = crate::model::own_density(scene, i, num_dual::Dual64::from_re(tau).derivative());
+    let dt_scale = tau.abs() + scene.tau0.abs();
+    let vel = p.velocity_at(dt);
+    let pos = p.position_at(dt);
+    let velocity = [0, 1].map(|k| {
+        let a = p.acceleration[k];
+        tau_num(vel[k], a, p.velocity[k].abs() + (a * dt).abs() + a.abs() * dt_scale, a.abs())
+    });
+    let position = [0, 1].map(|k| {
+        let (v0, a) = (p.velocity[k], p.acceleration[k]);
+        let scale = p.position[k].abs() + (v0 * dt).abs() + (0.5 * a * dt * dt).abs() + (v0.abs() + (a * dt).abs()) * dt_scale;
+        tau_num(pos[k], vel[k], scale, v0.abs() + (a * dt).abs() + a.abs() * dt_scale)
+    });
+    let sos = p.s_over_sigma_at(dt);
+    let rate_sos = p.s_over_sigma_rate;
+    ParticleVals {
+        nu: p.nu,
+        sigma: tau_num(sigma_dual.re, sigma_dual.eps, sigma_dual.re.abs(), sigma_dual.eps.abs() + rate_scale),
+        s_over_sigma: tau_num(sos, rate_sos, p.s_over_sigma.abs() + (rate_sos * dt).abs() + rate_sos.abs() * dt_scale, rate_sos.abs()),
+        velocity,
+        position,
+    }
+}

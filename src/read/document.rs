@@ -1,0 +1,441 @@
+//! A document: its displays, each split into claims and steps. Markdown displays are
+//! `$$ … $$`; a `.tex` file's are the `equation`, `equation*`, `align`, `align*`
+//! environments (an `aligned` inside is split the same way) and `\[ … \]`. A display is
+//! numbered by `\tag{N}`, a trailing `\quad (N)`, or `\label{…}`; otherwise by position.
+//! Rows split on `\\` (with `&` dropped), each `=` at the top level is a step, a row that
+//! begins with `=` continues the chain above it, and clauses separated by `\quad` (each
+//! with its own `=`) are separate claims.
+
+use super::lex::{Tok, Token, lex};
+use super::notation::Notation;
+use super::{ReadError, Span};
+
+#[derive(Clone, Debug)]
+pub struct Side {
+    pub tokens: Vec<Token>,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug)]
+pub struct Step {
+    /// 1-based line number within the equation, counted over all its claims.
+    pub line: usize,
+    pub side: Side,
+}
+
+/// A chain lhs = step 1 = step 2 …
+#[derive(Clone, Debug)]
+pub struct Claim {
+    pub lhs: Side,
+    pub steps: Vec<Step>,
+}
+
+#[derive(Clone, Debug)]
+pub struct Equation {
+    pub id: String,
+    pub numbered: bool,
+    /// The display's text exactly as printed (between the delimiters).
+    pub latex: String,
+    pub span: Span,
+    pub section: Option<String>,
+    pub premise: Option<String>,
+    pub claims: Vec<Claim>,
+    /// Why the display could not be split into claims.
+    pub error: Option<ReadError>,
+    /// The whole display's tokens (for index scans).
+    pub tokens: Vec<Token>,
+}
+
+#[derive(Clone, Debug)]
+pub struct Document {
+    pub file: String,
+    pub text: String,
+    pub equations: Vec<Equation>,
+}
+
+impl Document {
+    pub fn equation(&self, id: &str) -> Option<&Equation> {
+        self.equations.iter().find(|e| e.id == id)
+    }
+    pub fn source(&self, s: Span) -> &str {
+        &self.text[s.start..s.end]
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum DocumentError {
+    #[error("{file}: cannot read document: {message}")]
+    Unreadable { file: String, message: String },
+    #[error("{file}: {message}")]
+    Malformed { file: String, message: String },
+}
+
+/// The excerpt, compiled in so the default run reads it without a file.
+pub const EXCERPT: &str = include_str!("../../derivations/excerpt.md");
+
+pub fn load(path: &std::path::Path, nt: &Notation) -> Result<Document, DocumentError> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| DocumentError::Unreadable { file: file.clone(), message: e.to_string() })?;
+    let tex = path.extension().is_some_and(|e| e == "tex");
+    read(&text, &file, tex, nt)
+}
+
+pub fn excerpt(nt: &Notation) -> Document {
+    read(EXCERPT, "derivations/excerpt.md", false, nt).expect("the excerpt reads")
+}
+
+struct Display {
+    body: Span,
+    section: Option<String>,
+    premise: Option<String>,
+}
+
+/// Finds the displays and the section/premise in force at each.
+fn displays(text: &str, file: &str, tex: bool, nt: &Notation) -> Result<Vec<Display>, DocumentError> {
+    let mut out = Vec::new();
+    let mut section: Option<String> = None;
+    let mut premise: Option<String> = None;
+    let mut i = 0;
+    let comment = if tex { "%" } else { "<!--" };
+    let mut line_start = 0;
+    while i <= text.len() {
+        // At each line start: headings and premise comments.
+        if i == line_start {
+            let line_end = text[i..].find('\n').map_or(text.len(), |k| i + k);
+            let line = text[i..line_end].trim();
+            let heading = if tex {
+                ["\\section{", "\\subsection{", "\\section*{", "\\subsection*{", "\\appendix{"]
+                    .iter()
+                    .find_map(|p| line.strip_prefix(p))
+                    .map(|r| r.trim_end_matches('}').trim().to_string())
+            } else if line.starts_with('#') {
+                Some(line.trim_start_matches('#').trim().to_string())
+            } else if nt.sections.contains_key(line) {
+                Some(line.to_string())
+            } else {
+                None
+            };
+            if let Some(h) = heading {
+                if let Some(p) = nt.sections.get(&h) {
+                    premise = Some(p.clone());
+                }
+                section = Some(h);
+            }
+            if let Some(rest) = line.strip_prefix(comment) {
+                let rest = rest.trim().trim_end_matches("-->").trim();
+                if let Some(v) = rest.strip_prefix("derivcheck:") {
+                    let v = v.trim();
+                    let Some(p) = v.strip_prefix("premise").map(|r| r.trim_start().trim_start_matches('=').trim())
+                    else {
+                        return Err(DocumentError::Malformed {
+                            file: file.into(),
+                            message: format!("line `{line}`: the only directive is `derivcheck: premise = NAME`"),
+                        });
+                    };
+                    if !nt.premises.contains_key(p) {
+                        let known: Vec<&String> = nt.premises.keys().collect();
+                        return Err(DocumentError::Malformed {
+                            file: file.into(),
+                            message: format!("line `{line}`: unknown premise `{p}` (the notation declares {known:?})"),
+                        });
+                    }
+                    premise = Some(p.to_string());
+                }
+            }
+        }
+        if i == text.len() {
+            break;
+        }
+        let rest = &text[i..];
+        let open_close: Option<(&str, String)> = if rest.starts_with("$$") {
+            Some(("$$", "$$".to_string()))
+        } else if tex && rest.starts_with("\\[") {
+            Some(("\\[", "\\]".to_string()))
+        } else if tex && rest.starts_with("\\begin{") {
+            let name: String = rest["\\begin{".len()..].chars().take_while(|c| *c != '}').collect();
+            ["equation", "equation*", "align", "align*"]
+                .contains(&name.as_str())
+                .then(|| ("", format!("\\end{{{name}}}")))
+                .map(|(_, close)| (&rest[..format!("\\begin{{{name}}}").len()], close))
+        } else {
+            None
+        };
+        if let Some((open, close)) = open_close {
+            let body_start = i + open.len();
+            let Some(k) = text[body_start..].find(close.as_str()) else {
+                let (line, col) = super::line_col(text, i);
+                return Err(DocumentError::Malformed {
+                    file: file.into(),
+                    message: format!("line {line}, column {col}: `{open}` is never closed by `{close}`"),
+                });
+            };
+            out.push(Display {
+                body: Span { start: body_start, end: body_start + k },
+                section: section.clone(),
+                premise: premise.clone(),
+            });
+            i = body_start + k + close.len();
+            if let Some(nl) = text[i..].find('\n') {
+                // Resume at the next line start for heading detection.
+                let _ = nl;
+            }
+            continue;
+        }
+        let c = rest.chars().next().expect("in bounds");
+        i += c.len_utf8();
+        if c == '\n' {
+            line_start = i;
+        }
+    }
+    Ok(out)
+}
+
+pub fn read(text: &str, file: &str, tex: bool, nt: &Notation) -> Result<Document, DocumentError> {
+    let mut equations = Vec::new();
+    for (k, d) in displays(text, file, tex, nt)?.into_iter().enumerate() {
+        equations.push(equation(text, d, k + 1));
+    }
+    let mut seen = std::collections::BTreeSet::new();
+    for e in &equations {
+        if !seen.insert(e.id.clone()) {
+            let (line, col) = super::line_col(text, e.span.start);
+            return Err(DocumentError::Malformed {
+                file: file.into(),
+                message: format!("line {line}, column {col}: equation ({}) is numbered twice", e.id),
+            });
+        }
+    }
+    Ok(Document { file: file.into(), text: text.into(), equations })
+}
+
+/// The number of a display and the body without it.
+fn number(text: &str, body: Span) -> (Option<String>, Span, bool) {
+    let s = &text[body.start..body.end];
+    if let Some(k) = s.rfind("\\tag{") {
+        if let Some(close) = s[k..].find('}') {
+            let id = s[k + 5..k + close].trim().to_string();
+            return (Some(id), Span { start: body.start, end: body.start + k }, true);
+        }
+    }
+    // A trailing `\quad (N)`.
+    let trimmed = s.trim_end();
+    if trimmed.ends_with(')') {
+        if let Some(open) = trimmed.rfind('(') {
+            let id = &trimmed[open + 1..trimmed.len() - 1];
+            let before = trimmed[..open].trim_end();
+            let is_number = !id.is_empty()
+                && id.chars().all(|c| c.is_ascii_alphanumeric())
+                && id.chars().any(|c| c.is_ascii_digit());
+            if is_number && (before.ends_with("\\quad") || before.ends_with("\\qquad")) {
+                let cut = before.rfind('\\').expect("ends with a command");
+                return (Some(id.to_string()), Span { start: body.start, end: body.start + cut }, true);
+            }
+        }
+    }
+    if let Some(k) = s.find("\\label{") {
+        if let Some(close) = s[k..].find('}') {
+            let id = s[k + 7..k + close].trim().to_string();
+            // The label is not part of the mathematics: blank it out of the body by splitting.
+            return (Some(id), body, false);
+        }
+    }
+    (None, body, false)
+}
+
+fn equation(text: &str, d: Display, position: usize) -> Equation {
+    let (id, body, numbered) = number(text, d.body);
+    let id = id.unwrap_or_else(|| format!("display-{position}"));
+    let latex = text[d.body.start..d.body.end].to_string();
+    let mut eq = Equation {
+        id,
+        numbered,
+        latex,
+        span: d.body,
+        section: d.section,
+        premise: d.premise,
+        claims: Vec::new(),
+        error: None,
+        tokens: Vec::new(),
+    };
+    match lex(&text[body.start..body.end], body.start).and_then(|t| claims(strip_environment(t)?)) {
+        Ok((tokens, claims)) => {
+            eq.tokens = tokens;
+            eq.claims = claims;
+        }
+        Err(e) => eq.error = Some(e),
+    }
+    eq
+}
+
+/// Drops `\begin{aligned}` … `\end{aligned}` (and align, split) and `\label{…}`.
+fn strip_environment(toks: Vec<Token>) -> Result<Vec<Token>, ReadError> {
+    let mut out = Vec::with_capacity(toks.len());
+    let mut k = 0;
+    while k < toks.len() {
+        if let Tok::Cmd(c) = &toks[k].tok {
+            if c == "begin" || c == "end" {
+                // Skip the braced argument.
+                let mut j = k + 1;
+                if !matches!(toks.get(j).map(|t| &t.tok), Some(Tok::LBrace)) {
+                    return Err(ReadError::new(toks[k].span, format!("\\{c} without its {{…}}")));
+                }
+                while j < toks.len() && toks[j].tok != Tok::RBrace {
+                    j += 1;
+                }
+                let name: String = toks[k + 2..j.min(toks.len())]
+                    .iter()
+                    .map(|t| match &t.tok {
+                        Tok::Letter(ch) => ch.to_string(),
+                        _ => String::new(),
+                    })
+                    .collect();
+                if !["aligned", "align", "split", "gathered", "equation"].contains(&name.as_str()) {
+                    return Err(ReadError::new(toks[k].span, format!("the environment `{name}` is outside the subset")));
+                }
+                k = j + 1;
+                continue;
+            }
+        }
+        out.push(toks[k].clone());
+        k += 1;
+    }
+    Ok(out)
+}
+
+/// Positions of top-level tokens satisfying `pred` (outside every bracket and \left…\right).
+fn top_level(toks: &[Token], pred: impl Fn(&Tok) -> bool) -> Vec<usize> {
+    let mut depth = 0i32;
+    let mut out = Vec::new();
+    let mut k = 0;
+    while k < toks.len() {
+        match &toks[k].tok {
+            Tok::LBrace | Tok::LParen | Tok::LBrack | Tok::LCurly => depth += 1,
+            Tok::RBrace | Tok::RParen | Tok::RBrack | Tok::RCurly => depth -= 1,
+            Tok::Cmd(c) if c == "left" => {
+                depth += 1;
+                k += 2;
+                continue;
+            }
+            Tok::Cmd(c) if c == "right" => {
+                depth -= 1;
+                k += 2;
+                continue;
+            }
+            t if depth == 0 && pred(t) => out.push(k),
+            _ => {}
+        }
+        k += 1;
+    }
+    out
+}
+
+fn split_at(toks: &[Token], cuts: &[usize]) -> Vec<Vec<Token>> {
+    let mut out = Vec::new();
+    let mut from = 0;
+    for &c in cuts {
+        out.push(toks[from..c].to_vec());
+        from = c + 1;
+    }
+    out.push(toks[from..].to_vec());
+    out
+}
+
+fn side(tokens: Vec<Token>) -> Side {
+    let span = match (tokens.first(), tokens.last()) {
+        (Some(a), Some(b)) => a.span.join(b.span),
+        _ => Span::default(),
+    };
+    Side { tokens, span }
+}
+
+fn is_quad(t: &Tok) -> bool {
+    matches!(t, Tok::Cmd(c) if c == "quad" || c == "qquad")
+}
+
+fn claims(toks: Vec<Token>) -> Result<(Vec<Token>, Vec<Claim>), ReadError> {
+    let all = toks.clone();
+    let toks: Vec<Token> = toks.into_iter().filter(|t| t.tok != Tok::Amp).collect();
+    let rows = split_at(&toks, &top_level(&toks, |t| *t == Tok::Newline));
+    let mut out: Vec<Claim> = Vec::new();
+    let mut line = 0;
+    for row in rows {
+        if row.is_empty() {
+            continue;
+        }
+        // Clauses: a top-level \quad (with an optional comma before it) between two parts
+        // that each contain a top-level `=`.
+        let mut clauses: Vec<Vec<Token>> = Vec::new();
+        let mut current: Vec<Token> = Vec::new();
+        let quads = top_level(&row, is_quad);
+        let mut from = 0;
+        for &q in &quads {
+            let left: Vec<Token> = row[from..q].to_vec();
+            let right = &row[q + 1..];
+            let has_eq = |t: &[Token]| !top_level(t, |x| *x == Tok::Eq).is_empty();
+            let mut candidate = current.clone();
+            candidate.extend(left.iter().cloned());
+            if has_eq(&candidate) && has_eq(right) {
+                if candidate.last().is_some_and(|t| t.tok == Tok::Comma) {
+                    candidate.pop();
+                }
+                clauses.push(candidate);
+                current = Vec::new();
+            } else {
+                current = candidate;
+            }
+            from = q + 1;
+        }
+        current.extend(row[from..].iter().cloned());
+        clauses.push(current);
+        for clause in clauses {
+            let mut clause: Vec<Token> = clause.into_iter().filter(|t| !is_quad(&t.tok)).collect();
+            // Sentence punctuation after the last side.
+            while clause.last().is_some_and(|t| matches!(t.tok, Tok::Dot | Tok::Comma)) {
+                clause.pop();
+            }
+            if clause.is_empty() {
+                continue;
+            }
+            let eqs = top_level(&clause, |t| *t == Tok::Eq);
+            let sides = split_at(&clause, &eqs);
+            if eqs.is_empty() {
+                // A row continuing the last side's expression (`+ …`).
+                if matches!(clause[0].tok, Tok::Plus | Tok::Minus) {
+                    if let Some(last) = out.last_mut().and_then(|c| c.steps.last_mut()) {
+                        last.side.tokens.extend(clause.iter().cloned());
+                        last.side = side(std::mem::take(&mut last.side.tokens));
+                        continue;
+                    }
+                }
+                return Err(ReadError::new(clause[0].span.join(clause[clause.len() - 1].span), "a row with no `=`: not a claim"));
+            }
+            let mut sides = sides.into_iter();
+            let first = sides.next().expect("split gives one part at least");
+            if first.is_empty() {
+                let Some(chain) = out.last_mut() else {
+                    return Err(ReadError::new(clause[0].span, "a row starts with `=` but no chain is open above it"));
+                };
+                for s in sides {
+                    line += 1;
+                    chain.steps.push(Step { line, side: side(s) });
+                }
+            } else {
+                let mut steps = Vec::new();
+                for s in sides {
+                    line += 1;
+                    steps.push(Step { line, side: side(s) });
+                }
+                out.push(Claim { lhs: side(first), steps });
+            }
+        }
+    }
+    for c in &out {
+        for s in std::iter::once(&c.lhs).chain(c.steps.iter().map(|s| &s.side)) {
+            if s.tokens.is_empty() {
+                return Err(ReadError::new(c.lhs.span, "an empty side of `=`"));
+            }
+        }
+    }
+    Ok((all, out))
+}

@@ -1,0 +1,259 @@
+//! The expression tree of one printed side, bound to the model by the notation. Groups are
+//! transparent (a bracket only groups); every node keeps the span of its printed text.
+
+use super::Span;
+
+/// A quantity of particle i inside an SPH sum (DESIGN.md's scene model).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ParticleQ {
+    /// ν_i, the constant weight (Eq. 312).
+    Nu,
+    /// σ_i(τ) = Σ_j ν_j W(|r_i(τ) − r_j(τ)|), the particle's own density.
+    Sigma,
+    /// v_i(τ) = dr_i/dτ, a 2-vector.
+    Velocity,
+    /// r_i(τ), a 2-vector.
+    Position,
+    /// (s/σ)_i(τ).
+    SOverSigma,
+}
+
+impl ParticleQ {
+    pub fn name(self) -> &'static str {
+        match self {
+            ParticleQ::Nu => "nu",
+            ParticleQ::Sigma => "sigma",
+            ParticleQ::Velocity => "velocity",
+            ParticleQ::Position => "position",
+            ParticleQ::SOverSigma => "s_over_sigma",
+        }
+    }
+    pub fn from_name(s: &str) -> Option<Self> {
+        [ParticleQ::Nu, ParticleQ::Sigma, ParticleQ::Velocity, ParticleQ::Position, ParticleQ::SOverSigma]
+            .into_iter()
+            .find(|q| q.name() == s)
+    }
+    /// The canonical spelling (re-read by the default notation).
+    fn latex(self) -> &'static str {
+        match self {
+            ParticleQ::Nu => r"\nu",
+            ParticleQ::Sigma => r"\sigma",
+            ParticleQ::Velocity => r"\vec{v}",
+            ParticleQ::Position => r"\mathbf{r}",
+            ParticleQ::SOverSigma => r"\left(\frac{s}{\sigma}\right)",
+        }
+    }
+}
+
+/// The fields at the field point (DESIGN.md), in `model::FIELD_NAMES` order.
+pub const FIELD_LATEX: [(&str, &str); 6] = [
+    ("T", "T"),
+    ("s", "s"),
+    ("s_star", "s^*"),
+    ("sigma_star", r"\sigma^*"),
+    ("vtilde", r"\tilde{v}"),
+    ("gamma", r"\gamma"),
+];
+
+pub const COORD_LATEX: [&str; 3] = [r"\tau", "x", "y"];
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Kind {
+    Num(f64),
+    /// τ, x or y (0, 1, 2) as a value.
+    Coord(usize),
+    /// A field at the field point, by index into `model::FIELD_NAMES`.
+    Field(usize),
+    /// r, the field point (x, y).
+    Point,
+    /// A quantity of the particle bound by the sum with this variable id.
+    Particle(ParticleQ, usize),
+    /// A symbol defined by another equation of the document (c_α by Eq. 308).
+    Def { symbol: String, equation: String },
+    /// A signed sum: (negative?, summand).
+    Sum(Vec<(bool, Expr)>),
+    Prod(Vec<Expr>),
+    Dot(Box<Expr>, Box<Expr>),
+    Frac(Box<Expr>, Box<Expr>),
+    Pow(Box<Expr>, Box<Expr>),
+    Sqrt(Box<Expr>),
+    Abs(Box<Expr>),
+    Tuple(Vec<Expr>),
+    /// Σ over every particle; `kernel_weighted`: the summand carries W(|r − r_i|) as a
+    /// factor, so particles outside the kernel's support add exactly zero.
+    SphSum { var: usize, body: Box<Expr>, kernel_weighted: bool },
+    /// The SPH kernel W of its argument (a separation's norm).
+    Kernel(Box<Expr>),
+    /// ∇: the gradient with respect to the field point at fixed τ; `in_sum` marks a ∇
+    /// inside an SPH sum, which the particle-position reading flips.
+    Grad { of: Box<Expr>, in_sum: bool },
+    /// ∂/∂(coordinate) (`total` for d/dτ, allowed on particle quantities only).
+    Deriv { wrt: usize, of: Box<Expr>, total: bool },
+    /// ∂T/∂s along the equation of state.
+    EosDeriv,
+    /// \underbrace{X}_{=k}: X, with the side claim X = k.
+    Underbrace(Box<Expr>, Box<Expr>),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Expr {
+    pub kind: Kind,
+    pub span: Span,
+}
+
+impl Expr {
+    pub fn new(kind: Kind, span: Span) -> Self {
+        Expr { kind, span }
+    }
+
+    /// The children, in printed order.
+    pub fn children(&self) -> Vec<&Expr> {
+        match &self.kind {
+            Kind::Sum(ts) => ts.iter().map(|(_, t)| t).collect(),
+            Kind::Prod(fs) | Kind::Tuple(fs) => fs.iter().collect(),
+            Kind::Dot(a, b) | Kind::Frac(a, b) | Kind::Pow(a, b) | Kind::Underbrace(a, b) => vec![a, b],
+            Kind::Sqrt(a) | Kind::Abs(a) | Kind::Kernel(a) => vec![a],
+            Kind::SphSum { body, .. } => vec![body],
+            Kind::Grad { of, .. } | Kind::Deriv { of, .. } => vec![of],
+            _ => vec![],
+        }
+    }
+
+    /// Every node, depth first (self first).
+    pub fn walk<'a>(&'a self, f: &mut impl FnMut(&'a Expr)) {
+        f(self);
+        for c in self.children() {
+            c.walk(f);
+        }
+    }
+
+    /// Equal as trees (spans ignored).
+    pub fn same_tree(&self, o: &Expr) -> bool {
+        self.canonical() == o.canonical()
+    }
+
+    /// Fully parenthesized canonical LaTeX, which the default notation reads back to the
+    /// same tree: every sum, product, dot, power and operand in its own \left( \right).
+    pub fn canonical(&self) -> String {
+        let mut s = String::new();
+        self.write_canonical(&mut s, 0);
+        s
+    }
+
+    fn write_canonical(&self, s: &mut String, depth: usize) {
+        let wrap = |s: &mut String, e: &Expr, d: usize| {
+            s.push_str(r"\left(");
+            e.write_canonical(s, d);
+            s.push_str(r"\right)");
+        };
+        match &self.kind {
+            Kind::Num(x) => s.push_str(&format_num(*x)),
+            Kind::Coord(k) => s.push_str(COORD_LATEX[*k]),
+            Kind::Field(k) => s.push_str(FIELD_LATEX[*k].1),
+            Kind::Point => s.push_str(r"\mathbf{r}"),
+            Kind::Particle(q, var) => {
+                s.push_str(q.latex());
+                s.push_str(&format!("_{{{}}}", var_name(*var)));
+            }
+            Kind::Def { symbol, .. } => s.push_str(symbol),
+            Kind::Sum(ts) => {
+                s.push_str(r"\left(");
+                for (k, (neg, t)) in ts.iter().enumerate() {
+                    if *neg {
+                        s.push_str(" - ");
+                    } else if k > 0 {
+                        s.push_str(" + ");
+                    }
+                    t.write_canonical(s, depth);
+                }
+                s.push_str(r"\right)");
+            }
+            Kind::Prod(fs) => {
+                s.push_str(r"\left(");
+                for (k, f) in fs.iter().enumerate() {
+                    if k > 0 {
+                        s.push(' ');
+                    }
+                    wrap(s, f, depth);
+                }
+                s.push_str(r"\right)");
+            }
+            Kind::Dot(a, b) => {
+                s.push_str(r"\left(");
+                wrap(s, a, depth);
+                s.push_str(r" \cdot ");
+                wrap(s, b, depth);
+                s.push_str(r"\right)");
+            }
+            Kind::Frac(a, b) => {
+                s.push_str(r"\frac{");
+                a.write_canonical(s, depth);
+                s.push_str("}{");
+                b.write_canonical(s, depth);
+                s.push('}');
+            }
+            Kind::Pow(a, b) => {
+                wrap(s, a, depth);
+                s.push_str("^{");
+                b.write_canonical(s, depth);
+                s.push('}');
+            }
+            Kind::Sqrt(a) => {
+                s.push_str(r"\sqrt{");
+                a.write_canonical(s, depth);
+                s.push('}');
+            }
+            Kind::Abs(a) => {
+                s.push_str(r"\left|");
+                a.write_canonical(s, depth);
+                s.push_str(r"\right|");
+            }
+            Kind::Tuple(fs) => {
+                s.push_str(r"\left(");
+                for (k, f) in fs.iter().enumerate() {
+                    if k > 0 {
+                        s.push_str(", ");
+                    }
+                    f.write_canonical(s, depth);
+                }
+                s.push_str(r"\right)");
+            }
+            Kind::SphSum { var, body, .. } => {
+                s.push_str(&format!(r"\sum_{{{}}} ", var_name(*var)));
+                wrap(s, body, depth + 1);
+            }
+            Kind::Kernel(a) => {
+                s.push('W');
+                wrap(s, a, depth);
+            }
+            Kind::Grad { of, .. } => {
+                s.push_str(r"\nabla ");
+                wrap(s, of, depth);
+            }
+            Kind::Deriv { wrt, of, total } => {
+                let d = if *total { "d" } else { r"\partial" };
+                s.push_str(&format!(r"\frac{{{d}}}{{{d} {}}} ", COORD_LATEX[*wrt]));
+                wrap(s, of, depth);
+            }
+            Kind::EosDeriv => s.push_str(r"\frac{\partial T}{\partial s}"),
+            Kind::Underbrace(a, b) => {
+                s.push_str(r"\underbrace{");
+                a.write_canonical(s, depth);
+                s.push_str("}_{=");
+                b.write_canonical(s, depth);
+                s.push('}');
+            }
+        }
+    }
+}
+
+/// Sum variables are numbered in order of appearance; printed i, j, k, l, m, then i_6 …
+pub fn var_name(var: usize) -> String {
+    const NAMES: [&str; 5] = ["i", "j", "k", "l", "m"];
+    NAMES.get(var).map_or_else(|| format!("n{var}"), |n| n.to_string())
+}
+
+/// Numbers print exactly (shortest round-trip form).
+pub fn format_num(x: f64) -> String {
+    if x.fract() == 0.0 && x.abs() < 1e15 { format!("{}", x as i64) } else { format!("{x}") }
+}

@@ -1,0 +1,239 @@
+//! The notation file (TOML): what each printed symbol means. The parser consults it for
+//! every symbol, subscript, function and derivative; what it does not declare is an error.
+//! The reading rules the excerpt needs are named switches here, each with its prose, and
+//! the report lists the rules that were used to read each equation.
+
+use serde::Deserialize;
+use std::collections::BTreeMap;
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Notation {
+    /// Printed symbol → coordinate `tau`, `x` or `y`.
+    pub coordinates: BTreeMap<String, String>,
+    /// Printed symbol (base and star, e.g. `s^*`) → field at the field point.
+    pub fields: BTreeMap<String, FieldSymbol>,
+    /// Printed symbol → quantity of the particle its subscript names.
+    pub particles: BTreeMap<String, ParticleSymbol>,
+    /// Printed symbol → function of the model (`kernel`).
+    pub functions: BTreeMap<String, String>,
+    /// `"T/s" = "eos"`: the derivative along the equation of state.
+    #[serde(default)]
+    pub derivatives: BTreeMap<String, String>,
+    /// Printed symbol → the equation that defines it (c_α by Eq. 308).
+    #[serde(default)]
+    pub definitions: BTreeMap<String, String>,
+    pub indices: Indices,
+    pub gradient: Gradient,
+    /// Section heading → premise of the equations under it.
+    #[serde(default)]
+    pub sections: BTreeMap<String, String>,
+    pub premises: BTreeMap<String, Premise>,
+    /// What the diagnosis may multiply or divide a summand by.
+    pub diagnosis: Diagnosis,
+    /// Per-equation declarations: the kind of a special claim, its prose.
+    #[serde(default)]
+    pub equations: BTreeMap<String, EquationNote>,
+    /// The prose of each reading rule, by rule name (see `Rule`).
+    pub rules: BTreeMap<String, String>,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FieldSymbol {
+    pub field: String,
+    /// Model quantities this symbol is built on (for premise dependence).
+    #[serde(default)]
+    pub involves: Vec<String>,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ParticleSymbol {
+    pub quantity: String,
+    /// Inside a sum, the unsubscripted symbol is the summed particle's (|v⃗| in Eq. 319).
+    #[serde(default)]
+    pub unsubscripted_in_sum: bool,
+    /// Unsubscripted outside any sum it names the field point (r).
+    #[serde(default)]
+    pub unsubscripted_is_point: bool,
+    /// A time argument `(t)` may follow: the quantity at the current time.
+    #[serde(default)]
+    pub time_argument: bool,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Indices {
+    /// Subscripts that name the field point wherever they appear (α).
+    pub point: Vec<String>,
+    /// A subscript carried by a field symbol names the field point for the whole equation
+    /// (ṽ_j in Eq. 310 makes r_j the field point there).
+    pub field_subscript_is_point: bool,
+    /// Inside a sum, an index bound nowhere is read as the innermost sum's index (the j of
+    /// W(|r − r_j|) under Σ_i).
+    pub free_index_in_sum: bool,
+    /// A nested sum re-using the outer index is a separate index (Eq. 314).
+    pub nested_sum_shadows: bool,
+    /// Upper limits of a sum that mean "every particle" (N_{SPH}).
+    pub sum_upper: Vec<String>,
+    /// Printed text of the time argument (`t`).
+    pub time_argument: String,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Gradient {
+    /// `field-point`: ∇ = ∂/∂r at fixed τ (DESIGN.md).
+    pub reading: String,
+    /// `particle-position`: ∇ inside a sum read as ∂/∂r_i, checked beside the chosen one.
+    pub alternative: Option<String>,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Premise {
+    /// `all` scenes, or only `ideal` ones ((s/σ)_i = 1, no rates).
+    pub scenes: String,
+    pub prose: String,
+    /// Quantities the premise fixes to a constant ((s/σ)_i ≡ 1).
+    #[serde(default)]
+    pub sets: BTreeMap<String, f64>,
+    /// An equation depends on the premise if it names one of these quantities …
+    #[serde(default)]
+    pub depends_on_any: Vec<String>,
+    /// … or names both quantities of one of these pairs (σ* beside s*).
+    #[serde(default)]
+    pub depends_on_pair: Vec<[String; 2]>,
+    /// A sum Σ_i ν_i W (or ∇W), with no other particle factor, counts as this quantity.
+    #[serde(default)]
+    pub bare_weight_sum_is: Option<String>,
+    /// Equations under this premise are not read: the reason.
+    #[serde(default)]
+    pub not_read: Option<String>,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Diagnosis {
+    /// Quantities a summand may be multiplied or divided by: fields, coordinates, or
+    /// particle quantities (the latter inside sums only).
+    pub factors: Vec<String>,
+}
+
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EquationNote {
+    /// `chain` (default), `normal`, `normalization`, `not-checkable`.
+    #[serde(default)]
+    pub kind: Option<String>,
+    pub claim: Option<String>,
+    pub reason: Option<String>,
+    /// For `normal`: the printed left-hand sides of the components τ, x, y.
+    #[serde(default)]
+    pub components: Vec<String>,
+    /// For `normalization`: the equation whose vector it normalizes.
+    pub of: Option<String>,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum NotationError {
+    #[error("{file}: cannot read notation file: {message}")]
+    Unreadable { file: String, message: String },
+    #[error("{file}: malformed notation file: {message}")]
+    Malformed { file: String, message: String },
+}
+
+/// The notation of the excerpt, compiled in so that the default run needs no file.
+pub const DEFAULT: &str = include_str!("../../derivations/notation.toml");
+
+impl Notation {
+    pub fn parse(text: &str, file: &str) -> Result<Notation, NotationError> {
+        let n: Notation =
+            toml::from_str(text).map_err(|e| NotationError::Malformed { file: file.into(), message: e.to_string() })?;
+        n.validate().map_err(|message| NotationError::Malformed { file: file.into(), message })?;
+        Ok(n)
+    }
+
+    pub fn load(path: &std::path::Path) -> Result<Notation, NotationError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| NotationError::Unreadable { file: file.clone(), message: e.to_string() })?;
+        Notation::parse(&text, &file)
+    }
+
+    pub fn default_notation() -> Notation {
+        Notation::parse(DEFAULT, "derivations/notation.toml").expect("the built-in notation is valid")
+    }
+
+    fn validate(&self) -> Result<(), String> {
+        for (k, v) in &self.coordinates {
+            if !["tau", "x", "y"].contains(&v.as_str()) {
+                return Err(format!("coordinates.{k}: `{v}` is not tau, x or y"));
+            }
+        }
+        for (k, f) in &self.fields {
+            if !crate::model::FIELD_NAMES.contains(&f.field.as_str()) {
+                return Err(format!("fields.\"{k}\": unknown field `{}`", f.field));
+            }
+        }
+        for (k, p) in &self.particles {
+            if super::expr::ParticleQ::from_name(&p.quantity).is_none() {
+                return Err(format!("particles.\"{k}\": unknown particle quantity `{}`", p.quantity));
+            }
+        }
+        for (k, f) in &self.functions {
+            if f != "kernel" {
+                return Err(format!("functions.{k}: unknown function `{f}` (known: kernel)"));
+            }
+        }
+        for (k, d) in &self.derivatives {
+            if k != "T/s" || d != "eos" {
+                return Err(format!("derivatives.\"{k}\" = \"{d}\": only \"T/s\" = \"eos\" is known"));
+            }
+        }
+        if self.gradient.reading != "field-point" {
+            return Err(format!("gradient.reading `{}`: only field-point is known", self.gradient.reading));
+        }
+        if let Some(a) = &self.gradient.alternative {
+            if a != "particle-position" {
+                return Err(format!("gradient.alternative `{a}`: only particle-position is known"));
+            }
+        }
+        for (name, p) in &self.premises {
+            if !["all", "ideal"].contains(&p.scenes.as_str()) {
+                return Err(format!("premises.{name}.scenes `{}`: expected all or ideal", p.scenes));
+            }
+        }
+        for (h, p) in &self.sections {
+            if !self.premises.contains_key(p) {
+                return Err(format!("sections.\"{h}\": unknown premise `{p}`"));
+            }
+        }
+        for (id, e) in &self.equations {
+            if let Some(k) = &e.kind {
+                if !["chain", "normal", "normalization", "not-checkable"].contains(&k.as_str()) {
+                    return Err(format!("equations.\"{id}\".kind `{k}` is not chain, normal, normalization or not-checkable"));
+                }
+            }
+        }
+        for rule in super::parse::RULES {
+            if !self.rules.contains_key(rule) {
+                return Err(format!("rules: the prose of rule `{rule}` is missing"));
+            }
+        }
+        Ok(())
+    }
+
+    pub fn coordinate(&self, key: &str) -> Option<usize> {
+        self.coordinates.get(key).map(|c| match c.as_str() {
+            "tau" => 0,
+            "x" => 1,
+            _ => 2,
+        })
+    }
+
+    pub fn note(&self, id: &str) -> EquationNote {
+        self.equations.get(id).cloned().unwrap_or_default()
+    }
+}
