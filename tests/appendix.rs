@@ -2,9 +2,8 @@
 //! Milne metrics, with tolerances scaled to the size of the terms (they grow like γ⁴).
 
 use derivcheck::catalogue::appendix_a::AppCtx;
-use derivcheck::catalogue::terms::Ctx;
-use derivcheck::catalogue::{Check, Domain, catalogue};
-use derivcheck::check::lines::{Variant, absolute_residual, relative_residual, tolerance};
+use derivcheck::catalogue::{Check, appendix};
+use derivcheck::check::lines::{absolute_residual, relative_residual, tolerance};
 use proptest::prelude::*;
 
 fn velocity() -> impl Strategy<Value = (f64, [f64; 3], f64)> {
@@ -15,11 +14,10 @@ fn velocity() -> impl Strategy<Value = (f64, [f64; 3], f64)> {
 }
 
 fn all_lines() -> Vec<(String, derivcheck::catalogue::Line)> {
-    catalogue()
+    appendix()
         .into_iter()
-        .filter(|e| e.domain == Domain::Projector)
         .flat_map(|e| {
-            let Check::Lines(lines) = e.check else { unreachable!() };
+            let Check::Lines(lines) = e.check;
             lines.into_iter().enumerate().map(move |(k, l)| (format!("{} line {}", e.id, k + 1), l))
         })
         .collect()
@@ -32,8 +30,7 @@ proptest! {
             let c = ctx.u.dot(&ctx.ul);
             prop_assert!((c - 1.0).abs() <= 8.0 * f64::EPSILON * ctx.u.abs().dot(&ctx.ul.abs()), "u·u = {c}");
             for (name, line) in all_lines() {
-                let v = Variant { line, particle_gradient: false };
-                let rel = relative_residual(&v, &Ctx::App(&ctx));
+                let rel = relative_residual(&line, &ctx);
                 prop_assert!(rel <= tolerance(), "{name} in {} at γ = {gamma}: {rel:e}", ctx.metric);
             }
         }
@@ -45,11 +42,10 @@ proptest! {
 #[test]
 fn absolute_accuracy_is_lost_as_gamma_grows_relative_is_not() {
     let a1 = all_lines().into_iter().find(|(n, _)| n == "A1 line 2").unwrap().1;
-    let v = Variant { line: a1, particle_gradient: false };
     let dir = [0.48, 0.6, 0.64];
     let at = |g: f64| {
         let c = AppCtx::minkowski(g, dir);
-        (absolute_residual(&v, &Ctx::App(&c)), relative_residual(&v, &Ctx::App(&c)))
+        (absolute_residual(&a1, &c), relative_residual(&a1, &c))
     };
     let (abs_low, rel_low) = at(1.5);
     let (abs_high, rel_high) = at(100.0);

@@ -4,7 +4,8 @@
 mod common;
 
 use common::*;
-use derivcheck::catalogue::normal_vector::normal_as_printed;
+use derivcheck::check::normal::printed_normal;
+use derivcheck::check::program::Program;
 use derivcheck::diff::dual;
 use derivcheck::error::NormalError;
 use derivcheck::model::normal::{covariant_unit_normal, minkowski_dot};
@@ -18,7 +19,8 @@ proptest! {
         let p = point(&scene, spec);
         let Ok(g) = dual::gradients(&scene, p) else { return Ok(()) };
         let dt = g.grad_T();
-        let printed = normal_as_printed(dt).unwrap();
+        // Eqs. 307-308 as read from the excerpt.
+        let printed = printed_normal(&Program::excerpt(), &scene, p).unwrap();
         let e2: f64 = printed.iter().map(|x| x * x).sum();
         // A sum of three squares of correctly rounded quotients: a few ε.
         prop_assert!((e2 - 1.0).abs() <= 8.0 * EPS, "{e2}");
@@ -38,7 +40,6 @@ proptest! {
 
 #[test]
 fn a_vanishing_gradient_has_no_normal() {
-    assert_eq!(normal_as_printed([0.0; 3]), Err(NormalError::GradientVanishes));
     assert_eq!(covariant_unit_normal([0.0; 3], [0.0; 3]), Err(NormalError::GradientVanishes));
     // Smaller than its own uncertainty: indistinguishable from zero.
     assert_eq!(covariant_unit_normal([1e-20, 0.0, 0.0], [1e-18; 3]), Err(NormalError::GradientVanishes));
@@ -50,7 +51,6 @@ fn a_null_surface_has_no_unit_normal() {
     // Null within the uncertainty of the gradient, though not exactly.
     assert!(matches!(covariant_unit_normal([1.0 + 1e-10, 0.6, 0.8], [1e-9; 3]), Err(NormalError::NullSurface { .. })));
     // The printed form normalizes with the Euclidean norm and is defined there.
-    assert!(normal_as_printed([1.0, 0.6, 0.8]).is_ok());
 }
 
 #[test]

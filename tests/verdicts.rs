@@ -1,13 +1,13 @@
 //! The catalogue's verdicts: the errata gate, the checks' teeth, the corrections, the
 //! errors that hide at low speed or at τ = 1, and the CLI around them.
 
-use derivcheck::catalogue::terms::Ctx;
-use derivcheck::catalogue::{Check, catalogue};
-use derivcheck::check::diagnosis::{Edit, apply};
+use derivcheck::check::chain::{outcome, residual_at};
+use derivcheck::check::edits::{Edit, apply, candidates};
 use derivcheck::check::gate;
-use derivcheck::check::lines::{Variant, relative_residual, tolerance};
-use derivcheck::check::samples::Samples;
-use derivcheck::check::verify::{Report, Verdict, contexts, fresh_samples, holds_on, verify};
+use derivcheck::check::lines::tolerance;
+use derivcheck::check::program::{ClaimKind, Program};
+use derivcheck::check::samples::{Samples, SphSample};
+use derivcheck::check::verify::{Report, Verdict, fresh_samples, verify};
 use std::process::Command;
 use std::sync::OnceLock;
 
@@ -42,54 +42,62 @@ fn the_known_errata_are_exactly_what_fails() {
     assert!(outcome.passed(), "{outcome:?}");
 }
 
+const EQUATION_IDS: [&str; 21] = [
+    "307", "308", "309", "310", "311", "312", "313", "314", "315", "316", "317", "318", "319", "320", "321", "322",
+    "323", "324", "325", "A1", "A2",
+];
+
 #[test]
 fn every_equation_has_an_entry_and_a_verdict_word() {
     let (_, r) = report();
-    for id in derivcheck::catalogue::EQUATION_IDS {
+    for id in EQUATION_IDS {
         let e = r.equation(id).unwrap_or_else(|| panic!("no entry for {id}"));
         assert!(["holds", "fails", "not-checkable"].contains(&e.verdict.word()));
         if e.verdict == Verdict::NotCheckable {
             assert!(e.reason.as_ref().is_some_and(|r| !r.is_empty()), "{id}");
         }
         if e.verdict == Verdict::Fails {
-            assert!(e.enters.is_some() && e.max_rel_residual.unwrap() > tolerance(), "{id}");
+            assert!(e.enters.is_some(), "{id}");
         }
     }
 }
 
-/// The edit machinery gives every check teeth: in a line that holds, flipping the sign of
-/// any one term, or dropping it, makes it fail (terms that are zero on every sample aside).
+/// The edits give every check teeth: in a parsed line that holds, flipping the sign of any
+/// one summand, or dropping it, makes it fail (summands that are zero on every sample aside).
 #[test]
-fn flipping_or_dropping_any_term_of_a_holding_line_makes_it_fail() {
-    let (s, r) = report();
+fn flipping_or_dropping_any_summand_of_a_holding_line_makes_it_fail() {
+    let (s, _) = report();
+    let p = Program::excerpt();
+    let all: Vec<&SphSample> = s.ideal.iter().chain(&s.bulk).collect();
+    let ideal: Vec<&SphSample> = s.ideal.iter().collect();
     let mut tried = 0;
-    for entry in catalogue() {
-        let Check::Lines(lines) = &entry.check else {
-            continue;
-        };
-        let ctxs = contexts(s, entry.domain);
-        let e = r.equation(entry.id).unwrap();
-        for (line, lr) in lines.iter().zip(&e.lines).filter(|(_, lr)| lr.holds) {
-            for k in 0..line.terms.len() {
-                let zero_everywhere = ctxs
-                    .iter()
-                    .all(|c| line.terms[k].eval(c, false).0.norm_inf() <= tolerance() * line.terms[k].eval(c, false).1);
-                if zero_everywhere {
+    for c in p.equations.iter().filter(|c| c.kind == ClaimKind::Chain) {
+        let samples = if c.ideal_only.is_some() { &ideal } else { &all };
+        for ch in &c.chains {
+            let Ok(lhs) = &ch.lhs else { continue };
+            for (line, _, step) in &ch.steps {
+                let Ok(rhs) = step else { continue };
+                if !outcome(samples, &p, &lhs.expr, &rhs.expr, false, false).holds() {
                     continue;
                 }
-                let mut edits = vec![Edit::FlipSign(k)];
-                if line.terms.len() > 1 {
-                    edits.push(Edit::Drop(k));
-                }
-                for edit in edits {
+                for edit in candidates(&rhs.expr, &p.doc.text, &p.notation) {
+                    if !matches!(edit, Edit::FlipSign(_) | Edit::Drop(_)) {
+                        continue;
+                    }
+                    let (edited, _) = apply(&rhs.expr, std::slice::from_ref(&edit));
+                    // A summand that is zero everywhere changes nothing when flipped.
+                    if outcome(samples, &p, &rhs.expr, &edited, false, true).holds() {
+                        continue;
+                    }
                     tried += 1;
-                    let v = apply(line, std::slice::from_ref(&edit));
-                    assert!(!holds_on(&v, &ctxs), "{} line {}: {:?} still holds", entry.id, lr.index, edit);
+                    let o = outcome(samples, &p, &lhs.expr, &edited, false, true);
+                    assert!(!o.holds(), "{} line {line}: {edit:?} still holds", c.id);
                 }
             }
         }
     }
-    assert!(tried > 50, "only {tried} edits tried");
+    // 309-311, 314 (line 1), 315 (1-2), 316 (1-3), 318, 320: every summand of each.
+    assert!(tried >= 15, "only {tried} edits tried");
 }
 
 #[test]
@@ -123,18 +131,37 @@ fn the_classic_errata_are_located_and_corrected() {
     let (line, edits) = fix("307");
     assert_eq!(line, Some(3));
     assert!(edits.contains("flip the sign of n_y"), "{edits}");
-    // Eq. 313: the ∇γ term lacks a 1/γ.
+    // Eq. 313: the ∇γ term lacks a 1/γ, proposed in the author's spelling.
     let (line, edits) = fix("313");
     assert_eq!(line, Some(1));
-    assert!(edits.contains(r"by \frac{1}{\gamma}"), "{edits}");
+    assert!(edits.contains(r"divide `\frac{\nabla \gamma}{\tau \gamma_\alpha}"), "{edits}");
+    let e313 = r.equation("313").unwrap();
+    assert!(
+        e313.corrections.iter().any(|c| c.line == 1 && c.latex.contains(r"\frac{\nabla \gamma}{\tau \gamma_\alpha^2}"))
+    );
     // Eq. 315: the ∂γ/∂τ term has the wrong sign, entering at the third line.
     let (line, edits) = fix("315");
     assert_eq!(line, Some(3));
-    assert!(edits.contains("flip the sign of term 2"), "{edits}");
+    assert!(
+        edits.contains(
+            r"flip the sign of `\frac{s_\alpha^*}{\tau \gamma_\alpha^2} \frac{\partial \gamma}{\partial \tau}`"
+        ),
+        "{edits}"
+    );
     // Eq. 317: s misses the 1/τ.
     let (line, edits) = fix("317");
     assert_eq!(line, Some(1));
-    assert!(edits.contains(r"by \frac{1}{\tau}"), "{edits}");
+    assert!(edits.contains(r"divide `\frac{s_\alpha^*}{\gamma_\alpha}` by \tau"), "{edits}");
+    // Eq. 314: two edits, the ∂τ|v| where |v| belongs and the spurious nested sum.
+    let (line, edits) = fix("314");
+    assert_eq!(line, Some(2));
+    assert!(edits.contains("drop") && edits.contains(r"by `|\mathbf{v}_i|`"), "{edits}");
+    // Eq. 323 read literally dots a scalar into a vector; v⃗ and a sign repair it.
+    let e323 = r.equation("323").unwrap();
+    assert!(e323.lines[1].note.as_deref().is_some_and(|n| n.contains("scalar")), "{:?}", e323.lines[1]);
+    let (line, edits) = fix("323");
+    assert_eq!(line, Some(2));
+    assert!(edits.contains(r"by `\vec{v}` (a vector)"), "{edits}");
     // Eq. 316 and 319 hold with the particle-position gradient; 313 fails either way.
     assert_eq!(r.equation("316").unwrap().particle_gradient, Some(Verdict::Holds));
     assert_eq!(r.equation("319").unwrap().particle_gradient, Some(Verdict::Holds));
@@ -146,16 +173,17 @@ fn the_classic_errata_are_located_and_corrected() {
 #[test]
 fn an_error_of_order_vtilde_squared_is_caught_at_low_speed() {
     use derivcheck::check::sampling::{SceneOptions, random_points, random_scene, rng};
-    let entry = catalogue().into_iter().find(|e| e.id == "313").unwrap();
-    let Check::Lines(lines) = &entry.check else { unreachable!() };
-    let v = Variant { line: lines[0].clone(), particle_gradient: false };
+    let p = Program::excerpt();
+    let c = p.equations.iter().find(|e| e.id == "313").unwrap();
+    let (Ok(lhs), Ok(rhs)) = (&c.chains[0].lhs, &c.chains[0].steps[0].2) else { panic!("313 reads") };
     let mut r = rng(5);
     let mut worst = 0.0f64;
     for _ in 0..20 {
-        let scene = random_scene(&mut r, SceneOptions { max_particles: 10, bulk: false, max_speed: 0.05 });
-        for p in random_points(&scene, &mut r, 4) {
-            if let Ok(c) = derivcheck::catalogue::context::SphCtx::new(&scene, p) {
-                worst = worst.max(relative_residual(&v, &Ctx::Sph(&c)));
+        let scene =
+            std::sync::Arc::new(random_scene(&mut r, SceneOptions { max_particles: 10, bulk: false, max_speed: 0.05 }));
+        for q in random_points(&scene, &mut r, 4) {
+            if let Ok(s) = derivcheck::eval::Sample::new(scene.clone(), q) {
+                worst = worst.max(residual_at(&s, &p, &lhs.expr, &rhs.expr, false).unwrap());
             }
         }
     }
@@ -241,7 +269,7 @@ fn the_gate_fails_on_an_unlisted_failure_and_on_a_stale_entry() {
     std::fs::write(&bad, "errata = [\"999\"]\n").unwrap();
     let (code, _, err) = run(&["verify", "--gate", bad.to_str().unwrap()]);
     assert_eq!(code, 2);
-    assert!(err.contains("unknown equation id `999`"), "{err}");
+    assert!(err.contains("erratum `999` names no equation"), "{err}");
     std::fs::write(&bad, "errata = 307\n").unwrap();
     assert_eq!(run(&["verify", "--gate", bad.to_str().unwrap()]).0, 2);
 }

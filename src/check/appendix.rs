@@ -23,8 +23,7 @@ pub fn check_entry(entry: &Entry, samples: &Samples, _fresh: &Samples) -> Equati
         let w = worst(line, ctxs);
         worst_all = worst_all.max(w);
         let chained = k > 0 && !line.side_claim;
-        let consistent =
-            chained.then(|| ctxs.iter().all(|c| relative_step(&lines[k - 1], line, c) <= tolerance()));
+        let consistent = chained.then(|| ctxs.iter().all(|c| relative_step(&lines[k - 1], line, c) <= tolerance()));
         r.lines.push(LineReport {
             index: k + 1,
             latex: line.latex.clone(),

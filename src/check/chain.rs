@@ -157,7 +157,7 @@ pub fn check(
         });
     }
     r.lines.sort_by_key(|l| l.index);
-    r.max_rel_residual = Some(worst_all);
+    r.max_rel_residual = outcomes.iter().any(|o| matches!(o, Outcome::Residual(..))).then_some(worst_all);
     let failing: Vec<usize> = r.lines.iter().filter(|l| l.checkable && !l.holds).map(|l| l.index).collect();
     r.enters = failing.first().copied();
     r.verdict = if !failing.is_empty() {
@@ -243,7 +243,8 @@ fn correction(l: &Line, p: &Program, c: &Compiled, set: &[Edit], fresh: &[&SphSa
         line: l.index,
         edits: set.iter().map(|e| edits::describe(l.rhs, text, e)).collect(),
         printed: text[l.span.start..l.span.end].trim().to_string(),
-        latex: latex.trim().to_string() + if pg { r" \quad (\nabla \equiv \partial/\partial \mathbf{r}_i)" } else { "" },
+        latex: latex.trim().to_string()
+            + if pg { r" \quad (\nabla \equiv \partial/\partial \mathbf{r}_i)" } else { "" },
         holds_on_fresh_samples: holds_fresh,
         reread: reread.is_some(),
     }

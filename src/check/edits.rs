@@ -107,6 +107,21 @@ pub fn factors(line: &Expr, text: &str, nt: &Notation) -> Vec<Factor> {
             out.push(Factor { expr: kind, latex: symbol_text(n, text) });
         }
     });
+    // Listed factors the line does not print are still candidates (Eq. 317 lacks a 1/τ it
+    // never prints), in their plain spelling.
+    for name in &nt.diagnosis.factors {
+        let (kind, latex) = match name.as_str() {
+            "tau" => (Kind::Coord(0), r"\tau".to_string()),
+            "sigma" => (Kind::Particle(ParticleQ::Sigma, usize::MAX), r"\sigma_i".to_string()),
+            field => match crate::read::expr::FIELD_LATEX.iter().position(|(n, _)| *n == field) {
+                Some(k) => (Kind::Field(k), crate::read::expr::FIELD_LATEX[k].1.to_string()),
+                None => continue,
+            },
+        };
+        if !out.iter().any(|f| f.expr == kind) {
+            out.push(Factor { expr: kind, latex });
+        }
+    }
     out
 }
 
@@ -334,7 +349,9 @@ pub fn describe(line: &Expr, text: &str, ed: &Edit) -> String {
             let inner = n.children()[0];
             format!("replace {} by `{}`", at(p), &text[inner.span.start..inner.span.end])
         }
-        Edit::ParticleGradient => "read \\nabla inside the sums as the gradient with respect to the particle position \\mathbf{r}_i".into(),
+        Edit::ParticleGradient => {
+            "read \\nabla inside the sums as the gradient with respect to the particle position \\mathbf{r}_i".into()
+        }
     }
 }
 
@@ -403,10 +420,18 @@ fn splices_for(line: &Expr, side: Span, text: &str, ed: &Edit) -> Vec<Splice> {
                     let mut end = next.span.start;
                     let between = text[t.span.end..end].trim();
                     if between == "+" {
-                        return vec![Splice { start: sign_at(line, text, side, s).unwrap_or(t.span.start), end, with: String::new() }];
+                        return vec![Splice {
+                            start: sign_at(line, text, side, s).unwrap_or(t.span.start),
+                            end,
+                            with: String::new(),
+                        }];
                     }
                     end = t.span.end + text[t.span.end..end].find('-').unwrap_or(0);
-                    vec![Splice { start: sign_at(line, text, side, s).unwrap_or(t.span.start), end, with: String::new() }]
+                    vec![Splice {
+                        start: sign_at(line, text, side, s).unwrap_or(t.span.start),
+                        end,
+                        with: String::new(),
+                    }]
                 }
             }
         }
@@ -450,7 +475,11 @@ fn splices_for(line: &Expr, side: Span, text: &str, ed: &Edit) -> Vec<Splice> {
         Edit::StripAbs(p) | Edit::StripDeriv(p) => {
             let n = node(line, p);
             let inner = n.children()[0];
-            vec![Splice { start: n.span.start, end: n.span.end, with: text[inner.span.start..inner.span.end].to_string() }]
+            vec![Splice {
+                start: n.span.start,
+                end: n.span.end,
+                with: text[inner.span.start..inner.span.end].to_string(),
+            }]
         }
         Edit::ParticleGradient => vec![],
     }

@@ -87,7 +87,8 @@ pub fn residuals(ns: &[NormalSample], p: &Program, comps: &Components, signs: [f
     let (sn, cs) = ROTATION_ANGLE.sin_cos();
     for s in ns {
         let unit = if raw { 1.0 } else { s.tol };
-        let (Some(n), Some(nr)) = (normal_at(&s.sample.sample, p, comps, signs), normal_at(&s.rotated, p, comps, signs))
+        let (Some(n), Some(nr)) =
+            (normal_at(&s.sample.sample, p, comps, signs), normal_at(&s.rotated, p, comps, signs))
         else {
             continue;
         };
@@ -142,7 +143,14 @@ fn flipped_row(p: &Program, span: Span, e: &Expr) -> String {
     }
 }
 
-pub fn check_normal(r: &mut EquationReport, c: &Compiled, p: &Program, names: &[String], samples: &[&SphSample], fresh: &[&SphSample]) {
+pub fn check_normal(
+    r: &mut EquationReport,
+    c: &Compiled,
+    p: &Program,
+    names: &[String],
+    samples: &[&SphSample],
+    fresh: &[&SphSample],
+) {
     let comps = match components(c, p, names) {
         Ok(x) => x,
         Err(why) => {
@@ -246,7 +254,13 @@ pub fn check_normal(r: &mut EquationReport, c: &Compiled, p: &Program, names: &[
     ));
 }
 
-pub fn check_normalization(r: &mut EquationReport, p: &Program, of: &Compiled, names: &[String], samples: &[&SphSample]) {
+pub fn check_normalization(
+    r: &mut EquationReport,
+    p: &Program,
+    of: &Compiled,
+    names: &[String],
+    samples: &[&SphSample],
+) {
     let comps = match components(of, p, names) {
         Ok(x) => x,
         Err(why) => {

@@ -123,7 +123,9 @@ fn compile(e: &crate::read::Equation, doc: &Document, nt: &Notation) -> Compiled
     let kind = match note.kind.as_deref() {
         Some("normal") => ClaimKind::Normal { components: note.components.clone() },
         Some("normalization") => ClaimKind::Normalization { of: note.of.clone().unwrap_or_default() },
-        Some("not-checkable") => ClaimKind::NotCheckable(note.reason.clone().unwrap_or_else(|| "declared not checkable".into())),
+        Some("not-checkable") => {
+            ClaimKind::NotCheckable(note.reason.clone().unwrap_or_else(|| "declared not checkable".into()))
+        }
         _ => ClaimKind::Chain,
     };
     let mut c = Compiled {
@@ -171,7 +173,9 @@ fn compile(e: &crate::read::Equation, doc: &Document, nt: &Notation) -> Compiled
             let pair = p.depends_on_pair.iter().find(|[a, b]| involves.contains(a) && involves.contains(b));
             c.ideal_only = match (any, pair) {
                 (Some(q), _) => Some(format!("it names {q}, which the premise `{name}` fixes")),
-                (None, Some([a, b])) => Some(format!("it sets {a} beside {b}, which are equal only under the premise `{name}`")),
+                (None, Some([a, b])) => {
+                    Some(format!("it sets {a} beside {b}, which are equal only under the premise `{name}`"))
+                }
                 _ => None,
             };
         }

@@ -118,16 +118,20 @@ impl Samples {
         let mut samples = Vec::new();
         for &p in points {
             match Sample::new(scene.clone(), p) {
-                Ok(sample) => samples.push(SphSample { origin: file.to_string(), scene: scene.clone(), point: p, sample }),
+                Ok(sample) => {
+                    samples.push(SphSample { origin: file.to_string(), scene: scene.clone(), point: p, sample })
+                }
                 Err(e) => skipped.push((p, e.to_string())),
             }
         }
-        let ideal = if is_ideal(&scene) { samples.clone() } else { Vec::new() };
+        // An ideal scene's points serve every equation; a bulk scene's all but those that
+        // depend on the ideal premise.
+        let (ideal, samples) = if is_ideal(&scene) { (samples, Vec::new()) } else { (Vec::new(), samples) };
         (
             Samples {
                 description: format!(
                     "scene {file} at {} point(s); {} 4-velocities for Appendix A (seed {seed})",
-                    samples.len(),
+                    samples.len() + ideal.len(),
                     2 * projector
                 ),
                 ideal,

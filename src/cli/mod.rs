@@ -4,6 +4,7 @@
 
 mod eval;
 mod normals;
+mod read;
 mod verify;
 
 use crate::error::PointError;
@@ -45,10 +46,26 @@ pub enum Command {
     },
     /// The report over built-in random scenes (the default command).
     Verify(VerifyArgs),
+    /// How each equation of a document is read: its tree in canonical form, each symbol's
+    /// binding, the rules used, and every error with its line and column.
+    Read {
+        /// A Markdown or LaTeX file (default: the excerpt, derivations/excerpt.md).
+        file: Option<PathBuf>,
+        /// The notation file (default: derivations/notation.toml).
+        #[arg(long)]
+        notation: Option<PathBuf>,
+        #[arg(long)]
+        json: bool,
+    },
     /// The same verdicts on one scene, at given points (default: the particles at τ0).
     Check {
         #[arg(long)]
         scene: PathBuf,
+        /// The document to check (default: the excerpt).
+        #[arg(long)]
+        equations: Option<PathBuf>,
+        #[arg(long)]
+        notation: Option<PathBuf>,
         /// TAU,X,Y (repeatable)
         #[arg(long, allow_hyphen_values = true)]
         at: Vec<String>,
@@ -59,6 +76,11 @@ pub enum Command {
 
 #[derive(clap::Args, Debug, Default)]
 pub struct VerifyArgs {
+    /// Markdown or LaTeX documents in the excerpt's notation (default: the excerpt).
+    pub files: Vec<PathBuf>,
+    /// The notation file (default: derivations/notation.toml).
+    #[arg(long)]
+    pub notation: Option<PathBuf>,
     /// Random scenes per case (ideal and bulk each).
     #[arg(long, default_value_t = crate::check::verify::DEFAULT_SCENES)]
     pub scenes: usize,
@@ -113,7 +135,10 @@ where
         Some(Command::Eval { scene, at, json }) => eval::run(&scene, &at, json),
         Some(Command::Verify(args)) => verify::run(&args),
         Some(Command::Normals { scene, method, json }) => normals::run(&scene, method, json),
-        Some(Command::Check { scene, at, json }) => verify::check(&scene, &at, json),
+        Some(Command::Check { scene, equations, notation, at, json }) => {
+            verify::check(&scene, equations.as_deref(), notation.as_deref(), &at, json)
+        }
+        Some(Command::Read { file, notation, json }) => read::run(file.as_deref(), notation.as_deref(), json),
         Some(Command::Chart { out }) => match crate::study::chart::write_all(&out) {
             Ok((files, table)) => {
                 files.iter().for_each(|f| println!("{}", f.display()));

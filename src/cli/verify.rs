@@ -1,50 +1,93 @@
-//! `derivcheck verify` (the default) and `derivcheck check`.
+//! `derivcheck verify [FILE ...]` (the default: the excerpt) and `derivcheck check`.
 
 use super::{Failure, VerifyArgs, parse_point};
 use crate::check::gate;
 use crate::check::samples::Samples;
-use crate::check::verify::{DEFAULT_SCENES, DEFAULT_SEED, POINTS_PER_SCENE, Verdict, fresh_samples, verify};
+use crate::check::verify::{
+    DEFAULT_SCENES, DEFAULT_SEED, POINTS_PER_SCENE, Report, Verdict, fresh_samples, verify_program,
+};
 use crate::model::Scene;
 use crate::report::{derivations, json, text};
 use std::path::Path;
+
+fn print(report: &Report, as_json: bool) {
+    if as_json {
+        println!("{}", serde_json::to_string_pretty(&json::render(report)).expect("finite JSON"));
+    } else {
+        print!("{}", text::render(report));
+    }
+}
 
 pub fn run(args: &VerifyArgs) -> Result<(), Failure> {
     if args.scenes == 0 {
         return Err(Failure { message: "--scenes must be at least 1".into(), code: 2 });
     }
-    // Read the gate file first: a malformed one is bad input, before any work.
+    // Read the gate file and the documents first: malformed input is bad input, before any work.
     let errata = args.gate.as_deref().map(gate::load).transpose()?;
-    let samples = Samples::random(args.seed, args.scenes, POINTS_PER_SCENE);
-    let report = verify(&samples, &fresh_samples(args.seed, args.scenes));
-    if args.json {
-        println!("{}", serde_json::to_string_pretty(&json::render(&report)).expect("finite JSON"));
+    let programs = if args.files.is_empty() {
+        vec![super::read::program(None, args.notation.as_deref())?]
     } else {
-        print!("{}", text::render(&report));
+        args.files.iter().map(|f| super::read::program(Some(f), args.notation.as_deref())).collect::<Result<_, _>>()?
+    };
+    if args.write_derivations && !args.files.is_empty() {
+        return Err(Failure { message: "--write-derivations records the excerpt only; give no FILE".into(), code: 2 });
+    }
+    let samples = Samples::random(args.seed, args.scenes, POINTS_PER_SCENE);
+    let fresh = fresh_samples(args.seed, args.scenes);
+    let reports: Vec<Report> = programs.iter().map(|p| verify_program(p, &samples, &fresh)).collect();
+    if args.json && reports.len() > 1 {
+        let all: Vec<_> = reports.iter().map(json::render).collect();
+        println!("{}", serde_json::to_string_pretty(&all).expect("finite JSON"));
+    } else {
+        for r in &reports {
+            print(r, args.json);
+        }
     }
     if args.write_derivations {
         let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("derivations");
-        derivations::write(&report, &dir)
+        derivations::write(&reports[0], &dir)
             .map_err(|e| Failure { message: format!("{}: {e}", dir.display()), code: 2 })?;
         eprintln!("derivcheck: wrote {}", dir.display());
     }
     if let (Some(errata), Some(path)) = (errata, &args.gate) {
-        let outcome = gate::judge(&report, &errata);
-        if !outcome.passed() {
-            let mut msg = format!("errata gate {} failed:", path.display());
-            if !outcome.unlisted_failures.is_empty() {
-                msg += &format!(" fails but not listed: {};", outcome.unlisted_failures.join(", "));
+        let file = path.display().to_string();
+        let mut unlisted = Vec::new();
+        let mut stale = Vec::new();
+        for r in &reports {
+            // An erratum naming no equation of any document is a typo, not a pass.
+            let o = gate::judge(r, &errata);
+            unlisted.extend(o.unlisted_failures);
+            stale.extend(o.stale);
+        }
+        if let Some(id) = errata.iter().find(|x| reports.iter().all(|r| r.equation(x).is_none())) {
+            return Err(Failure {
+                message: format!("{file}: erratum `{id}` names no equation of the document(s)"),
+                code: 2,
+            });
+        }
+        if !(unlisted.is_empty() && stale.is_empty()) {
+            let mut msg = format!("errata gate {file} failed:");
+            if !unlisted.is_empty() {
+                msg += &format!(" fails but not listed: {};", unlisted.join(", "));
             }
-            if !outcome.stale.is_empty() {
-                msg += &format!(" listed but no longer fails (stale): {};", outcome.stale.join(", "));
+            if !stale.is_empty() {
+                msg += &format!(" listed but no longer fails (stale): {};", stale.join(", "));
             }
             return Err(Failure { message: msg, code: 1 });
         }
-        eprintln!("derivcheck: errata gate {} passed ({} known errata)", path.display(), errata.len());
+        eprintln!("derivcheck: errata gate {file} passed ({} known errata)", errata.len());
     }
     Ok(())
 }
 
-pub fn check(scene_path: &Path, at: &[String], as_json: bool) -> Result<(), Failure> {
+pub fn check(
+    scene_path: &Path,
+    equations: Option<&Path>,
+    notation: Option<&Path>,
+    at: &[String],
+    as_json: bool,
+) -> Result<(), Failure> {
+    let program = super::read::program(equations, notation)?;
     let scene = Scene::load(scene_path)?;
     let points: Vec<[f64; 3]> = if at.is_empty() {
         scene.particles.iter().map(|p| [scene.tau0, p.position[0], p.position[1]]).collect()
@@ -53,7 +96,7 @@ pub fn check(scene_path: &Path, at: &[String], as_json: bool) -> Result<(), Fail
     };
     let file = scene_path.display().to_string();
     let (samples, skipped) = Samples::from_scene(scene, &points, &file, DEFAULT_SEED, 64);
-    if samples.bulk.is_empty() {
+    if samples.bulk.is_empty() && samples.ideal.is_empty() {
         let why = skipped.first().map_or(String::new(), |(p, e)| format!(" (at {p:?}: {e})"));
         return Err(Failure {
             message: format!("{file}: the fields are undefined at every point given{why}"),
@@ -62,8 +105,8 @@ pub fn check(scene_path: &Path, at: &[String], as_json: bool) -> Result<(), Fail
     }
     let generic = Samples::random(DEFAULT_SEED, DEFAULT_SCENES / 2, POINTS_PER_SCENE);
     let fresh = fresh_samples(DEFAULT_SEED, DEFAULT_SCENES / 2);
-    let mut report = verify(&samples, &fresh);
-    let general = verify(&generic, &fresh);
+    let mut report = verify_program(&program, &samples, &fresh);
+    let general = verify_program(&program, &generic, &fresh);
     for e in report.equations.iter_mut() {
         let in_general = general.equation(&e.id).map(|g| g.verdict);
         if e.verdict == Verdict::Holds && in_general == Some(Verdict::Fails) {
@@ -73,10 +116,8 @@ pub fn check(scene_path: &Path, at: &[String], as_json: bool) -> Result<(), Fail
     for (p, why) in &skipped {
         report.samples += &format!("; skipped point {p:?}: {why}");
     }
-    if as_json {
-        println!("{}", serde_json::to_string_pretty(&json::render(&report)).expect("finite JSON"));
-    } else {
-        print!("{}", text::render(&report));
+    print(&report, as_json);
+    if !as_json {
         for e in report.equations.iter().filter(|e| e.notes.iter().any(|n| n.starts_with("holds on this scene"))) {
             println!(
                 "note: Eq. {} holds on this scene but fails on generic scenes: its error term vanishes here",

@@ -32,9 +32,9 @@ pub enum EvalError {
 impl EvalError {
     pub fn message(&self) -> &str {
         match self {
-            EvalError::Shape { message, .. } | EvalError::Unsupported { message, .. } | EvalError::Undefined { message } => {
-                message
-            }
+            EvalError::Shape { message, .. }
+            | EvalError::Unsupported { message, .. }
+            | EvalError::Undefined { message } => message,
         }
     }
 }
@@ -101,10 +101,16 @@ impl<'a> Env<'a> {
             }
             Kind::Def { symbol, equation } => {
                 let Some(def) = self.defs.get(equation) else {
-                    return Err(unsupported(e.span, format!("`{symbol}` is defined by Eq. {equation}, which is not in the document")));
+                    return Err(unsupported(
+                        e.span,
+                        format!("`{symbol}` is defined by Eq. {equation}, which is not in the document"),
+                    ));
                 };
                 if self.def_depth > 8 {
-                    return Err(unsupported(e.span, format!("`{symbol}`: definitions refer to each other in a circle")));
+                    return Err(unsupported(
+                        e.span,
+                        format!("`{symbol}`: definitions refer to each other in a circle"),
+                    ));
                 }
                 self.def_depth += 1;
                 let saved = std::mem::take(&mut self.vars);
@@ -167,15 +173,18 @@ impl<'a> Env<'a> {
                 let Val::S(x) = x else {
                     return Err(shape(a.span, "a vector raised to a power: write |v|^2 or v \\cdot v"));
                 };
-                x.powf(p.v).ok_or_else(|| EvalError::Undefined {
-                    message: format!("a negative number to a fractional power ({})", s.describe()),
-                })?
-                .into()
+                x.powf(p.v)
+                    .ok_or_else(|| EvalError::Undefined {
+                        message: format!("a negative number to a fractional power ({})", s.describe()),
+                    })?
+                    .into()
             }
             Kind::Sqrt(a) => {
                 let Val::S(x) = self.eval_inner(a)? else { return Err(shape(a.span, "the square root of a vector")) };
                 x.powf(0.5)
-                    .ok_or_else(|| EvalError::Undefined { message: format!("the square root of a negative number ({})", s.describe()) })?
+                    .ok_or_else(|| EvalError::Undefined {
+                        message: format!("the square root of a negative number ({})", s.describe()),
+                    })?
                     .into()
             }
             Kind::Abs(a) => match self.eval_inner(a)? {

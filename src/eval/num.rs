@@ -98,8 +98,13 @@ impl Num {
     pub fn norm(v: &[Num; 2]) -> Option<Num> {
         let n2 = v[0].mul(&v[0]).add(&v[1].mul(&v[1]));
         if n2.v == 0.0 {
-            return (n2.d == [0.0; 3] && v[0].d == [0.0; 3] && v[1].d == [0.0; 3])
-                .then_some(Num { v: 0.0, d: [0.0; 3], sv: 0.0, sd: [0.0; 3], exact: v[0].exact && v[1].exact });
+            return (n2.d == [0.0; 3] && v[0].d == [0.0; 3] && v[1].d == [0.0; 3]).then_some(Num {
+                v: 0.0,
+                d: [0.0; 3],
+                sv: 0.0,
+                sd: [0.0; 3],
+                exact: v[0].exact && v[1].exact,
+            });
         }
         n2.powf(0.5)
     }

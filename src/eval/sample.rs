@@ -110,7 +110,8 @@ fn particle_vals(scene: &Scene, i: usize, tau: f64) -> ParticleVals {
     });
     let position = [0, 1].map(|k| {
         let (v0, a) = (p.velocity[k], p.acceleration[k]);
-        let scale = p.position[k].abs() + (v0 * dt).abs() + (0.5 * a * dt * dt).abs() + (v0.abs() + (a * dt).abs()) * dt_scale;
+        let scale =
+            p.position[k].abs() + (v0 * dt).abs() + (0.5 * a * dt * dt).abs() + (v0.abs() + (a * dt).abs()) * dt_scale;
         tau_num(pos[k], vel[k], scale, v0.abs() + (a * dt).abs() + a.abs() * dt_scale)
     });
     let sos = p.s_over_sigma_at(dt);
@@ -118,7 +119,12 @@ fn particle_vals(scene: &Scene, i: usize, tau: f64) -> ParticleVals {
     ParticleVals {
         nu: p.nu,
         sigma: tau_num(sigma_dual.re, sigma_dual.eps, sigma_dual.re.abs(), sigma_dual.eps.abs() + rate_scale),
-        s_over_sigma: tau_num(sos, rate_sos, p.s_over_sigma.abs() + (rate_sos * dt).abs() + rate_sos.abs() * dt_scale, rate_sos.abs()),
+        s_over_sigma: tau_num(
+            sos,
+            rate_sos,
+            p.s_over_sigma.abs() + (rate_sos * dt).abs() + rate_sos.abs() * dt_scale,
+            rate_sos.abs(),
+        ),
         velocity,
         position,
     }

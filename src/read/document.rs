@@ -291,7 +291,10 @@ fn strip_environment(toks: Vec<Token>) -> Result<Vec<Token>, ReadError> {
                     })
                     .collect();
                 if !["aligned", "align", "split", "gathered", "equation"].contains(&name.as_str()) {
-                    return Err(ReadError::new(toks[k].span, format!("the environment `{name}` is outside the subset")));
+                    return Err(ReadError::new(
+                        toks[k].span,
+                        format!("the environment `{name}` is outside the subset"),
+                    ));
                 }
                 k = j + 1;
                 continue;
@@ -408,7 +411,10 @@ fn claims(toks: Vec<Token>) -> Result<(Vec<Token>, Vec<Claim>), ReadError> {
                         continue;
                     }
                 }
-                return Err(ReadError::new(clause[0].span.join(clause[clause.len() - 1].span), "a row with no `=`: not a claim"));
+                return Err(ReadError::new(
+                    clause[0].span.join(clause[clause.len() - 1].span),
+                    "a row with no `=`: not a claim",
+                ));
             }
             let mut sides = sides.into_iter();
             let first = sides.next().expect("split gives one part at least");

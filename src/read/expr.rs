@@ -69,7 +69,10 @@ pub enum Kind {
     /// A quantity of the particle bound by the sum with this variable id.
     Particle(ParticleQ, usize),
     /// A symbol defined by another equation of the document (c_α by Eq. 308).
-    Def { symbol: String, equation: String },
+    Def {
+        symbol: String,
+        equation: String,
+    },
     /// A signed sum: (negative?, summand).
     Sum(Vec<(bool, Expr)>),
     Prod(Vec<Expr>),
@@ -81,14 +84,25 @@ pub enum Kind {
     Tuple(Vec<Expr>),
     /// Σ over every particle; `kernel_weighted`: the summand carries W(|r − r_i|) as a
     /// factor, so particles outside the kernel's support add exactly zero.
-    SphSum { var: usize, body: Box<Expr>, kernel_weighted: bool },
+    SphSum {
+        var: usize,
+        body: Box<Expr>,
+        kernel_weighted: bool,
+    },
     /// The SPH kernel W of its argument (a separation's norm).
     Kernel(Box<Expr>),
     /// ∇: the gradient with respect to the field point at fixed τ; `in_sum` marks a ∇
     /// inside an SPH sum, which the particle-position reading flips.
-    Grad { of: Box<Expr>, in_sum: bool },
+    Grad {
+        of: Box<Expr>,
+        in_sum: bool,
+    },
     /// ∂/∂(coordinate) (`total` for d/dτ, allowed on particle quantities only).
-    Deriv { wrt: usize, of: Box<Expr>, total: bool },
+    Deriv {
+        wrt: usize,
+        of: Box<Expr>,
+        total: bool,
+    },
     /// ∂T/∂s along the equation of state.
     EosDeriv,
     /// \underbrace{X}_{=k}: X, with the side claim X = k.

@@ -213,7 +213,9 @@ impl Notation {
         for (id, e) in &self.equations {
             if let Some(k) = &e.kind {
                 if !["chain", "normal", "normalization", "not-checkable"].contains(&k.as_str()) {
-                    return Err(format!("equations.\"{id}\".kind `{k}` is not chain, normal, normalization or not-checkable"));
+                    return Err(format!(
+                        "equations.\"{id}\".kind `{k}` is not chain, normal, normalization or not-checkable"
+                    ));
                 }
             }
         }

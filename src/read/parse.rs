@@ -31,9 +31,39 @@ pub const RULES: [&str; 12] = [
 ];
 
 const GREEK: [&str; 33] = [
-    "alpha", "beta", "gamma", "delta", "epsilon", "varepsilon", "zeta", "eta", "theta", "iota", "kappa", "lambda",
-    "mu", "nu", "xi", "pi", "rho", "sigma", "tau", "upsilon", "phi", "varphi", "chi", "psi", "omega", "Gamma",
-    "Delta", "Theta", "Lambda", "Xi", "Pi", "Sigma", "Omega",
+    "alpha",
+    "beta",
+    "gamma",
+    "delta",
+    "epsilon",
+    "varepsilon",
+    "zeta",
+    "eta",
+    "theta",
+    "iota",
+    "kappa",
+    "lambda",
+    "mu",
+    "nu",
+    "xi",
+    "pi",
+    "rho",
+    "sigma",
+    "tau",
+    "upsilon",
+    "phi",
+    "varphi",
+    "chi",
+    "psi",
+    "omega",
+    "Gamma",
+    "Delta",
+    "Theta",
+    "Lambda",
+    "Xi",
+    "Pi",
+    "Sigma",
+    "Omega",
 ];
 const ACCENTS: [&str; 7] = ["tilde", "vec", "mathbf", "hat", "bar", "boldsymbol", "mathrm"];
 
@@ -414,6 +444,17 @@ impl<'a> Parser<'a> {
     /// ( … ), [ … ], \{ … \} and their \left…\right forms; a tuple (a, b); a bracket with a
     /// subscript is a composite symbol the notation may declare ((s/σ)_i).
     fn group(&mut self, sized: bool) -> Result<Expr, ReadError> {
+        // A bracket with a subscript may be one printed symbol ((s/σ)_i): look it up by its
+        // text before reading its inside.
+        if let Some(close) = self.matching_close() {
+            if matches!(self.toks.get(close + 1).map(|t| &t.tok), Some(Tok::Under)) {
+                let span = self.toks[self.pos].span.join(self.toks[close].span);
+                if self.nt.particles.contains_key(&squash(self.text(span))) {
+                    self.pos = close + 1;
+                    return self.composite(span);
+                }
+            }
+        }
         let open = self.bump();
         let mut open_tok = open.tok.clone();
         let start = open.span;
@@ -483,15 +524,40 @@ impl<'a> Parser<'a> {
         Ok(self.bump())
     }
 
+    /// The index of the token closing the bracket that opens at `pos`.
+    fn matching_close(&self) -> Option<usize> {
+        let mut depth = 0i32;
+        let mut k = self.pos;
+        while let Some(t) = self.toks.get(k) {
+            match &t.tok {
+                Tok::Cmd(c) if c == "left" => {
+                    depth += 1;
+                    k += 1;
+                }
+                Tok::Cmd(c) if c == "right" => {
+                    depth -= 1;
+                    k += 1;
+                    if depth == 0 {
+                        return Some(k);
+                    }
+                }
+                Tok::LParen | Tok::LBrack | Tok::LCurly => depth += 1,
+                Tok::RParen | Tok::RBrack | Tok::RCurly => {
+                    depth -= 1;
+                    if depth == 0 {
+                        return Some(k);
+                    }
+                }
+                _ => {}
+            }
+            k += 1;
+        }
+        None
+    }
+
     /// `(…)_i` read as one printed symbol, looked up by its text.
     fn composite(&mut self, group: Span) -> Result<Expr, ReadError> {
-        let key: String = self
-            .text(group)
-            .replace("\\left", "")
-            .replace("\\right", "")
-            .chars()
-            .filter(|c| !c.is_whitespace())
-            .collect();
+        let key = squash(self.text(group));
         self.bump(); // `_`
         let sub = self.index()?;
         let Some(sym) = self.nt.particles.get(&key) else {
@@ -641,7 +707,9 @@ impl<'a> Parser<'a> {
                 if self.lookup_var(s).is_some() {
                     return Err(ReadError::new(
                         *sp,
-                        format!("`{text}`: a field at particle {s}'s position is not in the model; fields are at the field point"),
+                        format!(
+                            "`{text}`: a field at particle {s}'s position is not in the model; fields are at the field point"
+                        ),
                     ));
                 }
                 self.rule("field-subscript");
@@ -658,7 +726,10 @@ impl<'a> Parser<'a> {
         if let Some(eq) = self.nt.definitions.get(&pres.key).cloned() {
             if let Some((s, sp)) = &pres.sub {
                 if !self.point.contains(s) {
-                    return Err(ReadError::new(*sp, format!("`{text}`: subscript `{s}` does not name the field point")));
+                    return Err(ReadError::new(
+                        *sp,
+                        format!("`{text}`: subscript `{s}` does not name the field point"),
+                    ));
                 }
             }
             self.rule("definition");
@@ -672,7 +743,10 @@ impl<'a> Parser<'a> {
             let arg = if self.is(&Tok::LParen) || self.is_cmd("left") {
                 self.group(self.is_cmd("left"))?
             } else {
-                return Err(ReadError::new(self.here(), format!("the function `{}` needs an argument in brackets", pres.key)));
+                return Err(ReadError::new(
+                    self.here(),
+                    format!("the function `{}` needs an argument in brackets", pres.key),
+                ));
             };
             let span = pres.span.join(arg.span);
             self.bind(pres.span, "the SPH kernel W".into());
@@ -742,7 +816,10 @@ impl<'a> Parser<'a> {
             }
         };
         let Some(var) = var else {
-            return Err(ReadError::new(span, format!("`{text}`: a particle quantity outside any sum names no particle")));
+            return Err(ReadError::new(
+                span,
+                format!("`{text}`: a particle quantity outside any sum names no particle"),
+            ));
         };
         self.reading.involves.insert(sym.quantity.clone());
         self.bind(span, format!("{} of the particle summed as {}", sym.quantity, super::expr::var_name(var)));
@@ -770,7 +847,10 @@ impl<'a> Parser<'a> {
             self.bump();
             let (upper, upper_span) = self.index()?;
             if !self.nt.indices.sum_upper.contains(&upper) {
-                return Err(ReadError::new(upper_span, format!("upper limit `{upper}`: the notation does not declare it as every particle")));
+                return Err(ReadError::new(
+                    upper_span,
+                    format!("upper limit `{upper}`: the notation does not declare it as every particle"),
+                ));
             }
             self.rule("sum-upper");
         }
@@ -850,7 +930,11 @@ impl<'a> Parser<'a> {
                 }
                 k += 1;
             }
-            if matches!(self.toks.get(k + 1).map(|t| &t.tok), Some(Tok::LBrace)) { op(self.toks.get(k + 2)) } else { None }
+            if matches!(self.toks.get(k + 1).map(|t| &t.tok), Some(Tok::LBrace)) {
+                op(self.toks.get(k + 2))
+            } else {
+                None
+            }
         });
         if let (Some(a), Some(b)) = (num_op, den_op) {
             if a == b {
@@ -922,6 +1006,11 @@ impl<'a> Parser<'a> {
             format!("a derivative with respect to `{var_text}`: the notation declares ∂/∂τ, ∂/∂x, ∂/∂y and ∂T/∂s only"),
         ))
     }
+}
+
+/// A bracket's text as the notation keys it: no \\left, \\right or spaces.
+fn squash(s: &str) -> String {
+    s.replace("\\left", "").replace("\\right", "").chars().filter(|c| !c.is_whitespace()).collect()
 }
 
 /// The summand carries the kernel of its own particle as a factor.

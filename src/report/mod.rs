@@ -7,8 +7,9 @@ pub mod text;
 pub fn sci(x: f64) -> String {
     if x == 0.0 {
         "0".into()
-    } else if x.is_infinite() {
-        "inf".into()
+    } else if !x.is_finite() {
+        // Never printed as a number: no residual was formed.
+        "-".into()
     } else {
         format!("{x:.1e}")
     }

@@ -10,7 +10,10 @@ pub fn summary_table(report: &Report) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "{:<13} {:<14} {:>10}  {}", "equation", "verdict", "residual", "where");
     for e in &report.equations {
-        let residual = e.max_rel_residual.map_or("-".into(), sci);
+        // A line that fails by its shapes (a scalar dotted into a vector) has no residual.
+        let by_shape =
+            e.enters.and_then(|k| e.lines.iter().find(|l| l.index == k)).is_some_and(|l| l.max_rel_residual.is_nan());
+        let residual = if by_shape { "shape".into() } else { e.max_rel_residual.map_or("-".into(), sci) };
         let place = match (e.verdict, e.enters) {
             (Verdict::Fails, Some(k)) => format!("line {k}"),
             (Verdict::NotCheckable, _) => "see reason".into(),
@@ -41,14 +44,18 @@ fn details(s: &mut String, e: &EquationReport) {
             Some(false) => ", does not follow from the line before",
             None => "",
         };
-        let _ = writeln!(
-            s,
-            "  line {}: {} (worst residual {}{chain}): {}",
-            l.index,
-            if l.holds { "holds" } else { "FAILS" },
-            sci(l.max_rel_residual),
-            l.latex
-        );
+        let status = if !l.checkable {
+            "not checkable"
+        } else if l.holds {
+            "holds"
+        } else {
+            "FAILS"
+        };
+        let residual = if l.max_rel_residual.is_nan() { "-".to_string() } else { sci(l.max_rel_residual) };
+        let _ = writeln!(s, "  line {}: {status} (worst residual {residual}{chain}): {}", l.index, l.latex);
+        if let Some(n) = &l.note {
+            let _ = writeln!(s, "      {n}");
+        }
     }
     if let Some(k) = e.enters {
         let _ = writeln!(s, "  the error enters at line {k}");
@@ -56,10 +63,11 @@ fn details(s: &mut String, e: &EquationReport) {
     for c in &e.corrections {
         let _ = writeln!(
             s,
-            "  proposed correction of line {} ({}): {}\n      {}",
+            "  proposed correction of line {} ({}): {}\n      - {}\n      + {}",
             c.line,
             if c.holds_on_fresh_samples { "holds on fresh scenes" } else { "does NOT hold on fresh scenes" },
             c.edits.join("; "),
+            c.printed,
             c.latex
         );
     }
@@ -101,10 +109,7 @@ fn details(s: &mut String, e: &EquationReport) {
 
 pub fn render(report: &Report) -> String {
     let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "derivcheck: the SPH freeze-out normal derivation (Sections VII-VIII, Appendix A), checked numerically"
-    );
+    let _ = writeln!(s, "derivcheck: {}, checked numerically", report.document);
     let _ = writeln!(s, "samples:     {}", report.samples);
     let _ = writeln!(s, "conventions: {CONVENTIONS}");
     let _ = writeln!(

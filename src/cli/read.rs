@@ -1,0 +1,133 @@
+//! `derivcheck read`: how each equation of a document is read, so that a physicist can
+//! confirm the reading at a glance before trusting a verdict.
+
+use super::Failure;
+use crate::check::program::{ClaimKind, Program};
+use crate::read::line_col;
+use serde_json::json;
+use std::path::Path;
+
+/// The program for a document (default: the excerpt) and a notation (default: the excerpt's).
+pub fn program(file: Option<&Path>, notation: Option<&Path>) -> Result<Program, Failure> {
+    let nt = match notation {
+        Some(p) => crate::read::Notation::load(p)?,
+        None => crate::read::Notation::default_notation(),
+    };
+    let doc = match file {
+        Some(f) => crate::read::document::load(f, &nt)?,
+        None => crate::read::document::excerpt(&nt),
+    };
+    Ok(Program::new(doc, nt))
+}
+
+pub fn run(file: Option<&Path>, notation: Option<&Path>, as_json: bool) -> Result<(), Failure> {
+    let p = program(file, notation)?;
+    let text = &p.doc.text;
+    let at = |offset: usize| line_col(text, offset);
+    let mut out = Vec::new();
+    for c in &p.equations {
+        let kind = match &c.kind {
+            ClaimKind::Chain => "chain".to_string(),
+            ClaimKind::Normal { .. } => "normal".into(),
+            ClaimKind::Normalization { of } => format!("normalization of {of}"),
+            ClaimKind::NotCheckable(_) => "not-checkable".into(),
+        };
+        let claims: Vec<_> = c
+            .chains
+            .iter()
+            .map(|ch| {
+                let lhs = match &ch.lhs {
+                    Ok(x) => json!({"latex": p.source(ch.lhs_span).trim(), "canonical": x.expr.canonical()}),
+                    Err(e) if matches!(c.kind, ClaimKind::Normal { .. }) => {
+                        let _ = e;
+                        json!({"latex": p.source(ch.lhs_span).trim(), "component": true})
+                    }
+                    Err(e) => json!({"latex": p.source(ch.lhs_span).trim(), "error": p.located(e)}),
+                };
+                let steps: Vec<_> = ch
+                    .steps
+                    .iter()
+                    .map(|(line, span, s)| match s {
+                        Ok(x) => {
+                            json!({"line": line, "latex": p.source(*span).trim(), "canonical": x.expr.canonical()})
+                        }
+                        Err(e) => json!({"line": line, "latex": p.source(*span).trim(), "error": p.located(e)}),
+                    })
+                    .collect();
+                json!({"lhs": lhs, "steps": steps})
+            })
+            .collect();
+        let bindings: Vec<_> = c
+            .bindings
+            .iter()
+            .map(|b| {
+                let (l, col) = at(b.span.start);
+                json!({"text": p.source(b.span), "line": l, "column": col, "meaning": b.meaning})
+            })
+            .collect();
+        out.push(json!({
+            "id": c.id,
+            "premise": c.premise,
+            "kind": kind,
+            "not_read": c.not_read,
+            "error": c.error.as_ref().map(|e| p.located(e)),
+            "ideal_only": c.ideal_only,
+            "claims": claims,
+            "bindings": bindings,
+            "rules": c.rules.iter().collect::<Vec<_>>(),
+        }));
+    }
+    if as_json {
+        println!("{}", serde_json::to_string_pretty(&json!({"document": p.doc.file, "equations": out})).expect("JSON"));
+        return Ok(());
+    }
+    println!("{}: {} displays", p.doc.file, p.equations.len());
+    for (c, j) in p.equations.iter().zip(&out) {
+        println!(
+            "\n({}) {} [premise {}]",
+            c.id,
+            j["kind"].as_str().unwrap_or(""),
+            c.premise.as_deref().unwrap_or("none")
+        );
+        if let Some(why) = &c.not_read {
+            println!("  not read: {why}");
+            continue;
+        }
+        if let Some(e) = &c.error {
+            println!("  error: {}", p.located(e));
+            continue;
+        }
+        for cl in j["claims"].as_array().into_iter().flatten() {
+            let lhs = &cl["lhs"];
+            match (lhs["canonical"].as_str(), lhs["error"].as_str()) {
+                (Some(canon), _) => println!("  {}\n    read as {canon}", lhs["latex"].as_str().unwrap_or("")),
+                (_, Some(err)) => println!("  {}\n    error: {err}", lhs["latex"].as_str().unwrap_or("")),
+                _ => println!("  {} (component)", lhs["latex"].as_str().unwrap_or("")),
+            }
+            for st in cl["steps"].as_array().into_iter().flatten() {
+                println!("  line {}: = {}", st["line"], st["latex"].as_str().unwrap_or(""));
+                match (st["canonical"].as_str(), st["error"].as_str()) {
+                    (Some(canon), _) => println!("    read as {canon}"),
+                    (_, Some(err)) => println!("    error: {err}"),
+                    _ => {}
+                }
+            }
+        }
+        for b in j["bindings"].as_array().into_iter().flatten() {
+            println!(
+                "    `{}` (line {}, column {}): {}",
+                b["text"].as_str().unwrap_or(""),
+                b["line"],
+                b["column"],
+                b["meaning"].as_str().unwrap_or("")
+            );
+        }
+        if let Some(why) = &c.ideal_only {
+            println!("  checked on ideal scenes only: {why}");
+        }
+        for r in &c.rules {
+            println!("  rule {r}: {}", p.notation.rules.get(*r).map_or("", |s| s.as_str()));
+        }
+    }
+    Ok(())
+}
