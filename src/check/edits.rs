@@ -443,6 +443,10 @@ fn splices_for(line: &Expr, side: Span, text: &str, ed: &Edit) -> Vec<Splice> {
                     t = sum.children()[0];
                 }
             }
+            // The factor already printed among the summand's factors: change its power.
+            if let Some(sp) = raise_power(t, text, &f.expr, if divide { -1 } else { 1 }) {
+                return vec![sp];
+            }
             // A fraction among the summand's leading factors takes the factor.
             let frac = match &t.kind {
                 Kind::Frac(..) => Some(t),

@@ -1,0 +1,91 @@
+//! Derivations the excerpt does not contain, written in its notation: right steps and steps
+//! with planted errors, single equations and chains, both premises, an unbound symbol, in
+//! Markdown and in LaTeX. Their verdicts and the line where an error enters.
+
+use derivcheck::check::program::Program;
+use derivcheck::check::samples::Samples;
+use derivcheck::check::verify::{Report, Verdict, fresh_samples, verify_program};
+use derivcheck::read::{Notation, document};
+use std::path::Path;
+
+fn report(file: &str) -> Report {
+    let nt = Notation::default_notation();
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/documents").join(file);
+    let doc = document::load(&path, &nt).unwrap();
+    let p = Program::new(doc, nt);
+    verify_program(&p, &Samples::random(4, 16, 4), &fresh_samples(4, 16))
+}
+
+fn verdict(r: &Report, id: &str) -> (Verdict, Option<usize>) {
+    let e = r.equation(id).unwrap_or_else(|| panic!("no equation {id}"));
+    (e.verdict, e.enters)
+}
+
+#[test]
+fn a_markdown_derivation_gets_the_right_verdicts_and_lines() {
+    let r = report("steps.md");
+    assert_eq!(verdict(&r, "1"), (Verdict::Holds, None));
+    // The planted sign of s/τ enters at line 2 of the chain; line 1 holds.
+    assert_eq!(verdict(&r, "2"), (Verdict::Fails, Some(2)));
+    let e2 = r.equation("2").unwrap();
+    assert!(e2.lines[0].holds && !e2.lines[1].holds);
+    assert!(
+        e2.corrections.iter().any(|c| c.line == 2 && c.edits.join(" ").contains(r"flip the sign of `\frac{s}{\tau}`"))
+    );
+    assert!(e2.corrections.iter().all(|c| c.holds_on_fresh_samples && c.reread));
+    assert_eq!(verdict(&r, "3"), (Verdict::Holds, None));
+    // ∇s* without (s/σ)_i is wrong in the bulk case …
+    assert_eq!(verdict(&r, "4"), (Verdict::Fails, Some(1)));
+    // … and right under the ideal premise, where it is checked on ideal scenes only.
+    assert_eq!(verdict(&r, "5"), (Verdict::Holds, None));
+    assert!(r.equation("5").unwrap().reading.contains("ideal scenes only"));
+    assert_eq!(verdict(&r, "6"), (Verdict::Holds, None));
+    // An unbound symbol: not checkable, with the symbol and its position named.
+    let e7 = r.equation("7").unwrap();
+    assert_eq!(e7.verdict, Verdict::NotCheckable);
+    let why = e7.reason.as_deref().unwrap();
+    assert!(why.contains(r"unbound symbol `\Xi`") && why.contains("column"), "{why}");
+}
+
+#[test]
+fn a_latex_derivation_is_read_the_same_way() {
+    let r = report("steps.tex");
+    // Numbered by its \label when it has no \tag.
+    assert_eq!(verdict(&r, "eq:grad-s"), (Verdict::Holds, None));
+    // An align chain: γ³ right, then γ² wrong at line 2.
+    assert_eq!(verdict(&r, "b2"), (Verdict::Fails, Some(2)));
+    let e = r.equation("b2").unwrap();
+    assert!(e.corrections.iter().any(|c| c.latex.contains(r"\gamma^3")), "{:?}", e.corrections);
+}
+
+#[test]
+fn a_bulk_scene_checks_every_equation_that_does_not_depend_on_the_ideal_premise() {
+    let dir = std::env::temp_dir().join(format!("derivcheck-documents-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let scene = dir.join("bulk.toml");
+    std::fs::write(
+        &scene,
+        "tau0 = 1.7\nh = 0.9\n[eos]\nkind = \"conformal\"\nkappa = 2.5\n[[particles]]\nx = 0.0\ny = 0.0\nvx = 0.4\nvy = 0.1\nnu = 1.0\ns_over_sigma = 1.3\ns_over_sigma_rate = 0.2\n[[particles]]\nx = 0.6\ny = 0.2\nvx = -0.2\nvy = 0.5\nnu = 1.2\ns_over_sigma = 0.8\ns_over_sigma_rate = -0.1\n",
+    )
+    .unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_derivcheck"))
+        .args(["check", "--scene", scene.to_str().unwrap(), "--at", "1.8,0.2,0.1", "--json"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let word = |id: &str| {
+        v["equations"].as_array().unwrap().iter().find(|e| e["id"] == id).unwrap()["verdict"]
+            .as_str()
+            .unwrap()
+            .to_string()
+    };
+    // The ideal section's equations that hold without (s/σ) = 1 are checked on a bulk scene.
+    for id in ["309", "310", "311", "314", "315", "318", "319"] {
+        assert_ne!(word(id), "not-checkable", "{id}");
+    }
+    // Those that rest on it are not, and say why.
+    for id in ["313", "316", "317"] {
+        assert_eq!(word(id), "not-checkable", "{id}");
+    }
+}

@@ -1,0 +1,316 @@
+//! The parser: one test per construct of the declared subset, one per error (with its
+//! column), the canonical form reading back to the same tree, and a property test that
+//! random expressions over the bound symbols, printed canonically and read again, evaluate
+//! to the same value.
+
+use derivcheck::check::program::Program;
+use derivcheck::eval::{Env, Sample, Val};
+use derivcheck::read::expr::{Kind, ParticleQ};
+use derivcheck::read::lex::lex;
+use derivcheck::read::notation::Notation;
+use derivcheck::read::parse::{parse_side, point_indices};
+use derivcheck::read::{Expr, ReadError, line_col};
+use proptest::prelude::*;
+use std::collections::BTreeMap;
+use std::sync::{Arc, OnceLock};
+
+fn nt() -> &'static Notation {
+    static N: OnceLock<Notation> = OnceLock::new();
+    N.get_or_init(Notation::default_notation)
+}
+
+fn read_with(src: &str, premise: Option<&str>) -> Result<Expr, ReadError> {
+    let toks = lex(src, 0)?;
+    let point = point_indices(&toks, src, nt());
+    let premise = premise.map(|p| &nt().premises[p]);
+    parse_side(&toks, src, nt(), premise, &point).map(|(e, _)| e)
+}
+
+fn read(src: &str) -> Expr {
+    read_with(src, None).unwrap_or_else(|e| panic!("{src}: {}", e.located(src)))
+}
+
+/// The error and its 1-based column.
+fn error(src: &str) -> (String, usize) {
+    let e = read_with(src, None).expect_err(src);
+    (e.message.clone(), line_col(src, e.span.start).1)
+}
+
+fn canon(src: &str) -> String {
+    read(src).canonical()
+}
+
+#[test]
+fn numbers_symbols_and_stars() {
+    assert_eq!(read("2").kind, Kind::Num(2.0));
+    assert_eq!(read("T_\\alpha").kind, Kind::Field(0));
+    assert_eq!(read("s_\\alpha^*").kind, Kind::Field(2));
+    assert_eq!(read("s^{*}").kind, Kind::Field(2));
+    assert_eq!(read("\\sigma_\\alpha^*").kind, Kind::Field(3));
+    assert_eq!(read("\\tilde{v}_j").kind, Kind::Field(4));
+    assert_eq!(read("\\tau").kind, Kind::Coord(0));
+}
+
+#[test]
+fn fractions_roots_and_powers() {
+    assert_eq!(
+        canon("\\frac{1}{\\tau \\gamma_\\alpha}"),
+        "\\frac{1}{\\left(\\left(\\tau\\right) \\left(\\gamma\\right)\\right)}"
+    );
+    assert_eq!(canon("\\sqrt{1 - \\tilde{v}^2}"), "\\sqrt{\\left(1 - \\left(\\tilde{v}\\right)^{2}\\right)}");
+    assert_eq!(
+        canon("(1 - \\tilde{v}^2)^{3/2}"),
+        "\\left(\\left(1 - \\left(\\tilde{v}\\right)^{2}\\right)\\right)^{\\frac{3}{2}}"
+    );
+    assert_eq!(canon("\\gamma_\\alpha^2"), "\\left(\\gamma\\right)^{2}");
+}
+
+#[test]
+fn brackets_only_group() {
+    let a = read("\\left(s + \\gamma\\right) \\tau");
+    let b = read("[s + \\gamma] \\tau");
+    let c = read("\\left\\{ s + \\gamma \\right\\} \\tau");
+    assert!(a.same_tree(&b) && b.same_tree(&c));
+}
+
+#[test]
+fn bars_are_absolute_value_or_norm() {
+    let e = read("\\sum_i |\\vec{v}_i| W(|\\mathbf{r} - \\mathbf{r}_i|)");
+    let Kind::SphSum { body, kernel_weighted, .. } = &e.kind else { panic!() };
+    assert!(kernel_weighted);
+    let Kind::Prod(fs) = &body.kind else { panic!() };
+    assert!(matches!(&fs[0].kind, Kind::Abs(v) if matches!(v.kind, Kind::Particle(ParticleQ::Velocity, 0))));
+    assert!(matches!(&read("|s - \\gamma|").kind, Kind::Abs(_)));
+}
+
+#[test]
+fn cdot_binds_its_neighbours_tighter_than_juxtaposition() {
+    let e = read("\\sum_i \\nu_i \\vec{v}_i \\cdot \\nabla W(|\\mathbf{r} - \\mathbf{r}_i|)");
+    let Kind::SphSum { body, .. } = &e.kind else { panic!() };
+    let Kind::Prod(fs) = &body.kind else { panic!() };
+    assert_eq!(fs.len(), 2);
+    assert!(matches!(fs[1].kind, Kind::Dot(..)));
+}
+
+#[test]
+fn juxtaposition_unary_minus_and_tuples() {
+    assert!(matches!(read("s \\gamma \\tau").kind, Kind::Prod(ref f) if f.len() == 3));
+    assert!(matches!(read("-s").kind, Kind::Sum(ref t) if t.len() == 1 && t[0].0));
+    assert!(
+        matches!(read("\\left(\\frac{\\partial T}{\\partial x}, \\frac{\\partial T}{\\partial y} \\right)").kind, Kind::Tuple(ref t) if t.len() == 2)
+    );
+}
+
+#[test]
+fn a_sum_reaches_to_the_end_of_its_term() {
+    // Σ_i ν_i W − s: the minus ends the sum.
+    let e = read("\\sum_i \\nu_i W(|\\mathbf{r} - \\mathbf{r}_i|) - s");
+    let Kind::Sum(ts) = &e.kind else { panic!("{}", e.canonical()) };
+    assert!(matches!(ts[0].1.kind, Kind::SphSum { .. }) && ts[1].0);
+    // A factor after it is inside it.
+    let e = read("\\tau \\sum_i \\nu_i W(|\\mathbf{r} - \\mathbf{r}_i|) \\gamma");
+    let Kind::Prod(fs) = &e.kind else { panic!() };
+    assert_eq!(fs.len(), 2, "{}", e.canonical());
+}
+
+#[test]
+fn sums_with_limits_and_the_index_rules() {
+    let e = read("\\sum_{\\alpha=1}^{N_{SPH}} \\nu_\\alpha W(|\\mathbf{r} - \\mathbf{r}_\\alpha|)");
+    assert!(matches!(e.kind, Kind::SphSum { kernel_weighted: true, .. }));
+    // The j of W(|r − r_j|) under Σ_i is read as i.
+    assert_eq!(
+        canon("\\sum_i \\nu_i W(|\\mathbf{r} - \\mathbf{r}_j|)"),
+        canon("\\sum_i \\nu_i W(|\\mathbf{r} - \\mathbf{r}_i|)")
+    );
+    // A nested sum re-using i is a separate index.
+    let e = read(
+        "\\sum_i \\nu_i \\left(\\sum_i \\nu_i W(|\\mathbf{r} - \\mathbf{r}_j|)\\right) W(|\\mathbf{r} - \\mathbf{r}_j|)",
+    );
+    assert!(
+        e.canonical().contains("\\mathbf{r}_{j}") && e.canonical().contains("\\mathbf{r}_{i}"),
+        "{}",
+        e.canonical()
+    );
+    // ṽ_j on the same side names j the field point: r_j is r.
+    let e = read("\\tilde{v}_j \\sum_i \\nu_i W(|\\mathbf{r}_i - \\mathbf{r}_j|)");
+    assert!(e.canonical().contains("\\mathbf{r}_{i} - \\mathbf{r}"), "{}", e.canonical());
+}
+
+#[test]
+fn functions_gradients_and_derivatives() {
+    assert!(matches!(
+        read("\\sum_i W(|\\mathbf{r} - \\mathbf{r}_j|)").kind,
+        Kind::SphSum { kernel_weighted: true, .. }
+    ));
+    assert!(matches!(read("\\nabla \\gamma").kind, Kind::Grad { in_sum: false, .. }));
+    assert!(matches!(read("\\nabla_\\alpha s_\\alpha").kind, Kind::Grad { .. }));
+    assert!(matches!(
+        read("\\frac{\\partial \\gamma}{\\partial \\tau}").kind,
+        Kind::Deriv { wrt: 0, total: false, .. }
+    ));
+    assert!(matches!(read("\\frac{\\partial T_\\alpha}{\\partial x}").kind, Kind::Deriv { wrt: 1, .. }));
+    let e = read("\\frac{\\partial}{\\partial \\tau} \\left[\\frac{s^*}{\\tau \\gamma}\\right]");
+    assert!(matches!(e.kind, Kind::Deriv { wrt: 0, .. }));
+    let e = read(
+        "\\sum_\\alpha \\nu_\\alpha \\frac{d\\vec{r}_\\alpha}{d\\tau} \\cdot \\nabla W(|\\mathbf{r} - \\mathbf{r}_\\alpha|)",
+    );
+    assert!(e.canonical().contains("\\frac{d}{d \\tau}"));
+    assert_eq!(read("\\frac{\\partial T_\\alpha}{\\partial s_\\alpha}").kind, Kind::EosDeriv);
+    assert_eq!(read("\\frac{\\partial T}{\\partial s}").kind, Kind::EosDeriv);
+}
+
+#[test]
+fn composite_symbols_with_time_argument_and_premise() {
+    let e = read("\\sum_i \\nu_i \\left(\\frac{s}{\\sigma} \\right)_i(t) W(|\\mathbf{r} - \\mathbf{r}_j|)");
+    assert!(e.canonical().contains("\\left(\\frac{s}{\\sigma}\\right)_{i}"), "{}", e.canonical());
+    // The ideal premise fixes (s/σ)_i ≡ 1, even outside a sum.
+    let e = read_with("\\frac{\\sigma^*}{\\gamma} \\left(\\frac{s}{\\sigma} \\right)_i", Some("ideal")).unwrap();
+    assert!(e.canonical().contains("\\left(1\\right)"), "{}", e.canonical());
+}
+
+#[test]
+fn underbrace_is_a_value_with_a_side_claim() {
+    assert!(matches!(read("\\underbrace{s \\gamma}_{=4}").kind, Kind::Underbrace(..)));
+}
+
+#[test]
+fn errors_name_the_symbol_and_its_column() {
+    let (m, c) = error("s + \\Xi");
+    assert!(m.contains("unbound symbol `\\Xi`"), "{m}");
+    assert_eq!(c, 5);
+    let (m, c) = error("s \\foo");
+    assert!(m.contains("\\foo"), "{m}");
+    assert_eq!(c, 3);
+    let (m, c) = error("s(\\gamma + \\tau)");
+    assert!(m.contains("product or application"), "{m}");
+    assert_eq!(c, 2);
+    let (m, _) = error("\\partial_\\mu s");
+    assert!(m.contains("index notation"), "{m}");
+    let (m, _) = error("\\left( s + \\gamma");
+    assert!(m.contains("\\right"), "{m}");
+    let (m, c) = error("\\sum \\nu_i");
+    assert!(m.contains("index"), "{m}");
+    assert_eq!(c, 1);
+    let (m, _) = error("\\frac{d s}{d \\tau}");
+    assert!(m.contains("d/dτ of a quantity at the field point"), "{m}");
+    let (m, _) = error("\\gamma^23");
+    assert!(m.contains("first digit"), "{m}");
+    let (m, c) = error("s \\gamma / \\tau");
+    assert!(m.contains("ambiguous"), "{m}");
+    assert_eq!(c, 10);
+    let (m, _) = error("\\nu_i");
+    assert!(m.contains("bound by no sum"), "{m}");
+    let (m, _) = error("\\sigma");
+    assert!(m.contains("outside any sum"), "{m}");
+    let (m, _) = error("\\sum_i \\nu_k W(|\\mathbf{r} - \\mathbf{r}_i|) \\sigma_{\\alpha}");
+    assert!(m.contains("field point"), "{m}");
+    let (m, _) = error("\\sqrt[3]{s}");
+    assert!(m.contains("sqrt[n]"), "{m}");
+    let (m, _) = error("s + \\ldots");
+    assert!(m.contains("ellipsis"), "{m}");
+    let (m, _) = error("\\frac{\\partial s}{\\partial \\gamma}");
+    assert!(m.contains("derivative with respect to"), "{m}");
+    let (m, _) = error("s ;");
+    assert!(m.contains("outside the LaTeX subset"), "{m}");
+}
+
+#[test]
+fn a_nested_sum_reusing_its_index_is_an_error_when_the_notation_says_so() {
+    let mut strict = Notation::default_notation();
+    strict.indices.nested_sum_shadows = false;
+    let src = "\\sum_i \\nu_i \\sum_i \\nu_i W(|\\mathbf{r} - \\mathbf{r}_i|)";
+    let toks = lex(src, 0).unwrap();
+    let e = parse_side(&toks, src, &strict, None, &[]).unwrap_err();
+    assert!(e.message.contains("re-uses the index `i`"), "{}", e.message);
+    assert_eq!(line_col(src, e.span.start).1, 19);
+}
+
+/// Every printed step of the excerpt: its canonical form reads back to the same tree.
+#[test]
+fn canonical_forms_of_the_excerpt_read_back_to_the_same_tree() {
+    let p = Program::excerpt();
+    let mut n = 0;
+    for c in &p.equations {
+        let premise = c.premise.as_ref().and_then(|x| p.notation.premises.get(x));
+        for ch in &c.chains {
+            let sides = std::iter::once(ch.lhs.as_ref().ok()).chain(ch.steps.iter().map(|s| s.2.as_ref().ok()));
+            for side in sides.flatten() {
+                let text = side.expr.canonical();
+                let toks = lex(&text, 0).unwrap();
+                let (again, _) = parse_side(&toks, &text, &p.notation, premise, &c.point)
+                    .unwrap_or_else(|e| panic!("{}: {text}: {}", c.id, e.message));
+                assert!(again.same_tree(&side.expr), "{}: {text}\n{}", c.id, again.canonical());
+                assert_eq!(again.canonical(), text);
+                n += 1;
+            }
+        }
+    }
+    assert!(n >= 40, "{n}");
+}
+
+fn sample() -> &'static Sample {
+    static S: OnceLock<Sample> = OnceLock::new();
+    S.get_or_init(|| {
+        use derivcheck::check::sampling::{SceneOptions, random_scene, rng};
+        let mut r = rng(9);
+        let scene = Arc::new(random_scene(&mut r, SceneOptions { max_particles: 6, bulk: true, max_speed: 0.8 }));
+        let p = scene.particles[0].position;
+        Sample::new(scene.clone(), [scene.tau0 * 1.07, p[0] + 0.1, p[1] - 0.05]).unwrap()
+    })
+}
+
+/// Random expressions over the bound symbols, as a physicist would print them.
+fn scalar(depth: u32) -> BoxedStrategy<String> {
+    let leaf = prop_oneof![
+        Just("s".to_string()),
+        Just("T_\\alpha".to_string()),
+        Just("s_\\alpha^*".to_string()),
+        Just("\\sigma^*".to_string()),
+        Just("\\tilde{v}".to_string()),
+        Just("\\gamma_\\alpha".to_string()),
+        Just("\\tau".to_string()),
+        (1u32..9).prop_map(|k| k.to_string()),
+        Just("\\frac{\\partial \\gamma}{\\partial \\tau}".to_string()),
+        Just("\\frac{\\partial T_\\alpha}{\\partial s}".to_string()),
+        Just("\\sum_i \\nu_i \\frac{|\\vec{v}|}{\\sigma_i} W(|\\mathbf{r} - \\mathbf{r}_j|)".to_string()),
+        Just("\\sum_i \\nu_i \\vec{v}_i \\cdot \\nabla W(|\\mathbf{r} - \\mathbf{r}_i|)".to_string()),
+    ]
+    .boxed();
+    if depth == 0 {
+        return leaf;
+    }
+    let sub = scalar(depth - 1);
+    prop_oneof![
+        leaf,
+        (sub.clone(), sub.clone()).prop_map(|(a, b)| format!("{a} + {b}")),
+        (sub.clone(), sub.clone()).prop_map(|(a, b)| format!("{a} - \\left({b}\\right)")),
+        (sub.clone(), sub.clone()).prop_map(|(a, b)| format!("\\left({a}\\right) \\left[{b}\\right]")),
+        (sub.clone(), sub.clone()).prop_map(|(a, b)| format!("\\frac{{{a}}}{{{b} + 10}}")),
+        sub.clone().prop_map(|a| format!("\\left({a}\\right)^2")),
+        sub.clone().prop_map(|a| format!("\\frac{{\\partial}}{{\\partial x}} \\left({a}\\right)")),
+    ]
+    .boxed()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+    #[test]
+    fn printed_and_read_again_evaluates_the_same(src in scalar(3)) {
+        let e = match read_with(&src, None) {
+            Ok(e) => e,
+            // A second derivative of a derivative is outside the evaluator, not the parser.
+            Err(err) => return Err(TestCaseError::fail(format!("{src}: {}", err.located(&src)))),
+        };
+        let text = e.canonical();
+        let again = read_with(&text, None).map_err(|err| TestCaseError::fail(format!("{text}: {}", err.message)))?;
+        prop_assert!(again.same_tree(&e));
+        let defs = BTreeMap::new();
+        let a = Env::new(sample(), &defs, false).eval(&e);
+        let b = Env::new(sample(), &defs, false).eval(&again);
+        match (a, b) {
+            (Ok(Val::S(x)), Ok(Val::S(y))) => prop_assert_eq!(x.v.to_bits(), y.v.to_bits(), "{} vs {}", x.v, y.v),
+            (Err(x), Err(y)) => prop_assert_eq!(x.message(), y.message()),
+            (x, y) => prop_assert!(false, "{x:?} vs {y:?}"),
+        }
+    }
+}
