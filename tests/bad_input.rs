@@ -224,3 +224,31 @@ fn vtilde_reaching_one() {
     assert_eq!(code, 2);
     assert!(err.contains("vtilde"), "{err}");
 }
+
+/// Documents and notation files: each bad one is a named error with exit code 2.
+#[test]
+fn bad_documents_and_notations_are_named_errors() {
+    let cases: [(&str, &str, &[&str], &str); 5] = [
+        ("unclosed.md", "$$ s = \\gamma\n", &[], "is never closed"),
+        ("premise.md", "<!-- derivcheck: premise = fluffy -->\n$$s = s \\tag{1}$$\n", &[], "unknown premise `fluffy`"),
+        ("twice.md", "$$s = s \\tag{1}$$ $$s = s \\tag{1}$$\n", &[], "numbered twice"),
+        ("directive.md", "<!-- derivcheck: shrug -->\n", &[], "the only directive"),
+        ("ok.md", "$$s = s \\tag{1}$$\n", &["--notation"], "malformed notation file"),
+    ];
+    for (name, text, extra, expect) in cases {
+        let doc = write(name, text);
+        let bad_notation = write(&format!("{name}.notation.toml"), "coordinates = 3\n");
+        let mut args = vec!["verify".to_string(), doc.display().to_string()];
+        if !extra.is_empty() {
+            args.push("--notation".into());
+            args.push(bad_notation.display().to_string());
+        }
+        let out = Command::new(env!("CARGO_BIN_EXE_derivcheck")).args(&args).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        assert!(err.contains(expect), "{name}: {err}");
+    }
+    let out = Command::new(env!("CARGO_BIN_EXE_derivcheck")).args(["read", "/nonexistent/doc.md"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("cannot read document"));
+}

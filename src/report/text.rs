@@ -126,8 +126,8 @@ pub fn render(report: &Report) -> String {
         s,
         "             {}",
         match c.consistent {
-            Some(name) => format!("the whole excerpt is consistent with ∇ at the {name}"),
-            None => "no single gradient convention makes the whole excerpt consistent".into(),
+            Some(name) => format!("the whole document is consistent with ∇ at the {name}"),
+            None => "no single gradient convention makes the whole document consistent".into(),
         }
     );
     for e in report.equations.iter().filter(|e| e.verdict != Verdict::Holds) {
