@@ -5,118 +5,81 @@
 use super::sci;
 use crate::catalogue::Group;
 use crate::check::lines::tolerance;
-use crate::check::verify::{EquationReport, Report, Verdict};
+use crate::check::verify::{EquationReport, Report};
 use std::fmt::Write;
 use std::path::Path;
 
-fn residual(x: f64) -> String {
-    if x <= tolerance() { format!("≤ {} (rounding)", sci(tolerance())) } else { sci(x) }
+fn residual(x: &str, raw: Option<f64>) -> String {
+    match raw {
+        Some(r) if r <= tolerance() => format!("≤ {} (rounding)", sci(tolerance())),
+        _ => x.to_string(),
+    }
 }
 
 fn equation(s: &mut String, e: &EquationReport) {
-    let title = if e.numbered { format!("Eq. {}", e.id) } else { format!("Identity `{}`", e.id) };
-    let _ = writeln!(s, "## {title}: {}\n", e.verdict.word());
-    let _ = writeln!(s, "As printed:\n\n$$\n{}\n$$\n", e.latex);
-    let _ = writeln!(s, "- **Claim:** {}", e.claim);
-    let _ = writeln!(s, "- **Reading chosen:** {}", e.reading);
-    match e.verdict {
-        Verdict::NotCheckable => {
-            let _ = writeln!(s, "- **Verdict:** not-checkable: {}\n", e.reason.as_deref().unwrap_or(""));
-            return;
-        }
-        _ => {
-            let _ = writeln!(
-                s,
-                "- **Verdict:** {} on {} samples (worst relative residual {}).",
-                e.verdict.word(),
-                e.samples,
-                residual(e.max_rel_residual.unwrap_or(0.0))
-            );
-        }
+    let v = super::view::equation(e);
+    let _ = writeln!(s, "## {}: {}\n", v.title, v.verdict);
+    let _ = writeln!(s, "As printed:\n\n$$\n{}\n$$\n", v.printed.trim());
+    let _ = writeln!(s, "- **Claim:** {}", v.claim);
+    let _ = writeln!(s, "- **Reading:** {}", v.reading);
+    if let Some(r) = &v.reason {
+        let _ = writeln!(s, "- **Verdict:** not-checkable: {r}\n");
+        return;
     }
-    if let Some(k) = e.enters {
-        let _ = writeln!(s, "- **The error enters at line {k}.**");
+    if let Some(sum) = &v.summary {
+        let worst = e.max_rel_residual.map(|r| residual(&sci(r), Some(r)));
+        let sum = match worst {
+            Some(w) if w.starts_with('≤') => {
+                sum.replace(&format!("residual {})", sci(e.max_rel_residual.unwrap_or(0.0))), &format!("residual {w})"))
+            }
+            _ => sum.clone(),
+        };
+        let _ = writeln!(s, "- **Verdict:** {sum}.");
     }
-    if let Some(pg) = e.particle_gradient {
-        let _ = writeln!(s, "- **With ∇W read as the particle-position gradient ∂/∂r_i:** {}.", pg.word());
-    }
-    for a in &e.alternatives {
-        let _ = writeln!(
-            s,
-            "- **Other reading, {}:** {} (worst residual {}).",
-            a.name,
-            a.verdict.word(),
-            residual(a.max_rel_residual)
-        );
-    }
-    for n in &e.notes {
-        let _ = writeln!(s, "- {n}");
+    for f in &v.facts {
+        let _ = writeln!(s, "- {f}.");
     }
     let _ = writeln!(
         s,
         "\n| line | as printed | against the truth | against the line before | worst residual |\n|---|---|---|---|---|"
     );
-    for l in &e.lines {
-        let chain = match l.consistent_with_previous {
-            Some(true) => "follows",
-            Some(false) => "does not follow",
-            None => "—",
+    for (l, raw) in v.lines.iter().zip(&e.lines) {
+        let status = match &l.note {
+            Some(n) => format!("{} ({n})", l.status),
+            None => l.status.to_string(),
         };
+        let r = if raw.max_rel_residual.is_nan() { None } else { Some(raw.max_rel_residual) };
         let _ = writeln!(
             s,
             "| {} | ${}$ | {} | {} | {} |",
             l.index,
             l.latex,
-            if l.holds { "holds" } else { "fails" },
-            chain,
-            residual(l.max_rel_residual)
+            status,
+            l.chain.unwrap_or("—"),
+            residual(&l.residual, r)
         );
     }
     s.push('\n');
-    if !e.corrections.is_empty() {
+    if !v.corrections.is_empty() {
         let _ = writeln!(s, "Proposed corrections (found by the edit search; each re-checked on fresh scenes):\n");
-        for c in &e.corrections {
+        for c in &v.corrections {
             let _ = writeln!(
                 s,
-                "- line {}: {} — {}\n\n  $$\n  {}\n  $$\n",
-                c.line,
-                c.edits.join("; "),
-                if c.holds_on_fresh_samples { "holds on fresh scenes" } else { "does not hold on fresh scenes" },
-                c.latex
+                "- line {}: {} — {}\n\n  ```diff\n  - {}\n  + {}\n  ```\n",
+                c.line, c.edits, c.fresh, c.printed, c.latex
             );
         }
-    } else if e.verdict == Verdict::Fails {
-        let _ = writeln!(s, "No single edit or pair of edits of the printed form makes it hold.\n");
     }
-    if let Some(w) = &e.worst {
-        let _ = writeln!(
-            s,
-            "Evidence: the worst sample is {} at (τ, x, y) = ({}, {}, {}), residual {}; shrunk from {} to {} particle(s), it still fails:\n\n```toml\n{}```\n",
-            w.origin,
-            w.point[0],
-            w.point[1],
-            w.point[2],
-            sci(w.rel_residual),
-            w.particles,
-            w.shrunk_particles,
-            w.shrunk_toml
-        );
+    if let Some(w) = &v.worst {
+        let _ = writeln!(s, "Evidence: the {}:\n\n```toml\n{}```\n", w.sentence, w.scene_toml);
     }
-    if !e.gamma_profile.is_empty() {
+    if !v.gamma_profile.is_empty() {
         let _ = writeln!(
             s,
             "Accuracy as γ grows (largest absolute residual; relative to the terms' scale in brackets):\n\n| γ | samples | residual |\n|---|---|---|"
         );
-        for b in &e.gamma_profile {
-            let _ = writeln!(
-                s,
-                "| [{}, {}) | {} | {} ({}) |",
-                b.lo,
-                b.hi,
-                b.samples,
-                sci(b.max_abs_residual),
-                sci(b.max_rel_residual)
-            );
+        for (range, n, abs, rel) in &v.gamma_profile {
+            let _ = writeln!(s, "| {range} | {n} | {abs} ({rel}) |");
         }
         s.push('\n');
     }
@@ -132,11 +95,11 @@ pub fn render_group(report: &Report, group: Group) -> String {
     let _ = writeln!(s, "- Samples: {}.", report.samples);
     let _ = writeln!(
         s,
-        "- Conventions: ∇ is the gradient with respect to the field point r at fixed τ; signature (+,−,−,−); Milne coordinates (τ, x, y, η), boost invariant (DESIGN.md)."
+        "- Conventions: ∇ is the gradient with respect to the field point r at fixed τ; signature (+,−,−,−); Milne coordinates (τ, x, y, η), boost invariant (README.md, Conventions)."
     );
     let _ = writeln!(
         s,
-        "- A line holds when |printed − truth| ≤ {} times the rounding scale of its terms (the sum of their magnitudes); the truth is the dual-number derivative of the definitions.\n",
+        "- Read from `derivations/excerpt.md` through `derivations/notation.toml`. A line holds when |printed − truth| ≤ {} times the rounding scale of its terms (propagated to first order); the truth is the chain's left-hand side, evaluated on the same dual point.\n",
         sci(tolerance())
     );
     for e in report.equations.iter().filter(|e| e.group == group) {

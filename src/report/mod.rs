@@ -2,6 +2,7 @@
 pub mod derivations;
 pub mod json;
 pub mod text;
+pub mod view;
 
 /// Two significant digits: enough to read a residual, and stable across builds.
 pub fn sci(x: f64) -> String {

@@ -26,85 +26,44 @@ pub fn summary_table(report: &Report) -> String {
 }
 
 fn details(s: &mut String, e: &EquationReport) {
-    let _ = writeln!(s, "\nEq. {} {}: {}", e.id, e.verdict.word(), e.claim);
-    let _ = writeln!(s, "  printed:   {}", e.latex);
-    match e.verdict {
-        Verdict::NotCheckable => {
-            let _ = writeln!(s, "  reason:    {}", e.reason.as_deref().unwrap_or(""));
-            return;
-        }
-        Verdict::Holds => {}
-        Verdict::Fails => {
-            let _ = writeln!(s, "  reading:   {}", e.reading);
-        }
+    let v = super::view::equation(e);
+    let _ = writeln!(s, "\n{} {}: {}", v.title, v.verdict, v.claim);
+    let _ = writeln!(s, "  printed:   {}", v.printed);
+    if let Some(r) = &v.reason {
+        let _ = writeln!(s, "  reason:    {r}");
+        return;
     }
-    for l in &e.lines {
-        let chain = match l.consistent_with_previous {
-            Some(true) => ", follows from the line before",
-            Some(false) => ", does not follow from the line before",
-            None => "",
-        };
-        let status = if !l.checkable {
-            "not checkable"
-        } else if l.holds {
-            "holds"
-        } else {
-            "FAILS"
-        };
-        let residual = if l.max_rel_residual.is_nan() { "-".to_string() } else { sci(l.max_rel_residual) };
-        let _ = writeln!(s, "  line {}: {status} (worst residual {residual}{chain}): {}", l.index, l.latex);
+    if e.verdict == Verdict::Fails {
+        let _ = writeln!(s, "  reading:   {}", v.reading);
+    }
+    for l in &v.lines {
+        let chain = l.chain.map_or(String::new(), |c| format!(", {c} from the line before"));
+        let status = if l.status == "fails" { "FAILS" } else { l.status };
+        let _ = writeln!(s, "  line {}: {status} (worst residual {}{chain}): {}", l.index, l.residual, l.latex);
         if let Some(n) = &l.note {
             let _ = writeln!(s, "      {n}");
         }
     }
-    if let Some(k) = e.enters {
-        let _ = writeln!(s, "  the error enters at line {k}");
+    for f in v.facts.iter().filter(|f| f.starts_with("the error enters")) {
+        let _ = writeln!(s, "  {f}");
     }
-    for c in &e.corrections {
+    for c in &v.corrections {
         let _ = writeln!(
             s,
             "  proposed correction of line {} ({}): {}\n      - {}\n      + {}",
-            c.line,
-            if c.holds_on_fresh_samples { "holds on fresh scenes" } else { "does NOT hold on fresh scenes" },
-            c.edits.join("; "),
-            c.printed,
-            c.latex
+            c.line, c.fresh, c.edits, c.printed, c.latex
         );
     }
-    if e.corrections.is_empty() && e.verdict == Verdict::Fails {
-        let _ = writeln!(s, "  no single edit or pair of edits of the printed form makes it hold");
+    for f in v.facts.iter().filter(|f| !f.starts_with("the error enters")) {
+        let _ = writeln!(s, "  {f}");
     }
-    if let Some(pg) = e.particle_gradient {
-        let _ = writeln!(s, "  with ∇W read as ∂/∂r_i (particle position): {}", pg.word());
-    }
-    for a in &e.alternatives {
-        let _ = writeln!(
-            s,
-            "  other reading, {}: {} (worst residual {})",
-            a.name,
-            a.verdict.word(),
-            sci(a.max_rel_residual)
-        );
-    }
-    for n in &e.notes {
-        let _ = writeln!(s, "  note: {n}");
-    }
-    if let Some(w) = &e.worst {
-        let _ = writeln!(
-            s,
-            "  worst sample: {}, point (tau, x, y) = ({}, {}, {}), residual {}; shrunk from {} to {} particle(s):",
-            w.origin,
-            w.point[0],
-            w.point[1],
-            w.point[2],
-            sci(w.rel_residual),
-            w.particles,
-            w.shrunk_particles
-        );
-        for l in w.shrunk_toml.lines() {
+    if let Some(w) = &v.worst {
+        let _ = writeln!(s, "  {}:", w.sentence);
+        for l in w.scene_toml.lines() {
             let _ = writeln!(s, "      {l}");
         }
     }
+    // Appendix A's γ profile is one table at the end of the report.
 }
 
 pub fn render(report: &Report) -> String {

@@ -1,0 +1,147 @@
+//! The one intermediate form the text report and the Markdown records are rendered from:
+//! each equation's verdict as rows (its lines, its corrections) and sentences (where the
+//! error enters, the other readings, the evidence). A renderer only lays them out.
+
+use super::sci;
+use crate::check::verify::{EquationReport, Verdict};
+
+pub struct LineView {
+    pub index: usize,
+    /// `holds`, `fails` or `not checkable`.
+    pub status: &'static str,
+    /// `-` where no residual was formed.
+    pub residual: String,
+    /// Against the line before: `follows`, `does not follow`, or None (first of a chain).
+    pub chain: Option<&'static str>,
+    pub latex: String,
+    pub note: Option<String>,
+}
+
+pub struct CorrectionView {
+    pub line: usize,
+    pub edits: String,
+    /// `holds on fresh scenes` or `does NOT hold on fresh scenes`.
+    pub fresh: &'static str,
+    pub printed: String,
+    pub latex: String,
+}
+
+pub struct WorstView {
+    /// One sentence: where, how bad, how far it shrank.
+    pub sentence: String,
+    pub scene_toml: String,
+}
+
+pub struct EquationView {
+    pub title: String,
+    pub verdict: &'static str,
+    pub claim: String,
+    pub printed: String,
+    pub reading: String,
+    /// Why it is not checkable.
+    pub reason: Option<String>,
+    /// `fails on N samples (worst relative residual R)`.
+    pub summary: Option<String>,
+    pub lines: Vec<LineView>,
+    pub corrections: Vec<CorrectionView>,
+    /// Sentences: where the error enters, the other readings, the notes.
+    pub facts: Vec<String>,
+    pub worst: Option<WorstView>,
+    /// (γ range, samples, largest absolute residual, relative) rows for Appendix A.
+    pub gamma_profile: Vec<(String, usize, String, String)>,
+}
+
+pub fn residual(x: f64) -> String {
+    if x.is_nan() { "-".into() } else { sci(x) }
+}
+
+pub fn equation(e: &EquationReport) -> EquationView {
+    let title = if e.numbered { format!("Eq. {}", e.id) } else { format!("Identity `{}`", e.id) };
+    let lines = e
+        .lines
+        .iter()
+        .map(|l| LineView {
+            index: l.index,
+            status: if !l.checkable {
+                "not checkable"
+            } else if l.holds {
+                "holds"
+            } else {
+                "fails"
+            },
+            residual: residual(l.max_rel_residual),
+            chain: l.consistent_with_previous.map(|c| if c { "follows" } else { "does not follow" }),
+            latex: l.latex.clone(),
+            note: l.note.clone(),
+        })
+        .collect();
+    let corrections = e
+        .corrections
+        .iter()
+        .map(|c| CorrectionView {
+            line: c.line,
+            edits: c.edits.join("; "),
+            fresh: if c.holds_on_fresh_samples { "holds on fresh scenes" } else { "does NOT hold on fresh scenes" },
+            printed: c.printed.clone(),
+            latex: c.latex.clone(),
+        })
+        .collect();
+    let mut facts = Vec::new();
+    if let Some(k) = e.enters {
+        facts.push(format!("the error enters at line {k}"));
+    }
+    if e.corrections.is_empty() && e.verdict == Verdict::Fails {
+        facts.push("no single edit or pair of edits of the printed form makes it hold".into());
+    }
+    if let Some(pg) = e.particle_gradient {
+        facts.push(format!("with ∇ inside the sums read as ∂/∂r_i (particle position): {}", pg.word()));
+    }
+    for a in &e.alternatives {
+        facts.push(format!(
+            "other reading, {}: {} (worst residual {})",
+            a.name,
+            a.verdict.word(),
+            residual(a.max_rel_residual)
+        ));
+    }
+    facts.extend(e.notes.iter().map(|n| format!("note: {n}")));
+    let worst = e.worst.as_ref().map(|w| WorstView {
+        sentence: format!(
+            "worst sample: {}, point (tau, x, y) = ({}, {}, {}), residual {}; shrunk from {} to {} particle(s), it still fails",
+            w.origin,
+            w.point[0],
+            w.point[1],
+            w.point[2],
+            sci(w.rel_residual),
+            w.particles,
+            w.shrunk_particles
+        ),
+        scene_toml: w.shrunk_toml.clone(),
+    });
+    let summary = (e.verdict != Verdict::NotCheckable).then(|| {
+        format!(
+            "{} on {} samples (worst relative residual {})",
+            e.verdict.word(),
+            e.samples,
+            e.max_rel_residual.map_or("-".into(), residual)
+        )
+    });
+    EquationView {
+        title,
+        verdict: e.verdict.word(),
+        claim: e.claim.clone(),
+        printed: e.latex.clone(),
+        reading: e.reading.clone(),
+        reason: e.reason.clone().filter(|_| e.verdict == Verdict::NotCheckable),
+        summary,
+        lines,
+        corrections,
+        facts,
+        worst,
+        gamma_profile: e
+            .gamma_profile
+            .iter()
+            .map(|b| (format!("[{}, {})", b.lo, b.hi), b.samples, sci(b.max_abs_residual), sci(b.max_rel_residual)))
+            .collect(),
+    }
+}
