@@ -2,7 +2,6 @@
 //! hydrodynamics excerpt numerically, reading the printed LaTeX (derivations/excerpt.md)
 //! through a notation file (derivations/notation.toml). See README.md.
 
-pub mod catalogue;
 pub mod check;
 pub mod cli;
 pub mod diff;

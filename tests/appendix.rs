@@ -1,10 +1,33 @@
-//! Appendix A as property tests over random timelike u (γ up to 100) in the Minkowski and
-//! Milne metrics, with tolerances scaled to the size of the terms (they grow like γ⁴).
+//! Index notation (Appendix A): parsing indices, contraction against hand-written loops on
+//! random tensors, free-index checks, and property tests over random timelike u (γ up to
+//! 100) in the Minkowski and Milne metrics, with tolerances from the rounding scale of the
+//! terms (which grows like γ⁴).
 
-use derivcheck::catalogue::appendix_a::AppCtx;
-use derivcheck::catalogue::{Check, appendix};
-use derivcheck::check::lines::{absolute_residual, relative_residual, tolerance};
+use derivcheck::check::lines::tolerance;
+use derivcheck::check::program::Program;
+use derivcheck::check::samples::Samples;
+use derivcheck::check::verify::{Report, Verdict, fresh_samples, verify_program};
+use derivcheck::eval::EvalError;
+use derivcheck::eval::tensor::{TensorCtx, TensorEnv, relative_residual};
+use derivcheck::read::lex::lex;
+use derivcheck::read::parse::parse_side;
+use derivcheck::read::{Expr, Kind, Notation, document};
 use proptest::prelude::*;
+use std::sync::OnceLock;
+
+fn nt() -> &'static Notation {
+    static N: OnceLock<Notation> = OnceLock::new();
+    N.get_or_init(Notation::default_notation)
+}
+
+fn read(src: &str) -> Expr {
+    let toks = lex(src, 0).unwrap();
+    parse_side(&toks, src, nt(), None, &[]).unwrap_or_else(|e| panic!("{src}: {}", e.message)).0
+}
+
+fn eval(src: &str, c: &TensorCtx) -> Result<derivcheck::eval::tensor::Tensor, EvalError> {
+    TensorEnv { ctx: c, nt: nt() }.eval(&read(src))
+}
 
 fn velocity() -> impl Strategy<Value = (f64, [f64; 3], f64)> {
     (0.0..2.0f64, -1.0..1.0f64, 0.0..std::f64::consts::TAU, 0.2..10.0f64).prop_map(|(lg, z, phi, tau)| {
@@ -13,43 +36,165 @@ fn velocity() -> impl Strategy<Value = (f64, [f64; 3], f64)> {
     })
 }
 
-fn all_lines() -> Vec<(String, derivcheck::catalogue::Line)> {
-    appendix()
-        .into_iter()
-        .flat_map(|e| {
-            let Check::Lines(lines) = e.check;
-            lines.into_iter().enumerate().map(move |(k, l)| (format!("{} line {}", e.id, k + 1), l))
-        })
-        .collect()
+#[test]
+fn indices_keep_their_names_and_positions_in_printed_order() {
+    let Kind::Tensor { symbol, indices } = read("\\Delta^{\\mu\\nu}_{\\alpha\\beta}").kind else { panic!() };
+    assert_eq!(symbol, "\\Delta");
+    let names: Vec<(&str, bool)> = indices.iter().map(|(n, u)| (n.as_str(), *u)).collect();
+    assert_eq!(names, [("\\mu", true), ("\\nu", true), ("\\alpha", false), ("\\beta", false)]);
+    let Kind::Tensor { indices, .. } = read("g_\\alpha^\\nu").kind else { panic!() };
+    assert_eq!(indices, [("\\alpha".to_string(), false), ("\\nu".to_string(), true)]);
+    // The canonical form reads back to the same tree.
+    for src in [
+        "\\Delta^{\\mu\\nu}_{\\alpha\\beta} u_\\mu",
+        "g_{\\alpha\\beta} g^{\\beta\\nu} - u_\\alpha u^\\nu",
+        "5 - 2u^\\alpha u_\\alpha",
+    ] {
+        let e = read(src);
+        assert!(read(&e.canonical()).same_tree(&e), "{src}");
+    }
+}
+
+#[test]
+fn a_symbol_with_the_wrong_number_of_indices_is_an_error_naming_it() {
+    let src = "\\Delta^{\\mu\\nu\\rho}";
+    let toks = lex(src, 0).unwrap();
+    let e = parse_side(&toks, src, nt(), None, &[]).unwrap_err();
+    assert!(e.message.contains("has 3 indices") && e.message.contains("[2, 4]"), "{}", e.message);
+    let src = "u^{\\mu=}";
+    let toks = lex(src, 0).unwrap();
+    assert!(parse_side(&toks, src, nt(), None, &[]).unwrap_err().message.contains("not an index"));
+}
+
+/// Contractions against hand-written loops over the sampled metric and u.
+#[test]
+fn contraction_matches_hand_written_loops() {
+    let c = TensorCtx::milne(7.3, [0.48, 0.6, 0.64], 2.7);
+    let (g, gi, u, ul) = (c.g, c.ginv, c.u, c.ul);
+    let delta_up = |m: usize, n: usize| gi[(m, n)] - u[m] * u[n];
+    let delta_low = |a: usize, b: usize| g[(a, b)] - ul[a] * ul[b];
+    // Δ_{αβ} Δ^{αβ}
+    let mut want = 0.0;
+    for a in 0..4 {
+        for b in 0..4 {
+            want += delta_low(a, b) * delta_up(a, b);
+        }
+    }
+    let got = eval("\\Delta_{\\alpha\\beta} \\Delta^{\\alpha\\beta}", &c).unwrap();
+    assert!((got.v[0] - want).abs() <= 64.0 * f64::EPSILON * got.s[0], "{} {want}", got.v[0]);
+    // Δ_α^ν = g_{αβ} Δ^{βν}: a mixed rank-2 tensor, row α, column ν.
+    let got = eval("\\Delta_\\alpha^\\nu", &c).unwrap();
+    for a in 0..4 {
+        for n in 0..4 {
+            let mut want = 0.0;
+            for b in 0..4 {
+                want += g[(a, b)] * delta_up(b, n);
+            }
+            let k = a * 4 + n;
+            assert!((got.v[k] - want).abs() <= 64.0 * f64::EPSILON * got.s[k], "{a}{n}");
+        }
+    }
+    // Δ^{μν} u_ν = 0 component by component.
+    let got = eval("\\Delta^{\\mu\\nu} u_\\nu", &c).unwrap();
+    assert_eq!(got.idx, [("\\mu".to_string(), true)]);
+    for m in 0..4 {
+        assert!(got.v[m].abs() <= 64.0 * f64::EPSILON * got.s[m]);
+    }
+}
+
+#[test]
+fn free_index_mismatches_and_repeated_positions_are_named() {
+    let c = TensorCtx::minkowski(2.0, [1.0, 0.0, 0.0]);
+    match eval("u^\\mu + u_\\mu", &c) {
+        Err(EvalError::Shape { message, .. }) => {
+            assert!(message.contains("\\mu↓") && message.contains("\\mu↑"), "{message}")
+        }
+        other => panic!("{other:?}"),
+    }
+    match eval("u^\\mu u^\\mu", &c) {
+        Err(EvalError::Unsupported { message, .. }) => {
+            assert!(message.contains("\\mu appears twice as an upper index"), "{message}")
+        }
+        other => panic!("{other:?}"),
+    }
+    let a = eval("\\Delta^{\\mu\\nu}", &c).unwrap();
+    let b = eval("\\Delta^{\\mu}_{\\nu}", &c).unwrap();
+    assert!(relative_residual(&a, &b, Default::default()).is_err());
 }
 
 proptest! {
     #[test]
-    fn every_line_holds_to_the_scale_of_its_terms((gamma, dir, tau) in velocity()) {
-        for ctx in [AppCtx::minkowski(gamma, dir), AppCtx::milne(gamma, dir, tau)] {
-            let c = ctx.u.dot(&ctx.ul);
-            prop_assert!((c - 1.0).abs() <= 8.0 * f64::EPSILON * ctx.u.abs().dot(&ctx.ul.abs()), "u·u = {c}");
-            for (name, line) in all_lines() {
-                let rel = relative_residual(&line, &ctx);
-                prop_assert!(rel <= tolerance(), "{name} in {} at γ = {gamma}: {rel:e}", ctx.metric);
+    fn the_projector_identities_hold_to_the_scale_of_their_terms((gamma, dir, tau) in velocity()) {
+        for c in [TensorCtx::minkowski(gamma, dir), TensorCtx::milne(gamma, dir, tau)] {
+            let uu = c.u.dot(&c.ul);
+            prop_assert!((uu - 1.0).abs() <= 8.0 * f64::EPSILON * c.u.abs().dot(&c.ul.abs()), "u·u = {uu}");
+            for (l, r) in [
+                ("\\Delta_{\\alpha\\beta} \\Delta^{\\alpha\\beta}", "3"),
+                ("\\Delta_{\\alpha\\beta} \\Delta^{\\beta\\nu}", "\\Delta_\\alpha^\\nu"),
+                ("\\Delta^{\\mu\\nu}_{\\mu\\nu}", "5"),
+                ("\\Delta^{\\mu\\nu}_{\\alpha\\beta} \\Delta^{\\alpha\\beta}_{\\rho\\sigma}", "\\Delta^{\\mu\\nu}_{\\rho\\sigma}"),
+            ] {
+                let (a, b) = (eval(l, &c).unwrap(), eval(r, &c).unwrap());
+                let rel = relative_residual(&a, &b, Default::default()).unwrap();
+                prop_assert!(rel <= tolerance(), "{l} = {r} in {} at γ = {gamma}: {rel:e}", c.metric);
             }
+            // A wrong trace fails by far more than rounding.
+            let (a, b) = (eval("\\Delta^\\mu_\\mu", &c).unwrap(), eval("4", &c).unwrap());
+            prop_assert!(relative_residual(&a, &b, Default::default()).unwrap() > 1e3 * tolerance());
         }
     }
 }
 
-/// Where accuracy goes as γ grows: absolute residuals grow (like γ⁴ for A1, faster for the
-/// rank-4 projector), relative to the terms they stay at rounding.
+fn doc_report(text: &str) -> Report {
+    let d = document::read(text, "tensor.md", false, nt()).unwrap();
+    let s = Samples::random(5, 8, 4);
+    verify_program(&Program::new(d, nt().clone()), &s, &fresh_samples(5, 8))
+}
+
+/// Tensor identities the excerpt does not contain: right ones, a wrong trace, a flipped sign
+/// in one step of a chain, a free-index mismatch.
 #[test]
-fn absolute_accuracy_is_lost_as_gamma_grows_relative_is_not() {
-    let a1 = all_lines().into_iter().find(|(n, _)| n == "A1 line 2").unwrap().1;
-    let dir = [0.48, 0.6, 0.64];
-    let at = |g: f64| {
-        let c = AppCtx::minkowski(g, dir);
-        (absolute_residual(&a1, &c), relative_residual(&a1, &c))
+fn a_document_of_tensor_identities_gets_the_right_verdicts() {
+    let r = doc_report(
+        "<!-- derivcheck: premise = tensor -->\n\
+         $$g^{\\mu\\nu} g_{\\mu\\nu} = 4 \\tag{T1}$$\n\
+         $$\\Delta^\\mu_\\mu = 4 \\tag{T2}$$\n\
+         $$\\begin{aligned} \\Delta^{\\mu\\nu} u_\\mu &= g^{\\mu\\nu} u_\\mu - u^\\mu u_\\mu u^\\nu \\\\ &= u^\\nu + u^\\nu \\\\ &= 0 \\end{aligned} \\tag{T3}$$\n\
+         $$\\Delta^{\\mu\\nu} u_\\nu = u_\\mu - u_\\mu \\tag{T4}$$\n\
+         $$\\underbrace{u^\\alpha u_\\alpha}_{=1} + \\Delta^\\alpha_\\alpha = 4 \\tag{T5}$$\n\
+         $$\\underbrace{u^\\alpha u_\\alpha}_{=2} + \\Delta^\\alpha_\\alpha = 4 \\tag{T6}$$\n",
+    );
+    let v = |id: &str| {
+        let e = r.equation(id).unwrap();
+        (e.verdict, e.enters)
     };
-    let (abs_low, rel_low) = at(1.5);
-    let (abs_high, rel_high) = at(100.0);
-    assert!(abs_high > abs_low, "{abs_low:e} {abs_high:e}");
-    assert!(abs_high <= 64.0 * f64::EPSILON * 100f64.powi(4) * 4.0, "{abs_high:e}");
-    assert!(rel_low <= tolerance() && rel_high <= tolerance());
+    assert_eq!(v("T1"), (Verdict::Holds, None));
+    assert_eq!(v("T2"), (Verdict::Fails, Some(1)));
+    // The sign slips in at line 2.
+    assert_eq!(v("T3"), (Verdict::Fails, Some(2)));
+    let t3 = r.equation("T3").unwrap();
+    assert!(t3.corrections.iter().any(|c| c.line == 2 && c.latex.contains("u^\\nu - u^\\nu")), "{:?}", t3.corrections);
+    // μ↓ on the right, μ↑ on the left: fails, naming the index.
+    let t4 = r.equation("T4").unwrap();
+    assert_eq!(t4.verdict, Verdict::Fails);
+    assert!(t4.lines[0].note.as_deref().is_some_and(|n| n.contains("\\mu")), "{:?}", t4.lines);
+    assert_eq!(v("T5"), (Verdict::Holds, None));
+    // A wrong underbraced value is its own side claim, on its line.
+    let t6 = r.equation("T6").unwrap();
+    assert_eq!(t6.verdict, Verdict::Fails);
+    assert!(t6.lines.iter().any(|l| l.side_claim && !l.holds), "{:?}", t6.lines);
+}
+
+#[test]
+fn changing_a1_to_four_makes_a1_fail_at_that_line_and_nothing_else() {
+    let excerpt = include_str!("../derivations/excerpt.md");
+    let edited = excerpt.replacen("&= 3 \\end{aligned} \\quad (A1)", "&= 4 \\end{aligned} \\quad (A1)", 1);
+    assert_ne!(edited, excerpt);
+    let s = Samples::random(5, 8, 4);
+    let f = fresh_samples(5, 8);
+    let d = document::read(&edited, "edited.md", false, nt()).unwrap();
+    let r = verify_program(&Program::new(d, nt().clone()), &s, &f);
+    let a1 = r.equation("A1").unwrap();
+    assert_eq!((a1.verdict, a1.enters), (Verdict::Fails, Some(4)));
+    assert_eq!(r.equation("A2").unwrap().verdict, Verdict::Holds);
 }

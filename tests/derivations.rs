@@ -1,7 +1,7 @@
 //! The committed derivations/ records are what the code produces now.
 
-use derivcheck::catalogue::Group;
 use derivcheck::check::samples::Samples;
+use derivcheck::check::verify::Group;
 use derivcheck::check::verify::{DEFAULT_SCENES, DEFAULT_SEED, POINTS_PER_SCENE, fresh_samples, verify};
 use derivcheck::report::derivations::render_group;
 use std::path::Path;

@@ -1,9 +1,8 @@
 //! Checking, one small checker per kind of claim behind `verify::check_compiled`: `chain`
 //! (a chain of equal expressions), `normal` (a normal's properties, its normalization),
-//! `appendix` (the transcribed Appendix A); `edits` is the diagnosis on the parsed tree;
+//! `tensor` (index notation: Appendix A and its identities); `edits` is the diagnosis on the parsed tree;
 //! `agreement` checks the three derivative paths against each other.
 pub mod agreement;
-pub mod appendix;
 pub mod chain;
 pub mod edits;
 pub mod gate;
@@ -13,4 +12,5 @@ pub mod program;
 pub mod samples;
 pub mod sampling;
 pub mod shrink;
+pub mod tensor;
 pub mod verify;

@@ -77,6 +77,16 @@ impl Program {
         Program { doc, notation, equations, defs }
     }
 
+    /// The default run: the excerpt, and the identities its Appendix A names
+    /// (derivations/identities.md, the project's own), with the excerpt's notation.
+    pub fn defaults() -> Vec<Program> {
+        let nt = Notation::default_notation();
+        let ids =
+            crate::read::document::read(crate::read::document::IDENTITIES, "derivations/identities.md", false, &nt)
+                .expect("the identities read");
+        vec![Program::excerpt(), Program::new(ids, nt)]
+    }
+
     /// The excerpt with its notation.
     pub fn excerpt() -> Program {
         let nt = Notation::default_notation();

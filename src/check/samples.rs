@@ -2,8 +2,8 @@
 //! and random timelike 4-velocities in two metrics. Built once per run, in parallel.
 
 use super::sampling::{SceneOptions, random_points, random_scene, rng};
-use crate::catalogue::appendix_a::AppCtx;
 use crate::eval::Sample;
+use crate::eval::tensor::TensorCtx;
 use crate::model::Scene;
 use rand::RngExt;
 use rayon::prelude::*;
@@ -23,7 +23,7 @@ pub struct SphSample {
 pub struct Samples {
     pub ideal: Vec<SphSample>,
     pub bulk: Vec<SphSample>,
-    pub projector: Vec<AppCtx>,
+    pub projector: Vec<TensorCtx>,
     /// What the samples are, for the report.
     pub description: String,
 }
@@ -71,7 +71,7 @@ fn sph_samples(seed: u64, scenes: usize, points: usize, bulk: bool) -> Vec<SphSa
 }
 
 /// 4-velocities with γ log-uniform in [1, 100], random directions; Milne τ in [0.2, 10].
-fn projector_samples(seed: u64, count: usize) -> Vec<AppCtx> {
+fn projector_samples(seed: u64, count: usize) -> Vec<TensorCtx> {
     let mut r = rng(scene_seed(seed, 0, 3));
     let mut out = Vec::with_capacity(2 * count);
     for _ in 0..count {
@@ -79,8 +79,8 @@ fn projector_samples(seed: u64, count: usize) -> Vec<AppCtx> {
         let (z, phi) = (r.random_range(-1.0..1.0f64), r.random_range(0.0..std::f64::consts::TAU));
         let rho = (1.0 - z * z).sqrt();
         let dir = [rho * phi.cos(), rho * phi.sin(), z];
-        out.push(AppCtx::minkowski(gamma, dir));
-        out.push(AppCtx::milne(gamma, dir, r.random_range(0.2..10.0)));
+        out.push(TensorCtx::minkowski(gamma, dir));
+        out.push(TensorCtx::milne(gamma, dir, r.random_range(0.2..10.0)));
     }
     out
 }

@@ -6,9 +6,57 @@
 
 use super::program::{ClaimKind, Compiled, Program};
 use super::samples::{Samples, SphSample};
-use super::{appendix, chain, normal};
-use crate::catalogue::{Domain, Group};
+use super::{chain, normal, tensor};
 use rayon::prelude::*;
+
+/// Which samples an equation is checked on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Domain {
+    /// Ideal scenes only: the equation depends on (s/σ)_i = 1.
+    Ideal,
+    /// Every scene.
+    Bulk,
+    /// Random timelike u in the Minkowski and Milne metrics (index notation).
+    Projector,
+}
+
+/// The derivations/ record an equation goes to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Group {
+    NormalVector,
+    IdealCase,
+    BulkViscosity,
+    AppendixA,
+}
+
+impl Group {
+    pub const ALL: [Group; 4] = [Group::NormalVector, Group::IdealCase, Group::BulkViscosity, Group::AppendixA];
+    pub fn file(self) -> &'static str {
+        match self {
+            Group::NormalVector => "normal-vector.md",
+            Group::IdealCase => "ideal-case.md",
+            Group::BulkViscosity => "bulk-viscosity.md",
+            Group::AppendixA => "appendix-a.md",
+        }
+    }
+    pub fn title(self) -> &'static str {
+        match self {
+            Group::NormalVector => "VII. Normal vector (Eqs. 307–308)",
+            Group::IdealCase => "VII A. Ideal case (Eqs. 309–319)",
+            Group::BulkViscosity => "VIII. Bulk viscosity (Eqs. 320–325)",
+            Group::AppendixA => "Appendix A. Projector identities (A1, A2, and the identities it names)",
+        }
+    }
+    /// The record a premise's equations go to.
+    pub fn of_premise(premise: Option<&str>) -> Group {
+        match premise {
+            Some("ideal") => Group::IdealCase,
+            Some("bulk") => Group::BulkViscosity,
+            Some("tensor") => Group::AppendixA,
+            _ => Group::NormalVector,
+        }
+    }
+}
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Verdict {
@@ -179,7 +227,15 @@ fn reading_prose(c: &Compiled, p: &Program) -> String {
 
 /// One equation of the document.
 pub fn check_compiled(c: &Compiled, p: &Program, samples: &Samples, fresh: &Samples) -> EquationReport {
-    let domain = if c.ideal_only.is_some() { Domain::Ideal } else { Domain::Bulk };
+    let tensor_premise =
+        c.premise.as_ref().and_then(|n| p.notation.premises.get(n)).is_some_and(|x| x.scenes == "tensor");
+    let domain = if tensor_premise {
+        Domain::Projector
+    } else if c.ideal_only.is_some() {
+        Domain::Ideal
+    } else {
+        Domain::Bulk
+    };
     let mut r = EquationReport::new(&c.id, c.numbered, Group::of_premise(c.premise.as_deref()), &c.latex, domain);
     r.claim = c.claim.clone().unwrap_or_default();
     r.reading = reading_prose(c, p);
@@ -194,6 +250,7 @@ pub fn check_compiled(c: &Compiled, p: &Program, samples: &Samples, fresh: &Samp
     let ideal_only = c.ideal_only.is_some();
     match &c.kind {
         ClaimKind::NotCheckable(why) => r.reason = Some(why.clone()),
+        ClaimKind::Chain if tensor_premise => tensor::check(&mut r, c, p, &samples.projector, &fresh.projector),
         ClaimKind::Chain => {
             chain::check(&mut r, c, p, &chosen(samples, ideal_only), &chosen(fresh, ideal_only), !ideal_only)
         }
@@ -213,25 +270,15 @@ pub fn check_compiled(c: &Compiled, p: &Program, samples: &Samples, fresh: &Samp
     r
 }
 
-/// The whole report on a program; the transcribed Appendix A stands in for its displays.
-pub fn verify_program(p: &Program, samples: &Samples, fresh: &Samples) -> Report {
-    let mut equations: Vec<EquationReport> =
-        p.equations.par_iter().map(|c| check_compiled(c, p, samples, fresh)).collect();
-    // Displays the notation does not read whose equation the appendix catalogue holds.
-    let legacy = crate::catalogue::appendix();
-    let replaced: Vec<usize> = (0..equations.len())
-        .filter(|&k| p.equations[k].not_read.is_some() && p.equations[k].premise.as_deref() == Some("tensor"))
+/// The report on several documents read as one (the excerpt and the project's identities).
+pub fn verify_programs(ps: &[Program], samples: &Samples, fresh: &Samples) -> Report {
+    let equations: Vec<EquationReport> = ps
+        .iter()
+        .flat_map(|p| p.equations.iter().map(move |c| (p, c)))
+        .collect::<Vec<_>>()
+        .par_iter()
+        .map(|(p, c)| check_compiled(c, p, samples, fresh))
         .collect();
-    if !replaced.is_empty() {
-        let used: Vec<EquationReport> = legacy.par_iter().map(|e| appendix::check_entry(e, samples, fresh)).collect();
-        for k in replaced.into_iter().rev() {
-            let id = equations[k].id.clone();
-            if used.iter().any(|u| u.id == id) || id.starts_with("display-") {
-                equations.remove(k);
-            }
-        }
-        equations.extend(used);
-    }
     let sph_fails = |pick: &dyn Fn(&EquationReport) -> Option<Verdict>| -> Vec<String> {
         equations
             .iter()
@@ -249,16 +296,20 @@ pub fn verify_program(p: &Program, samples: &Samples, fresh: &Samples) -> Report
         None
     };
     Report {
-        document: p.doc.file.clone(),
+        document: ps.iter().map(|p| p.doc.file.clone()).collect::<Vec<_>>().join(" + "),
         samples: samples.description.clone(),
         equations,
         conventions: ConventionSummary { field_point_fails, particle_position_fails, consistent },
     }
 }
 
-/// The report on the excerpt.
+pub fn verify_program(p: &Program, samples: &Samples, fresh: &Samples) -> Report {
+    verify_programs(std::slice::from_ref(p), samples, fresh)
+}
+
+/// The report on the excerpt and the identities its Appendix A names (the default run).
 pub fn verify(samples: &Samples, fresh: &Samples) -> Report {
-    verify_program(&Program::excerpt(), samples, fresh)
+    verify_programs(&Program::defaults(), samples, fresh)
 }
 
 /// Defaults of `derivcheck verify`.

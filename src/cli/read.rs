@@ -20,6 +20,21 @@ pub fn program(file: Option<&Path>, notation: Option<&Path>) -> Result<Program, 
     Ok(Program::new(doc, nt))
 }
 
+/// The programs a run reads: the files given, or the excerpt and the project's identities.
+pub fn programs(files: &[std::path::PathBuf], notation: Option<&Path>) -> Result<Vec<Program>, Failure> {
+    let nt = match notation {
+        Some(p) => crate::read::Notation::load(p)?,
+        None => crate::read::Notation::default_notation(),
+    };
+    if files.is_empty() {
+        let ids =
+            crate::read::document::read(crate::read::document::IDENTITIES, "derivations/identities.md", false, &nt)?;
+        let excerpt = crate::read::document::excerpt(&nt);
+        return Ok(vec![Program::new(excerpt, nt.clone()), Program::new(ids, nt)]);
+    }
+    files.iter().map(|f| Ok(Program::new(crate::read::document::load(f, &nt)?, nt.clone()))).collect()
+}
+
 pub fn run(file: Option<&Path>, notation: Option<&Path>, as_json: bool) -> Result<(), Failure> {
     let p = program(file, notation)?;
     let text = &p.doc.text;

@@ -4,7 +4,7 @@ use super::{Failure, VerifyArgs, parse_point};
 use crate::check::gate;
 use crate::check::samples::Samples;
 use crate::check::verify::{
-    DEFAULT_SCENES, DEFAULT_SEED, POINTS_PER_SCENE, Report, Verdict, fresh_samples, verify_program,
+    DEFAULT_SCENES, DEFAULT_SEED, POINTS_PER_SCENE, Report, Verdict, fresh_samples, verify_program, verify_programs,
 };
 use crate::model::Scene;
 use crate::report::{derivations, json, text};
@@ -24,17 +24,18 @@ pub fn run(args: &VerifyArgs) -> Result<(), Failure> {
     }
     // Read the gate file and the documents first: malformed input is bad input, before any work.
     let errata = args.gate.as_deref().map(gate::load).transpose()?;
-    let programs = if args.files.is_empty() {
-        vec![super::read::program(None, args.notation.as_deref())?]
-    } else {
-        args.files.iter().map(|f| super::read::program(Some(f), args.notation.as_deref())).collect::<Result<_, _>>()?
-    };
+    let programs = super::read::programs(&args.files, args.notation.as_deref())?;
     if args.write_derivations && !args.files.is_empty() {
         return Err(Failure { message: "--write-derivations records the excerpt only; give no FILE".into(), code: 2 });
     }
     let samples = Samples::random(args.seed, args.scenes, POINTS_PER_SCENE);
     let fresh = fresh_samples(args.seed, args.scenes);
-    let reports: Vec<Report> = programs.iter().map(|p| verify_program(p, &samples, &fresh)).collect();
+    // The default run reads the excerpt and the identities as one report.
+    let reports: Vec<Report> = if args.files.is_empty() {
+        vec![verify_programs(&programs, &samples, &fresh)]
+    } else {
+        programs.iter().map(|p| verify_program(p, &samples, &fresh)).collect()
+    };
     if args.json && reports.len() > 1 {
         let all: Vec<_> = reports.iter().map(json::render).collect();
         println!("{}", serde_json::to_string_pretty(&all).expect("finite JSON"));
@@ -87,7 +88,8 @@ pub fn check(
     at: &[String],
     as_json: bool,
 ) -> Result<(), Failure> {
-    let program = super::read::program(equations, notation)?;
+    let files: Vec<std::path::PathBuf> = equations.map(|e| e.to_path_buf()).into_iter().collect();
+    let programs = super::read::programs(&files, notation)?;
     let scene = Scene::load(scene_path)?;
     let points: Vec<[f64; 3]> = if at.is_empty() {
         scene.particles.iter().map(|p| [scene.tau0, p.position[0], p.position[1]]).collect()
@@ -105,8 +107,8 @@ pub fn check(
     }
     let generic = Samples::random(DEFAULT_SEED, DEFAULT_SCENES / 2, POINTS_PER_SCENE);
     let fresh = fresh_samples(DEFAULT_SEED, DEFAULT_SCENES / 2);
-    let mut report = verify_program(&program, &samples, &fresh);
-    let general = verify_program(&program, &generic, &fresh);
+    let mut report = verify_programs(&programs, &samples, &fresh);
+    let general = verify_programs(&programs, &generic, &fresh);
     for e in report.equations.iter_mut() {
         let in_general = general.equation(&e.id).map(|g| g.verdict);
         if e.verdict == Verdict::Holds && in_general == Some(Verdict::Fails) {

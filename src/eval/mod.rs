@@ -11,6 +11,7 @@
 
 pub mod num;
 pub mod sample;
+pub mod tensor;
 
 pub use num::{Num, Val};
 pub use sample::Sample;
@@ -256,6 +257,7 @@ impl<'a> Env<'a> {
             },
             Kind::EosDeriv => Val::S(s.eos_derivative()),
             Kind::Underbrace(a, _) => self.eval_inner(a)?,
+            Kind::Tensor { .. } => return Err(unsupported(e.span, "a tensor in an SPH expression")),
         })
     }
 }

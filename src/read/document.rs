@@ -72,6 +72,8 @@ pub enum DocumentError {
 
 /// The excerpt, compiled in so the default run reads it without a file.
 pub const EXCERPT: &str = include_str!("../../derivations/excerpt.md");
+/// The identities the excerpt's Appendix A names without showing, the project's own.
+pub const IDENTITIES: &str = include_str!("../../derivations/identities.md");
 
 pub fn load(path: &std::path::Path, nt: &Notation) -> Result<Document, DocumentError> {
     let file = path.display().to_string();
@@ -393,6 +395,10 @@ fn claims(toks: Vec<Token>) -> Result<(Vec<Token>, Vec<Claim>), ReadError> {
         clauses.push(current);
         for clause in clauses {
             let mut clause: Vec<Token> = clause.into_iter().filter(|t| !is_quad(&t.tok)).collect();
+            // An enumeration label, `1.` before the claim (Appendix A's "1. \quad …").
+            if clause.len() > 2 && matches!(clause[0].tok, Tok::Num(_)) && clause[1].tok == Tok::Dot {
+                clause.drain(..2);
+            }
             // Sentence punctuation after the last side.
             while clause.last().is_some_and(|t| matches!(t.tok, Tok::Dot | Tok::Comma)) {
                 clause.pop();

@@ -107,6 +107,11 @@ pub enum Kind {
     EosDeriv,
     /// \underbrace{X}_{=k}: X, with the side claim X = k.
     Underbrace(Box<Expr>, Box<Expr>),
+    /// A tensor the notation declares, with its indices in printed order (name, upper?).
+    Tensor {
+        symbol: String,
+        indices: Vec<(String, bool)>,
+    },
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -250,6 +255,21 @@ impl Expr {
                 wrap(s, of, depth);
             }
             Kind::EosDeriv => s.push_str(r"\frac{\partial T}{\partial s}"),
+            Kind::Tensor { symbol, indices } => {
+                s.push_str(symbol);
+                // Consecutive indices of one position in one script.
+                let mut k = 0;
+                while k < indices.len() {
+                    let up = indices[k].1;
+                    let mut group = String::new();
+                    while k < indices.len() && indices[k].1 == up {
+                        group.push_str(&indices[k].0);
+                        k += 1;
+                    }
+                    s.push_str(&format!("{}{{{group}}}", if up { "^" } else { "_" }));
+                }
+                s.push(' ');
+            }
             Kind::Underbrace(a, b) => {
                 s.push_str(r"\underbrace{");
                 a.write_canonical(s, depth);

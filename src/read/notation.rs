@@ -36,6 +36,89 @@ pub struct Notation {
     pub equations: BTreeMap<String, EquationNote>,
     /// The prose of each reading rule, by rule name (see `Rule`).
     pub rules: BTreeMap<String, String>,
+    /// Printed symbol → tensor (Appendix A's index notation).
+    #[serde(default)]
+    pub tensors: BTreeMap<String, TensorSymbol>,
+    /// The tensors' definitions, read from `tensors.*.definitions` when the file is loaded.
+    #[serde(skip)]
+    pub tensor_defs: Vec<TensorDef>,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TensorSymbol {
+    /// `metric` (g, any index positions: g_{μν}, g^{μν}, δ mixed), `velocity` (u^μ, the
+    /// sampled unit timelike 4-velocity), or `defined` by its `definitions`.
+    pub kind: String,
+    /// `X^{..}_{..} = expression`, one per rank.
+    #[serde(default)]
+    pub definitions: Vec<String>,
+}
+
+/// A tensor the notation defines: its left side's indices (name, upper?) and right side.
+#[derive(Clone, Debug)]
+pub struct TensorDef {
+    pub symbol: String,
+    pub indices: Vec<(String, bool)>,
+    pub rhs: super::Expr,
+}
+
+impl Notation {
+    /// The ranks a tensor symbol is declared with.
+    pub fn tensor_ranks(&self, symbol: &str) -> Vec<usize> {
+        match self.tensors.get(symbol).map(|t| t.kind.as_str()) {
+            Some("metric") => vec![2],
+            Some("velocity") => vec![1],
+            // A defined tensor takes the ranks its definitions' left sides print.
+            Some(_) => self.tensors[symbol]
+                .definitions
+                .iter()
+                .filter_map(|d| {
+                    let lhs = d.split('=').next()?;
+                    let toks = super::lex::lex(lhs, 0).ok()?;
+                    Some(
+                        toks.iter()
+                            .skip(1)
+                            .filter(|t| matches!(t.tok, super::lex::Tok::Cmd(_) | super::lex::Tok::Letter(_)))
+                            .count(),
+                    )
+                })
+                .collect(),
+            None => vec![],
+        }
+    }
+
+    fn read_tensor_defs(&mut self) -> Result<(), String> {
+        let mut defs = Vec::new();
+        for (symbol, t) in &self.tensors {
+            if !["metric", "velocity", "defined"].contains(&t.kind.as_str()) {
+                return Err(format!("tensors.\"{symbol}\".kind `{}`: expected metric, velocity or defined", t.kind));
+            }
+            for text in &t.definitions {
+                let toks = super::lex::lex(text, 0).map_err(|e| format!("tensors.\"{symbol}\": {}", e.message))?;
+                let eq = toks
+                    .iter()
+                    .position(|t| t.tok == super::lex::Tok::Eq)
+                    .ok_or_else(|| format!("tensors.\"{symbol}\": a definition needs `=`"))?;
+                let read = |part: &[super::lex::Token]| {
+                    super::parse::parse_side(part, text, self, None, &[])
+                        .map(|(e, _)| e)
+                        .map_err(|e| format!("tensors.\"{symbol}\": `{text}`: {}", e.message))
+                };
+                let lhs = read(&toks[..eq])?;
+                let rhs = read(&toks[eq + 1..])?;
+                let super::Kind::Tensor { symbol: s, indices } = lhs.kind else {
+                    return Err(format!("tensors.\"{symbol}\": the left side of `{text}` is not the tensor"));
+                };
+                if &s != symbol {
+                    return Err(format!("tensors.\"{symbol}\": `{text}` defines `{s}`"));
+                }
+                defs.push(TensorDef { symbol: s, indices, rhs });
+            }
+        }
+        self.tensor_defs = defs;
+        Ok(())
+    }
 }
 
 #[derive(Clone, Debug, Deserialize)]
@@ -151,7 +234,9 @@ impl Notation {
     pub fn parse(text: &str, file: &str) -> Result<Notation, NotationError> {
         let n: Notation =
             toml::from_str(text).map_err(|e| NotationError::Malformed { file: file.into(), message: e.to_string() })?;
+        let mut n = n;
         n.validate().map_err(|message| NotationError::Malformed { file: file.into(), message })?;
+        n.read_tensor_defs().map_err(|message| NotationError::Malformed { file: file.into(), message })?;
         Ok(n)
     }
 
@@ -201,8 +286,8 @@ impl Notation {
             }
         }
         for (name, p) in &self.premises {
-            if !["all", "ideal"].contains(&p.scenes.as_str()) {
-                return Err(format!("premises.{name}.scenes `{}`: expected all or ideal", p.scenes));
+            if !["all", "ideal", "tensor"].contains(&p.scenes.as_str()) {
+                return Err(format!("premises.{name}.scenes `{}`: expected all, ideal or tensor", p.scenes));
             }
         }
         for (h, p) in &self.sections {

@@ -89,6 +89,8 @@ struct Pres {
     sub: Option<(String, Span)>,
     power: Option<Expr>,
     span: Span,
+    /// A tensor's indices, in printed order (name, upper?).
+    indices: Option<Vec<(String, bool)>>,
 }
 
 pub struct Parser<'a> {
@@ -568,7 +570,7 @@ impl<'a> Parser<'a> {
         };
         let sym = sym.clone();
         let span = group.join(sub.1);
-        let pres = Pres { key, sub: Some(sub), power: None, span };
+        let pres = Pres { key, sub: Some(sub), power: None, span, indices: None };
         self.bind_particle(&pres, &sym)
     }
 
@@ -632,6 +634,11 @@ impl<'a> Parser<'a> {
             }
             _ => return Ok(None),
         };
+        if self.nt.tensors.contains_key(&key) {
+            let indices = self.tensor_indices()?;
+            let span = start.join(Span { start: start.start, end: self.prev_end() });
+            return Ok(Some(Pres { key, sub: None, power: None, span, indices: Some(indices) }));
+        }
         let mut key = key;
         let mut sub = None;
         let mut power = None;
@@ -664,7 +671,40 @@ impl<'a> Parser<'a> {
             }
         }
         let span = start.join(Span { start: start.start, end: self.prev_end() });
-        Ok(Some(Pres { key, sub, power, span }))
+        Ok(Some(Pres { key, sub, power, span, indices: None }))
+    }
+
+    /// A tensor's scripts: each `_` or `^` with one index or a braced list of them.
+    fn tensor_indices(&mut self) -> Result<Vec<(String, bool)>, ReadError> {
+        let mut out = Vec::new();
+        while self.is(&Tok::Under) || self.is(&Tok::Caret) {
+            let up = self.bump().tok == Tok::Caret;
+            let braced = self.is(&Tok::LBrace);
+            if braced {
+                self.bump();
+            }
+            loop {
+                let t = self.bump_any("in an index list")?;
+                match &t.tok {
+                    Tok::Letter(c) if c.is_ascii_alphabetic() => out.push((c.to_string(), up)),
+                    Tok::Cmd(c) if GREEK.contains(&c.as_str()) => out.push((format!("\\{c}"), up)),
+                    other => {
+                        return Err(ReadError::new(
+                            t.span,
+                            format!("`{}` is not an index (a letter or a Greek letter)", describe(other)),
+                        ));
+                    }
+                }
+                if !braced {
+                    break;
+                }
+                if self.is(&Tok::RBrace) {
+                    self.bump();
+                    break;
+                }
+            }
+        }
+        Ok(out)
     }
 
     fn symbol(&mut self) -> Result<Expr, ReadError> {
@@ -695,6 +735,32 @@ impl<'a> Parser<'a> {
 
     fn bind_symbol(&mut self, pres: &Pres) -> Result<Expr, ReadError> {
         let text = self.text(pres.span).to_string();
+        if let Some(indices) = &pres.indices {
+            let ranks = self.nt.tensor_ranks(&pres.key);
+            if !ranks.contains(&indices.len()) {
+                return Err(ReadError::new(
+                    pres.span,
+                    format!(
+                        "`{text}` has {} indices; the notation declares `{}` with {ranks:?}",
+                        indices.len(),
+                        pres.key
+                    ),
+                ));
+            }
+            self.bind(
+                pres.span,
+                format!(
+                    "tensor {} with indices {}",
+                    pres.key,
+                    indices
+                        .iter()
+                        .map(|(n, u)| format!("{n}{}", if *u { "↑" } else { "↓" }))
+                        .collect::<Vec<_>>()
+                        .join(" ")
+                ),
+            );
+            return Ok(Expr::new(Kind::Tensor { symbol: pres.key.clone(), indices: indices.clone() }, pres.span));
+        }
         if let Some(k) = self.nt.coordinate(&pres.key) {
             if let Some((s, sp)) = &pres.sub {
                 return Err(ReadError::new(*sp, format!("the coordinate `{}` takes no subscript `{s}`", pres.key)));

@@ -3,9 +3,8 @@
 //! fails when the committed files differ from what the code produces now.
 
 use super::sci;
-use crate::catalogue::Group;
 use crate::check::lines::tolerance;
-use crate::check::verify::{EquationReport, Report};
+use crate::check::verify::{EquationReport, Group, Report};
 use std::fmt::Write;
 use std::path::Path;
 

@@ -1,0 +1,226 @@
+//! The checker for a chain of equal tensor expressions (Appendix A and identities written
+//! in index notation): each step against the chain's left side and the step before, each
+//! `\underbrace{X}_{=k}` as a side claim, over random timelike u (γ up to 100) in two
+//! metrics; the residual profile as γ grows; sign and drop edits where a step fails.
+
+use super::edits::{self, Edit};
+use super::lines::tolerance;
+use super::program::{Compiled, Program};
+use super::verify::{Correction, EquationReport, GammaBin, LineReport, Verdict};
+use crate::eval::EvalError;
+use crate::eval::tensor::{TensorCtx, TensorEnv, absolute_residual, relative_residual};
+use crate::read::{Expr, Kind, Span};
+
+/// (relative residual, absolute residual) of `rhs` against `lhs` at one sample.
+fn residual(ctx: &TensorCtx, p: &Program, lhs: &Expr, rhs: &Expr) -> Result<(f64, f64), EvalError> {
+    let env = TensorEnv { ctx, nt: &p.notation };
+    let (a, b) = (env.eval(lhs)?, env.eval(rhs)?);
+    Ok((relative_residual(&a, &b, rhs.span)?, absolute_residual(&a, &b, rhs.span)?))
+}
+
+enum Outcome {
+    Worst(f64),
+    Shape(String),
+    Unsupported(String),
+}
+
+fn outcome(ctxs: &[TensorCtx], p: &Program, lhs: &Expr, rhs: &Expr, stop_early: bool) -> Outcome {
+    let mut worst = 0.0f64;
+    let mut any = false;
+    for c in ctxs {
+        match residual(c, p, lhs, rhs) {
+            Ok((r, _)) => {
+                any = true;
+                worst = worst.max(r);
+                if stop_early && r > tolerance() {
+                    break;
+                }
+            }
+            Err(EvalError::Shape { message, .. }) => return Outcome::Shape(message),
+            Err(EvalError::Unsupported { message, .. }) => return Outcome::Unsupported(message),
+            Err(EvalError::Undefined { .. }) => {}
+        }
+    }
+    if any { Outcome::Worst(worst) } else { Outcome::Unsupported("undefined at every sample".into()) }
+}
+
+/// One checked line: a step, or an underbraced side claim inside one.
+struct Line<'a> {
+    index: usize,
+    latex: String,
+    lhs: &'a Expr,
+    rhs: &'a Expr,
+    previous: Option<&'a Expr>,
+    side_claim: bool,
+    span: Span,
+}
+
+fn underbraces<'a>(e: &'a Expr, out: &mut Vec<&'a Expr>) {
+    e.walk(&mut |n| {
+        if matches!(n.kind, Kind::Underbrace(..)) {
+            out.push(n);
+        }
+    });
+}
+
+pub fn check(r: &mut EquationReport, c: &Compiled, p: &Program, ctxs: &[TensorCtx], fresh: &[TensorCtx]) {
+    r.samples = ctxs.len();
+    let mut lines: Vec<Line> = Vec::new();
+    let mut unreadable = Vec::new();
+    for ch in &c.chains {
+        let mut previous = None;
+        // Underbraced values on the left side are side claims of the chain's first line.
+        if let (Ok(l), Some((first, _, _))) = (&ch.lhs, ch.steps.first()) {
+            let mut ub = Vec::new();
+            underbraces(&l.expr, &mut ub);
+            for u in ub {
+                let Kind::Underbrace(x, k) = &u.kind else { unreachable!() };
+                lines.push(Line {
+                    index: *first,
+                    latex: p.source(u.span).trim().into(),
+                    lhs: k,
+                    rhs: x,
+                    previous: None,
+                    side_claim: true,
+                    span: u.span,
+                });
+            }
+        }
+        for (index, span, step) in &ch.steps {
+            match (&ch.lhs, step) {
+                (Ok(l), Ok(s)) => {
+                    lines.push(Line {
+                        index: *index,
+                        latex: p.source(*span).trim().into(),
+                        lhs: &l.expr,
+                        rhs: &s.expr,
+                        previous,
+                        side_claim: false,
+                        span: *span,
+                    });
+                    let mut ub = Vec::new();
+                    underbraces(&s.expr, &mut ub);
+                    for u in ub {
+                        let Kind::Underbrace(x, k) = &u.kind else { unreachable!() };
+                        lines.push(Line {
+                            index: *index,
+                            latex: p.source(u.span).trim().into(),
+                            lhs: k,
+                            rhs: x,
+                            previous: None,
+                            side_claim: true,
+                            span: u.span,
+                        });
+                    }
+                    previous = Some(&s.expr);
+                }
+                (Err(e), _) | (_, Err(e)) => {
+                    unreadable.push((*index, p.source(*span).trim().to_string(), p.located(e)));
+                    previous = None;
+                }
+            }
+        }
+    }
+    let mut worst_all = None::<f64>;
+    for l in &lines {
+        let o = outcome(ctxs, p, l.lhs, l.rhs, false);
+        let consistent = l
+            .previous
+            .map(|prev| ctxs.iter().all(|c| residual(c, p, prev, l.rhs).is_ok_and(|(x, _)| x <= tolerance())));
+        let (holds, res, note) = match &o {
+            Outcome::Worst(x) => {
+                worst_all = Some(worst_all.unwrap_or(0.0).max(*x));
+                (Some(*x <= tolerance()), *x, None)
+            }
+            Outcome::Shape(m) => (Some(false), f64::NAN, Some(format!("as printed: {m}"))),
+            Outcome::Unsupported(m) => (None, f64::NAN, Some(format!("not checkable: {m}"))),
+        };
+        r.lines.push(LineReport {
+            index: l.index,
+            latex: l.latex.clone(),
+            side_claim: l.side_claim,
+            holds: holds.unwrap_or(false),
+            checkable: holds.is_some(),
+            max_rel_residual: res,
+            consistent_with_previous: consistent,
+            note,
+        });
+    }
+    for (index, latex, why) in unreadable {
+        r.lines.push(LineReport {
+            index,
+            latex,
+            side_claim: false,
+            holds: false,
+            checkable: false,
+            max_rel_residual: f64::NAN,
+            consistent_with_previous: None,
+            note: Some(format!("not checkable: {why}")),
+        });
+    }
+    r.lines.sort_by_key(|l| l.index);
+    r.max_rel_residual = worst_all;
+    let failing: Vec<usize> = r.lines.iter().filter(|l| l.checkable && !l.holds).map(|l| l.index).collect();
+    r.enters = failing.first().copied();
+    r.verdict = if !failing.is_empty() {
+        Verdict::Fails
+    } else if r.lines.is_empty() || r.lines.iter().any(|l| !l.checkable) {
+        Verdict::NotCheckable
+    } else {
+        Verdict::Holds
+    };
+    if r.verdict == Verdict::NotCheckable {
+        r.reason = r
+            .lines
+            .iter()
+            .find_map(|l| l.note.clone().map(|n| format!("line {}: {n}", l.index)))
+            .or(Some("no step to check".into()));
+    }
+    r.gamma_profile = gamma_profile(&lines, p, ctxs);
+    if r.verdict != Verdict::Fails {
+        return;
+    }
+    for l in lines.iter().filter(|l| !l.side_claim) {
+        if matches!(outcome(ctxs, p, l.lhs, l.rhs, true), Outcome::Worst(x) if x <= tolerance()) {
+            continue;
+        }
+        let singles: Vec<Edit> = edits::candidates(l.rhs, &p.doc.text, &p.notation)
+            .into_iter()
+            .filter(|e| matches!(e, Edit::FlipSign(_) | Edit::Drop(_)))
+            .collect();
+        for e in singles {
+            let (edited, _) = edits::apply(l.rhs, std::slice::from_ref(&e));
+            if matches!(outcome(ctxs, p, l.lhs, &edited, true), Outcome::Worst(x) if x <= tolerance()) {
+                let latex = edits::splice(l.rhs, l.span, &p.doc.text, std::slice::from_ref(&e));
+                r.corrections.push(Correction {
+                    line: l.index,
+                    edits: vec![edits::describe(l.rhs, &p.doc.text, &e)],
+                    printed: l.latex.clone(),
+                    latex: latex.trim().to_string(),
+                    holds_on_fresh_samples: matches!(outcome(fresh, p, l.lhs, &edited, true), Outcome::Worst(x) if x <= tolerance()),
+                    reread: false,
+                });
+            }
+        }
+    }
+}
+
+fn gamma_profile(lines: &[Line], p: &Program, ctxs: &[TensorCtx]) -> Vec<GammaBin> {
+    let edges = [1.0, 3.0, 10.0, 30.0, 100.0 + 1e-9];
+    edges
+        .windows(2)
+        .map(|w| {
+            let in_bin: Vec<&TensorCtx> = ctxs.iter().filter(|c| c.gamma >= w[0] && c.gamma < w[1]).collect();
+            let (mut abs, mut rel) = (0.0f64, 0.0f64);
+            for c in &in_bin {
+                for l in lines {
+                    if let Ok((r, a)) = residual(c, p, l.lhs, l.rhs) {
+                        abs = abs.max(a);
+                        rel = rel.max(r);
+                    }
+                }
+            }
+            GammaBin { lo: w[0], hi: w[1].floor(), samples: in_bin.len(), max_abs_residual: abs, max_rel_residual: rel }
+        })
+        .collect()
+}
