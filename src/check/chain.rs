@@ -6,13 +6,14 @@
 
 use super::edits::{self, Edit};
 use super::lines::tolerance;
-use super::program::{ChainRead, Compiled, Program, has_gradient_in_sum};
+use super::program::{Compiled, Program, has_gradient_in_sum};
 use super::samples::SphSample;
 use super::shrink::shrink;
+use super::steps::{self, Step};
 use super::verify::{Correction, EquationReport, LineReport, Verdict, Worst};
 use crate::eval::num::relative_residual;
 use crate::eval::{Env, EvalError, Sample};
-use crate::read::{Expr, Span};
+use crate::read::Expr;
 use rayon::prelude::*;
 
 /// A line's outcome over a set of samples.
@@ -68,14 +69,7 @@ fn holds_on(samples: &[&SphSample], p: &Program, lhs: &Expr, rhs: &Expr, pg: boo
     outcome(samples, p, lhs, rhs, pg, true).holds()
 }
 
-struct Line<'a> {
-    index: usize,
-    span: Span,
-    lhs: &'a Expr,
-    rhs: &'a Expr,
-    /// The step before, in the same chain.
-    previous: Option<&'a Expr>,
-}
+type Line<'a> = Step<'a>;
 
 pub fn check(
     r: &mut EquationReport,
@@ -93,30 +87,7 @@ pub fn check(
         });
         return;
     }
-    // Lines that can be evaluated; the others are reported with their reason.
-    let mut lines: Vec<Line> = Vec::new();
-    let mut unreadable: Vec<(usize, String, String)> = Vec::new();
-    for ch in &c.chains {
-        let ChainRead { lhs, steps, .. } = ch;
-        let mut previous: Option<&Expr> = None;
-        for (index, span, step) in steps {
-            let text = p.source(*span).trim().to_string();
-            match (lhs, step) {
-                (Ok(l), Ok(s)) => {
-                    lines.push(Line { index: *index, span: *span, lhs: &l.expr, rhs: &s.expr, previous });
-                    previous = Some(&s.expr);
-                }
-                (Err(e), _) => {
-                    unreadable.push((*index, text, format!("its left side is unreadable: {}", p.located(e))));
-                    previous = None;
-                }
-                (_, Err(e)) => {
-                    unreadable.push((*index, text, p.located(e)));
-                    previous = None;
-                }
-            }
-        }
-    }
+    let (lines, unreadable) = steps::collect(c, p);
     let mut worst_all = 0.0f64;
     let mut outcomes = Vec::new();
     for l in &lines {
@@ -134,8 +105,8 @@ pub fn check(
         };
         r.lines.push(LineReport {
             index: l.index,
-            latex: p.source(l.span).trim().to_string(),
-            side_claim: l.previous.is_none() && l.index > 1,
+            latex: l.latex.clone(),
+            side_claim: l.side_claim || (l.previous.is_none() && l.index > 1),
             holds: holds.unwrap_or(false),
             checkable: holds.is_some(),
             max_rel_residual: residual,
@@ -144,35 +115,8 @@ pub fn check(
         });
         outcomes.push(o);
     }
-    for (index, latex, why) in unreadable {
-        r.lines.push(LineReport {
-            index,
-            latex,
-            side_claim: false,
-            holds: false,
-            checkable: false,
-            max_rel_residual: f64::NAN,
-            consistent_with_previous: None,
-            note: Some(format!("not checkable: {why}")),
-        });
-    }
-    r.lines.sort_by_key(|l| l.index);
     r.max_rel_residual = outcomes.iter().any(|o| matches!(o, Outcome::Residual(..))).then_some(worst_all);
-    let failing: Vec<usize> = r.lines.iter().filter(|l| l.checkable && !l.holds).map(|l| l.index).collect();
-    r.enters = failing.first().copied();
-    r.verdict = if !failing.is_empty() {
-        Verdict::Fails
-    } else if r.lines.iter().any(|l| !l.checkable) || r.lines.is_empty() {
-        Verdict::NotCheckable
-    } else {
-        Verdict::Holds
-    };
-    if r.verdict == Verdict::NotCheckable {
-        r.reason = r.lines.iter().find_map(|l| l.note.clone().map(|n| format!("line {}: {n}", l.index)));
-        if r.lines.is_empty() {
-            r.reason = Some("no step to check".into());
-        }
-    }
+    steps::finish(r, unreadable);
     if lines.iter().any(|l| has_gradient_in_sum(l.rhs) || has_gradient_in_sum(l.lhs)) {
         let all_hold = lines.iter().all(|l| holds_on(samples, p, l.lhs, l.rhs, true));
         r.particle_gradient = Some(if all_hold { Verdict::Holds } else { Verdict::Fails });
@@ -181,7 +125,7 @@ pub fn check(
         return;
     }
     for (l, o) in lines.iter().zip(&outcomes) {
-        if o.holds() || matches!(o, Outcome::Unsupported(_)) {
+        if l.side_claim || o.holds() || matches!(o, Outcome::Unsupported(_)) {
             continue;
         }
         for edits in search(l, p, samples).into_iter().take(4) {

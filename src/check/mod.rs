@@ -12,5 +12,6 @@ pub mod program;
 pub mod samples;
 pub mod sampling;
 pub mod shrink;
+pub mod steps;
 pub mod tensor;
 pub mod verify;

@@ -6,10 +6,11 @@
 use super::edits::{self, Edit};
 use super::lines::tolerance;
 use super::program::{Compiled, Program};
+use super::steps::{self, Step};
 use super::verify::{Correction, EquationReport, GammaBin, LineReport, Verdict};
 use crate::eval::EvalError;
 use crate::eval::tensor::{TensorCtx, TensorEnv, absolute_residual, relative_residual};
-use crate::read::{Expr, Kind, Span};
+use crate::read::Expr;
 
 /// (relative residual, absolute residual) of `rhs` against `lhs` at one sample.
 fn residual(ctx: &TensorCtx, p: &Program, lhs: &Expr, rhs: &Expr) -> Result<(f64, f64), EvalError> {
@@ -44,83 +45,11 @@ fn outcome(ctxs: &[TensorCtx], p: &Program, lhs: &Expr, rhs: &Expr, stop_early: 
     if any { Outcome::Worst(worst) } else { Outcome::Unsupported("undefined at every sample".into()) }
 }
 
-/// One checked line: a step, or an underbraced side claim inside one.
-struct Line<'a> {
-    index: usize,
-    latex: String,
-    lhs: &'a Expr,
-    rhs: &'a Expr,
-    previous: Option<&'a Expr>,
-    side_claim: bool,
-    span: Span,
-}
-
-fn underbraces<'a>(e: &'a Expr, out: &mut Vec<&'a Expr>) {
-    e.walk(&mut |n| {
-        if matches!(n.kind, Kind::Underbrace(..)) {
-            out.push(n);
-        }
-    });
-}
+type Line<'a> = Step<'a>;
 
 pub fn check(r: &mut EquationReport, c: &Compiled, p: &Program, ctxs: &[TensorCtx], fresh: &[TensorCtx]) {
     r.samples = ctxs.len();
-    let mut lines: Vec<Line> = Vec::new();
-    let mut unreadable = Vec::new();
-    for ch in &c.chains {
-        let mut previous = None;
-        // Underbraced values on the left side are side claims of the chain's first line.
-        if let (Ok(l), Some((first, _, _))) = (&ch.lhs, ch.steps.first()) {
-            let mut ub = Vec::new();
-            underbraces(&l.expr, &mut ub);
-            for u in ub {
-                let Kind::Underbrace(x, k) = &u.kind else { unreachable!() };
-                lines.push(Line {
-                    index: *first,
-                    latex: p.source(u.span).trim().into(),
-                    lhs: k,
-                    rhs: x,
-                    previous: None,
-                    side_claim: true,
-                    span: u.span,
-                });
-            }
-        }
-        for (index, span, step) in &ch.steps {
-            match (&ch.lhs, step) {
-                (Ok(l), Ok(s)) => {
-                    lines.push(Line {
-                        index: *index,
-                        latex: p.source(*span).trim().into(),
-                        lhs: &l.expr,
-                        rhs: &s.expr,
-                        previous,
-                        side_claim: false,
-                        span: *span,
-                    });
-                    let mut ub = Vec::new();
-                    underbraces(&s.expr, &mut ub);
-                    for u in ub {
-                        let Kind::Underbrace(x, k) = &u.kind else { unreachable!() };
-                        lines.push(Line {
-                            index: *index,
-                            latex: p.source(u.span).trim().into(),
-                            lhs: k,
-                            rhs: x,
-                            previous: None,
-                            side_claim: true,
-                            span: u.span,
-                        });
-                    }
-                    previous = Some(&s.expr);
-                }
-                (Err(e), _) | (_, Err(e)) => {
-                    unreadable.push((*index, p.source(*span).trim().to_string(), p.located(e)));
-                    previous = None;
-                }
-            }
-        }
-    }
+    let (lines, unreadable) = steps::collect(c, p);
     let mut worst_all = None::<f64>;
     for l in &lines {
         let o = outcome(ctxs, p, l.lhs, l.rhs, false);
@@ -146,36 +75,8 @@ pub fn check(r: &mut EquationReport, c: &Compiled, p: &Program, ctxs: &[TensorCt
             note,
         });
     }
-    for (index, latex, why) in unreadable {
-        r.lines.push(LineReport {
-            index,
-            latex,
-            side_claim: false,
-            holds: false,
-            checkable: false,
-            max_rel_residual: f64::NAN,
-            consistent_with_previous: None,
-            note: Some(format!("not checkable: {why}")),
-        });
-    }
-    r.lines.sort_by_key(|l| l.index);
     r.max_rel_residual = worst_all;
-    let failing: Vec<usize> = r.lines.iter().filter(|l| l.checkable && !l.holds).map(|l| l.index).collect();
-    r.enters = failing.first().copied();
-    r.verdict = if !failing.is_empty() {
-        Verdict::Fails
-    } else if r.lines.is_empty() || r.lines.iter().any(|l| !l.checkable) {
-        Verdict::NotCheckable
-    } else {
-        Verdict::Holds
-    };
-    if r.verdict == Verdict::NotCheckable {
-        r.reason = r
-            .lines
-            .iter()
-            .find_map(|l| l.note.clone().map(|n| format!("line {}: {n}", l.index)))
-            .or(Some("no step to check".into()));
-    }
+    steps::finish(r, unreadable);
     r.gamma_profile = gamma_profile(&lines, p, ctxs);
     if r.verdict != Verdict::Fails {
         return;

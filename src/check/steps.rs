@@ -1,0 +1,110 @@
+//! What the chain checkers share: the lines of an equation's claims (each printed step, and
+//! each `\underbrace{X}_{=k}` in a step or on the left as a side claim of that line), and
+//! the verdict drawn from their reports.
+
+use super::program::{Compiled, Program};
+use super::verify::{EquationReport, LineReport, Verdict};
+use crate::read::{Expr, Kind, Span};
+
+/// One checked line.
+pub struct Step<'a> {
+    pub index: usize,
+    pub span: Span,
+    pub latex: String,
+    /// What it must equal: the chain's left side, or a side claim's value.
+    pub lhs: &'a Expr,
+    pub rhs: &'a Expr,
+    /// The step before, in the same chain.
+    pub previous: Option<&'a Expr>,
+    pub side_claim: bool,
+}
+
+fn side_claims<'a>(e: &'a Expr, index: usize, p: &Program, out: &mut Vec<Step<'a>>) {
+    e.walk(&mut |n| {
+        if let Kind::Underbrace(x, k) = &n.kind {
+            out.push(Step {
+                index,
+                span: n.span,
+                latex: p.source(n.span).trim().into(),
+                lhs: k,
+                rhs: x,
+                previous: None,
+                side_claim: true,
+            });
+        }
+    });
+}
+
+/// The lines to check, and those that could not be read: (line, printed text, why).
+pub fn collect<'a>(c: &'a Compiled, p: &Program) -> (Vec<Step<'a>>, Vec<(usize, String, String)>) {
+    let mut lines = Vec::new();
+    let mut unreadable = Vec::new();
+    for ch in &c.chains {
+        if let (Ok(l), Some((first, _, _))) = (&ch.lhs, ch.steps.first()) {
+            side_claims(&l.expr, *first, p, &mut lines);
+        }
+        let mut previous = None;
+        for (index, span, step) in &ch.steps {
+            let latex = p.source(*span).trim().to_string();
+            match (&ch.lhs, step) {
+                (Ok(l), Ok(s)) => {
+                    lines.push(Step {
+                        index: *index,
+                        span: *span,
+                        latex,
+                        lhs: &l.expr,
+                        rhs: &s.expr,
+                        previous,
+                        side_claim: false,
+                    });
+                    side_claims(&s.expr, *index, p, &mut lines);
+                    previous = Some(&s.expr);
+                }
+                (Err(e), _) => {
+                    unreadable.push((*index, latex, format!("its left side is unreadable: {}", p.located(e))));
+                    previous = None;
+                }
+                (_, Err(e)) => {
+                    unreadable.push((*index, latex, p.located(e)));
+                    previous = None;
+                }
+            }
+        }
+    }
+    (lines, unreadable)
+}
+
+/// The unreadable lines added, the lines in order, and the verdict: fails where a checkable
+/// line fails (the first is where the error enters), not checkable where a line is, holds
+/// where every line holds.
+pub fn finish(r: &mut EquationReport, unreadable: Vec<(usize, String, String)>) {
+    for (index, latex, why) in unreadable {
+        r.lines.push(LineReport {
+            index,
+            latex,
+            side_claim: false,
+            holds: false,
+            checkable: false,
+            max_rel_residual: f64::NAN,
+            consistent_with_previous: None,
+            note: Some(format!("not checkable: {why}")),
+        });
+    }
+    r.lines.sort_by_key(|l| l.index);
+    let failing: Vec<usize> = r.lines.iter().filter(|l| l.checkable && !l.holds).map(|l| l.index).collect();
+    r.enters = failing.first().copied();
+    r.verdict = if !failing.is_empty() {
+        Verdict::Fails
+    } else if r.lines.is_empty() || r.lines.iter().any(|l| !l.checkable) {
+        Verdict::NotCheckable
+    } else {
+        Verdict::Holds
+    };
+    if r.verdict == Verdict::NotCheckable {
+        r.reason = r
+            .lines
+            .iter()
+            .find_map(|l| l.note.clone().map(|n| format!("line {}: {n}", l.index)))
+            .or(Some("no step to check".into()));
+    }
+}
