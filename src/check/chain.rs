@@ -9,29 +9,12 @@ use super::lines::tolerance;
 use super::program::{Compiled, Program, has_gradient_in_sum};
 use super::samples::SphSample;
 use super::shrink::shrink;
-use super::steps::{self, Step};
-use super::verify::{Correction, EquationReport, LineReport, Verdict, Worst};
+use super::steps::{self, Outcome, Step};
+use super::verify::{Correction, EquationReport, Verdict, Worst};
 use crate::eval::num::relative_residual;
 use crate::eval::{Env, EvalError, Sample};
 use crate::read::Expr;
 use rayon::prelude::*;
-
-/// A line's outcome over a set of samples.
-#[derive(Clone, Debug)]
-pub enum Outcome {
-    /// Largest relative residual, and the sample where it occurs.
-    Residual(f64, usize),
-    /// The printed shapes do not fit: the line cannot hold as printed.
-    Shape(String),
-    /// Not evaluable (outside the evaluator, or defined at no sample).
-    Unsupported(String),
-}
-
-impl Outcome {
-    pub fn holds(&self) -> bool {
-        matches!(self, Outcome::Residual(r, _) if *r <= tolerance())
-    }
-}
 
 /// |rhs − lhs| relative to both scales at one sample.
 pub fn residual_at(s: &Sample, p: &Program, lhs: &Expr, rhs: &Expr, pg: bool) -> Result<f64, EvalError> {
@@ -95,24 +78,10 @@ pub fn check(
         let consistent = l.previous.map(|prev| {
             samples.iter().all(|s| residual_at(&s.sample, p, prev, l.rhs, false).is_ok_and(|x| x <= tolerance()))
         });
-        let (holds, residual, note) = match &o {
-            Outcome::Residual(x, _) => {
-                worst_all = worst_all.max(*x);
-                (Some(*x <= tolerance()), *x, None)
-            }
-            Outcome::Shape(m) => (Some(false), f64::NAN, Some(format!("as printed: {m}"))),
-            Outcome::Unsupported(m) => (None, f64::NAN, Some(format!("not checkable: {m}"))),
-        };
-        r.lines.push(LineReport {
-            index: l.index,
-            latex: l.latex.clone(),
-            side_claim: l.side_claim || (l.previous.is_none() && l.index > 1),
-            holds: holds.unwrap_or(false),
-            checkable: holds.is_some(),
-            max_rel_residual: residual,
-            consistent_with_previous: consistent,
-            note,
-        });
+        if let Some(x) = o.residual() {
+            worst_all = worst_all.max(x);
+        }
+        r.lines.push(steps::line_report(l, &o, consistent));
         outcomes.push(o);
     }
     r.max_rel_residual = outcomes.iter().any(|o| matches!(o, Outcome::Residual(..))).then_some(worst_all);

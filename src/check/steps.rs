@@ -17,6 +17,8 @@ pub struct Step<'a> {
     /// The step before, in the same chain.
     pub previous: Option<&'a Expr>,
     pub side_claim: bool,
+    /// The equation's first line (the start of a later chain is reported as a side claim).
+    pub first_of_equation: bool,
 }
 
 fn side_claims<'a>(e: &'a Expr, index: usize, p: &Program, out: &mut Vec<Step<'a>>) {
@@ -30,9 +32,52 @@ fn side_claims<'a>(e: &'a Expr, index: usize, p: &Program, out: &mut Vec<Step<'a
                 rhs: x,
                 previous: None,
                 side_claim: true,
+                first_of_equation: false,
             });
         }
     });
+}
+
+/// A line's outcome over a set of samples.
+#[derive(Clone, Debug)]
+pub enum Outcome {
+    /// Largest relative residual, and the sample where it occurs.
+    Residual(f64, usize),
+    /// The printed shapes or indices do not fit: the line cannot hold as printed.
+    Shape(String),
+    /// Not evaluable (outside the evaluator, or defined at no sample).
+    Unsupported(String),
+}
+
+impl Outcome {
+    pub fn holds(&self) -> bool {
+        matches!(self, Outcome::Residual(r, _) if *r <= super::lines::tolerance())
+    }
+    pub fn residual(&self) -> Option<f64> {
+        match self {
+            Outcome::Residual(r, _) => Some(*r),
+            _ => None,
+        }
+    }
+}
+
+/// The report of one line from its outcome; `consistent`: against the line before.
+pub fn line_report(l: &Step, o: &Outcome, consistent: Option<bool>) -> LineReport {
+    let (holds, residual, note) = match o {
+        Outcome::Residual(x, _) => (Some(*x <= super::lines::tolerance()), *x, None),
+        Outcome::Shape(m) => (Some(false), f64::NAN, Some(format!("as printed: {m}"))),
+        Outcome::Unsupported(m) => (None, f64::NAN, Some(format!("not checkable: {m}"))),
+    };
+    LineReport {
+        index: l.index,
+        latex: l.latex.clone(),
+        side_claim: l.side_claim || l.previous.is_none() && !l.first_of_equation,
+        holds: holds.unwrap_or(false),
+        checkable: holds.is_some(),
+        max_rel_residual: residual,
+        consistent_with_previous: consistent,
+        note,
+    }
 }
 
 /// The lines to check, and those that could not be read: (line, printed text, why).
@@ -56,6 +101,7 @@ pub fn collect<'a>(c: &'a Compiled, p: &Program) -> (Vec<Step<'a>>, Vec<(usize, 
                         rhs: &s.expr,
                         previous,
                         side_claim: false,
+                        first_of_equation: *index == 1,
                     });
                     side_claims(&s.expr, *index, p, &mut lines);
                     previous = Some(&s.expr);

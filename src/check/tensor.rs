@@ -6,8 +6,8 @@
 use super::edits::{self, Edit};
 use super::lines::tolerance;
 use super::program::{Compiled, Program};
-use super::steps::{self, Step};
-use super::verify::{Correction, EquationReport, GammaBin, LineReport, Verdict};
+use super::steps::{self, Outcome, Step};
+use super::verify::{Correction, EquationReport, GammaBin, Verdict};
 use crate::eval::EvalError;
 use crate::eval::tensor::{TensorCtx, TensorEnv, absolute_residual, relative_residual};
 use crate::read::Expr;
@@ -19,20 +19,15 @@ fn residual(ctx: &TensorCtx, p: &Program, lhs: &Expr, rhs: &Expr) -> Result<(f64
     Ok((relative_residual(&a, &b, rhs.span)?, absolute_residual(&a, &b, rhs.span)?))
 }
 
-enum Outcome {
-    Worst(f64),
-    Shape(String),
-    Unsupported(String),
-}
-
 fn outcome(ctxs: &[TensorCtx], p: &Program, lhs: &Expr, rhs: &Expr, stop_early: bool) -> Outcome {
     let mut worst = 0.0f64;
-    let mut any = false;
-    for c in ctxs {
+    let mut at = None;
+    for (k, c) in ctxs.iter().enumerate() {
         match residual(c, p, lhs, rhs) {
             Ok((r, _)) => {
-                any = true;
-                worst = worst.max(r);
+                if at.is_none() || r > worst {
+                    (worst, at) = (r.max(worst), Some(k));
+                }
                 if stop_early && r > tolerance() {
                     break;
                 }
@@ -42,7 +37,10 @@ fn outcome(ctxs: &[TensorCtx], p: &Program, lhs: &Expr, rhs: &Expr, stop_early: 
             Err(EvalError::Undefined { .. }) => {}
         }
     }
-    if any { Outcome::Worst(worst) } else { Outcome::Unsupported("undefined at every sample".into()) }
+    match at {
+        Some(k) => Outcome::Residual(worst, k),
+        None => Outcome::Unsupported("undefined at every sample".into()),
+    }
 }
 
 type Line<'a> = Step<'a>;
@@ -56,24 +54,10 @@ pub fn check(r: &mut EquationReport, c: &Compiled, p: &Program, ctxs: &[TensorCt
         let consistent = l
             .previous
             .map(|prev| ctxs.iter().all(|c| residual(c, p, prev, l.rhs).is_ok_and(|(x, _)| x <= tolerance())));
-        let (holds, res, note) = match &o {
-            Outcome::Worst(x) => {
-                worst_all = Some(worst_all.unwrap_or(0.0).max(*x));
-                (Some(*x <= tolerance()), *x, None)
-            }
-            Outcome::Shape(m) => (Some(false), f64::NAN, Some(format!("as printed: {m}"))),
-            Outcome::Unsupported(m) => (None, f64::NAN, Some(format!("not checkable: {m}"))),
-        };
-        r.lines.push(LineReport {
-            index: l.index,
-            latex: l.latex.clone(),
-            side_claim: l.side_claim,
-            holds: holds.unwrap_or(false),
-            checkable: holds.is_some(),
-            max_rel_residual: res,
-            consistent_with_previous: consistent,
-            note,
-        });
+        if let Some(x) = o.residual() {
+            worst_all = Some(worst_all.unwrap_or(0.0).max(x));
+        }
+        r.lines.push(steps::line_report(l, &o, consistent));
     }
     r.max_rel_residual = worst_all;
     steps::finish(r, unreadable);
@@ -82,7 +66,7 @@ pub fn check(r: &mut EquationReport, c: &Compiled, p: &Program, ctxs: &[TensorCt
         return;
     }
     for l in lines.iter().filter(|l| !l.side_claim) {
-        if matches!(outcome(ctxs, p, l.lhs, l.rhs, true), Outcome::Worst(x) if x <= tolerance()) {
+        if outcome(ctxs, p, l.lhs, l.rhs, true).holds() {
             continue;
         }
         let singles: Vec<Edit> = edits::candidates(l.rhs, &p.doc.text, &p.notation)
@@ -91,14 +75,14 @@ pub fn check(r: &mut EquationReport, c: &Compiled, p: &Program, ctxs: &[TensorCt
             .collect();
         for e in singles {
             let (edited, _) = edits::apply(l.rhs, std::slice::from_ref(&e));
-            if matches!(outcome(ctxs, p, l.lhs, &edited, true), Outcome::Worst(x) if x <= tolerance()) {
+            if outcome(ctxs, p, l.lhs, &edited, true).holds() {
                 let latex = edits::splice(l.rhs, l.span, &p.doc.text, std::slice::from_ref(&e));
                 r.corrections.push(Correction {
                     line: l.index,
                     edits: vec![edits::describe(l.rhs, &p.doc.text, &e)],
                     printed: l.latex.clone(),
                     latex: latex.trim().to_string(),
-                    holds_on_fresh_samples: matches!(outcome(fresh, p, l.lhs, &edited, true), Outcome::Worst(x) if x <= tolerance()),
+                    holds_on_fresh_samples: outcome(fresh, p, l.lhs, &edited, true).holds(),
                     reread: false,
                 });
             }
