@@ -42,7 +42,7 @@ fn the_displays_are_byte_for_byte_the_printed_ones() {
     assert_eq!(ours.len(), 22);
     // The fingerprint of the printed source's 22 displays, taken when the excerpt was copied.
     assert_eq!(fingerprint(&ours), 0x95ad_d302_1ee3_4734);
-    // And against the source itself where it is at hand (a checkout beside the notes).
+    // And against the printed source itself where a checkout has it beside it (CI does).
     let seed = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/seed/000_0e300ed60ef0b708.txt");
     if let Ok(text) = std::fs::read_to_string(seed) {
         assert_eq!(ours, displays(&text));

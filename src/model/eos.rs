@@ -1,4 +1,4 @@
-//! Equations of state T(s). DESIGN.md fixes the conformal one, s = κ T³.
+//! Equations of state T(s). the scene model (README, Conventions) fixes the conformal one, s = κ T³.
 
 use super::DualF64;
 

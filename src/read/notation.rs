@@ -167,7 +167,7 @@ pub struct Indices {
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Gradient {
-    /// `field-point`: ∇ = ∂/∂r at fixed τ (DESIGN.md).
+    /// `field-point`: ∇ = ∂/∂r at fixed τ (README, Conventions).
     pub reading: String,
     /// `particle-position`: ∇ inside a sum read as ∂/∂r_i, checked beside the chosen one.
     pub alternative: Option<String>,
