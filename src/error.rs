@@ -45,27 +45,42 @@ pub enum SceneError {
     UnknownEos { file: String, kind: String },
     #[error("{file}: the scene has no particles")]
     NoParticles { file: String },
+    #[error("{at}: {value:e} is outside the range a scene may take: {range}")]
+    OutOfRange { at: Location, value: f64, range: &'static str },
 }
 
 /// Why a field, or a derivative of it, is undefined at a point.
 #[derive(Clone, Debug, Error, PartialEq)]
 pub enum FieldError {
-    #[error("tau = {tau} must be > 0 (Milne time)")]
+    #[error("tau = {tau:?} must be > 0 (Milne time)")]
     TauNotPositive { tau: f64 },
     #[error("point is not finite")]
     PointNotFinite,
-    #[error("s = 0 at (tau, x, y) = ({tau}, {x}, {y}): the point is outside every kernel's support")]
+    #[error("s = 0 at (tau, x, y) = ({tau:?}, {x:?}, {y:?}): the point is outside every kernel's support")]
     OutsideSupport { tau: f64, x: f64, y: f64 },
-    #[error("s = {s} <= 0 at (tau, x, y) = ({tau}, {x}, {y}): T(s) is undefined")]
+    #[error("s = {s} <= 0 at (tau, x, y) = ({tau:?}, {x:?}, {y:?}): T(s) is undefined")]
     EntropyNotPositive { tau: f64, x: f64, y: f64, s: f64 },
-    #[error("vtilde = {vtilde} >= 1 at (tau, x, y) = ({tau}, {x}, {y}): gamma is undefined")]
+    #[error("vtilde = {vtilde} >= 1 at (tau, x, y) = ({tau:?}, {x:?}, {y:?}): gamma is undefined")]
     VtildeNotSubluminal { tau: f64, x: f64, y: f64, vtilde: f64 },
     #[error(
-        "particle {particle} is at rest with nonzero acceleration at tau = {tau}: |v_i(tau)| has a kink, d|v|/dtau does not exist"
+        "particle {particle} is at rest with nonzero acceleration at tau = {tau:?}: |v_i(tau)| has a kink, d|v|/dtau does not exist"
     )]
     SpeedKink { particle: usize, tau: f64 },
     #[error("finite difference step left the domain: {0}")]
     FdDomain(Box<FieldError>),
+    /// A result or its error bound is not a finite f64: named, never printed as a number.
+    #[error("{method}: {what} at (tau, x, y) = ({tau:?}, {x:?}, {y:?}) {why}")]
+    NotFinite { method: &'static str, what: String, tau: f64, x: f64, y: f64, why: &'static str },
+}
+
+impl FieldError {
+    /// A kink found from Δ = τ − τ0 names the time τ.
+    pub fn at_time_offset(self, tau0: f64) -> FieldError {
+        match self {
+            FieldError::SpeedKink { particle, tau } => FieldError::SpeedKink { particle, tau: tau + tau0 },
+            e => e,
+        }
+    }
 }
 
 /// Why a normal vector is undefined.

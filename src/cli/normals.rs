@@ -25,6 +25,13 @@ pub fn run(scene_path: &Path, method: Method, as_json: bool) -> Result<(), Failu
             eprintln!("derivcheck: normals: {done}/{n} particles");
         }
     });
+    // The whole answer lost: say why once, exit 2.
+    if let Some(Err(first)) = rows.first().filter(|_| rows.iter().all(|r| r.is_err())) {
+        return Err(Failure {
+            message: format!("{}: the normal is undefined at every particle ({first})", scene_path.display()),
+            code: 2,
+        });
+    }
     let stdout = std::io::stdout();
     let mut out = std::io::BufWriter::new(stdout.lock());
     let write_err = |e: std::io::Error| Failure { message: format!("writing output: {e}"), code: 2 };
@@ -44,7 +51,7 @@ pub fn run(scene_path: &Path, method: Method, as_json: bool) -> Result<(), Failu
             .map_err(|e| Failure { message: format!("writing output: {e}"), code: 2 })?;
         writeln!(out).map_err(write_err)?;
     } else {
-        writeln!(out, "# method {}, tau0 = {}, {n} particles", method.name(), scene.tau0).map_err(write_err)?;
+        writeln!(out, "# method {}, tau0 = {:?}, {n} particles", method.name(), scene.tau0).map_err(write_err)?;
         writeln!(out, "# index T d_tau_T d_x_T d_y_T n_tau n_x n_y kind").map_err(write_err)?;
         for (i, r) in rows.iter().enumerate() {
             let line = match r {

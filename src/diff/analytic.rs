@@ -241,8 +241,10 @@ pub fn gradients_with(
         T.ds[k] = t1 * s.ds[k] + t2 * s.d[k].abs() * s.vs + T.d[k].abs();
     }
     let all = [T, s, s_star, sigma_star, vtilde, gamma];
-    Ok(Estimated {
+    let out = Estimated {
         result: FieldGradients { values: all.map(|c| c.v), grads: all.map(|c| c.d) },
         error: all.map(|c| c.ds),
-    })
+    };
+    super::finite("analytic", &out.result, Some(&out.error), point)?;
+    Ok(out)
 }

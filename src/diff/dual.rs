@@ -29,6 +29,7 @@ pub fn gradients_with(
     for (k, d) in f.to_array().into_iter().enumerate() {
         (out.values[k], out.grads[k]) = split(d);
     }
+    super::finite("dual", &out, None, point)?;
     Ok(out)
 }
 
@@ -54,7 +55,7 @@ pub fn particle_at(scene: &Scene, i: usize, tau: f64) -> Result<ParticleAt, Fiel
     let t = Dual64::from_re(tau).derivative();
     let dt = t - scene.tau0;
     let sigma = own_density(scene, i, t);
-    let speed = p.speed_at(dt, i)?;
+    let speed = p.speed_at(dt, i).map_err(|e| e.at_time_offset(scene.tau0))?;
     let r = p.position_at(tau - scene.tau0);
     Ok(ParticleAt {
         r,

@@ -102,7 +102,9 @@ fn fixed(
             error[f][k] = rounding + truncation(base[f].abs().max(abs[f] / taps.len() as f64), h / l[k]) / l[k];
         }
     }
-    Ok(Estimated { result: FieldGradients { values: base, grads }, error })
+    let out = Estimated { result: FieldGradients { values: base, grads }, error };
+    super::finite("fd", &out.result, Some(&out.error), point)?;
+    Ok(out)
 }
 
 /// Central difference (f(x+h) − f(x−h))/(2h). Truncation h²f'''/6 ≈ |f| (h/L)²/6 / L.
@@ -209,7 +211,9 @@ fn ridders(scene: &Scene, point: [f64; 3], cache: Option<&OwnDensities>) -> Resu
             }
         }
     }
-    Ok(Estimated { result: FieldGradients { values: base, grads }, error })
+    let out = Estimated { result: FieldGradients { values: base, grads }, error };
+    super::finite("fd", &out.result, Some(&out.error), point)?;
+    Ok(out)
 }
 
 /// The fd V curve: central (or 5-point) difference of T at an explicit step, for charts.

@@ -31,6 +31,45 @@ pub fn field_index(name: &str) -> usize {
     FIELD_NAMES.iter().position(|n| *n == name).unwrap_or_else(|| panic!("no field {name}"))
 }
 
+/// Every value, derivative and error bound finite, or the first that is not, named: the
+/// field, the component, the method, the point, and whether it overflowed or lost all its
+/// digits (a NaN from inf − inf or 0/0).
+pub fn finite(
+    method: &'static str,
+    r: &FieldGradients,
+    error: Option<&[[f64; 3]; 6]>,
+    point: [f64; 3],
+) -> Result<(), crate::error::FieldError> {
+    const PARTS: [&str; 3] = ["d_tau", "d_x", "d_y"];
+    let mut bad: Option<(String, f64)> = None;
+    for (k, name) in FIELD_NAMES.iter().enumerate() {
+        let mut items = vec![(name.to_string(), r.values[k])];
+        items.extend((0..3).map(|c| (format!("{} {name}", PARTS[c]), r.grads[k][c])));
+        if let Some(e) = error {
+            items.extend((0..3).map(|c| (format!("the error bound of {} {name}", PARTS[c]), e[k][c])));
+        }
+        if let Some(b) = items.into_iter().find(|(_, x)| !x.is_finite()) {
+            bad = Some(b);
+            break;
+        }
+    }
+    match bad {
+        None => Ok(()),
+        Some((what, x)) => Err(crate::error::FieldError::NotFinite {
+            method,
+            what,
+            tau: point[0],
+            x: point[1],
+            y: point[2],
+            why: if x.is_nan() {
+                "loses all its digits (inf - inf or 0/0 on the way)"
+            } else {
+                "overflows f64 (the scene's scales are too far apart)"
+            },
+        }),
+    }
+}
+
 /// A result together with a bound on its error, per field and component: for `analytic`
 /// the rounding scale (sum of absolute values of the terms, propagated), for `fd` the
 /// method's own error estimate.

@@ -157,7 +157,8 @@ pub fn fields_with<D: DualF64>(
         let nu_w = kernel.w_of_d2(d2) * p.nu;
         sigma_star += nu_w;
         s_star += nu_w * p.s_over_sigma_at(dt);
-        let speed = if first_order { p.speed_at(dt64, i).map(lift) } else { p.speed_at(dt, i) };
+        let speed = if first_order { p.speed_at(dt64, i).map(lift) } else { p.speed_at(dt, i) }
+            .map_err(|e| e.at_time_offset(scene.tau0));
         match speed {
             // A particle at rest for good adds exactly nothing to ṽ; skip its σ_i.
             Ok(speed) if speed.re() == 0.0 => {}

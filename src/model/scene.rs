@@ -46,6 +46,7 @@ impl Particle {
         } else if self.acceleration == [0.0; 2] {
             Ok(D::zero())
         } else {
+            // The caller names the time: `FieldError::at_time_offset`.
             Err(FieldError::SpeedKink { particle: index, tau: dt.re() })
         }
     }
@@ -71,6 +72,15 @@ impl PartialEq for Scene {
         self.tau0 == o.tau0 && self.h == o.h && self.eos == o.eos && self.particles == o.particles
     }
 }
+
+/// The ranges a scene may take. Every number's magnitude is at most 1e150, so that squares
+/// and products of two (separations squared, ν·W, v·a) stay finite; the positive scales
+/// (τ0, h, κ, ν, (s/σ)) are at least 1e-150, so that their reciprocals and squares do.
+/// Inside these, a result that still overflows is named where it happens.
+pub const MAX_MAGNITUDE: f64 = 1e150;
+pub const MIN_SCALE: f64 = 1e-150;
+const SCALE_RANGE: &str = "a positive scale must lie in [1e-150, 1e150]";
+const MAGNITUDE_RANGE: &str = "every number's magnitude must be at most 1e150";
 
 const TOP_KEYS: [&str; 4] = ["tau0", "h", "eos", "particles"];
 const EOS_KEYS: [&str; 2] = ["kind", "kappa"];
@@ -181,6 +191,22 @@ impl Scene {
         for (key, value) in [("tau0", tau0), ("h", h), ("eos.kappa", kappa)] {
             if value <= 0.0 {
                 return Err(SceneError::NotPositive { at: at(None, key), value });
+            }
+            if !(MIN_SCALE..=MAX_MAGNITUDE).contains(&value) {
+                return Err(SceneError::OutOfRange { at: at(None, key), value, range: SCALE_RANGE });
+            }
+        }
+        for (i, p) in particles.iter().enumerate() {
+            let values =
+                [p.position[0], p.position[1], p.velocity[0], p.velocity[1], p.acceleration[0], p.acceleration[1]];
+            let values = values.into_iter().chain([p.nu, p.s_over_sigma, p.s_over_sigma_rate]);
+            if let Some((key, value)) = PARTICLE_KEYS.iter().zip(values).find(|(_, x)| x.abs() > MAX_MAGNITUDE) {
+                return Err(SceneError::OutOfRange { at: at(Some(i), key), value, range: MAGNITUDE_RANGE });
+            }
+            for (key, value) in [("nu", p.nu), ("s_over_sigma", p.s_over_sigma)] {
+                if value > 0.0 && value < MIN_SCALE {
+                    return Err(SceneError::OutOfRange { at: at(Some(i), key), value, range: SCALE_RANGE });
+                }
             }
         }
         if particles.is_empty() {
