@@ -194,8 +194,10 @@ pub fn gradients_with(
     if sigma_star.v == 0.0 {
         return Err(FieldError::OutsideSupport { tau, x, y });
     }
-    if vtilde.v >= 1.0 {
-        return Err(FieldError::VtildeNotSubluminal { tau, x, y, vtilde: vtilde.v });
+    if !(vtilde.v < 1.0) {
+        return Err(FieldError::unless_finite("analytic", "vtilde", vtilde.v, [tau, x, y], || {
+            FieldError::VtildeNotSubluminal { tau, x, y, vtilde: vtilde.v }
+        }));
     }
     // γ = (1 − ṽ²)^{-1/2}: γ' = γ³ṽ, γ'' = γ³ + 3γ⁵ṽ².
     let vt = vtilde.v;
@@ -208,8 +210,8 @@ pub fn gradients_with(
     }
     // s = s*/(τγ).
     let sv = s_star.v / (tau * g);
-    if sv <= 0.0 {
-        return Err(FieldError::EntropyNotPositive { tau, x, y, s: sv });
+    if !(sv > 0.0) || !sv.is_finite() {
+        return Err(FieldError::unless_finite("analytic", "s", sv, [tau, x, y], || FieldError::EntropyNotPositive { tau, x, y, s: sv }));
     }
     let rel_g = gamma.vs / g; // relative value scale of γ
     let mut s = Carried { v: sv, vs: s_star.vs / (tau * g) + sv * rel_g + sv, ..Default::default() };

@@ -62,7 +62,7 @@ pub fn finite(
             x: point[1],
             y: point[2],
             why: if x.is_nan() {
-                "loses all its digits (inf - inf or 0/0 on the way)"
+                "loses all its digits (an overflow cancelled by another, or 0/0, on the way)"
             } else {
                 "overflows f64 (the scene's scales are too far apart)"
             },

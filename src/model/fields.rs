@@ -176,15 +176,34 @@ pub fn fields_with<D: DualF64>(
     if sigma_star.re() == 0.0 {
         return Err(FieldError::OutsideSupport { tau: tau_re, x: x_re, y: y_re });
     }
+    let not_finite = |what: &str, x: f64| FieldError::NotFinite {
+        method: "fields",
+        what: what.to_string(),
+        tau: tau_re,
+        x: x_re,
+        y: y_re,
+        why: if x.is_nan() { "loses all its digits" } else { "overflows f64 (the scene's scales are too far apart)" },
+    };
+    for (what, v) in [("sigma_star", sigma_star.re()), ("s_star", s_star.re()), ("vtilde", vtilde.re())] {
+        if !v.is_finite() {
+            return Err(not_finite(what, v));
+        }
+    }
     if vtilde.re() >= 1.0 {
         return Err(FieldError::VtildeNotSubluminal { tau: tau_re, x: x_re, y: y_re, vtilde: vtilde.re() });
     }
     let gamma = (D::one() - vtilde * vtilde).sqrt().recip();
     let s = s_star / (tau * gamma);
-    if s.re() <= 0.0 {
+    if !(s.re() > 0.0) {
         return Err(FieldError::EntropyNotPositive { tau: tau_re, x: x_re, y: y_re, s: s.re() });
+    }
+    if !s.re().is_finite() {
+        return Err(not_finite("s", s.re()));
     }
     #[allow(non_snake_case)]
     let T = scene.eos.temperature(s);
+    if !T.re().is_finite() {
+        return Err(not_finite("T", T.re()));
+    }
     Ok(Fields { T, s, s_star, sigma_star, vtilde, gamma })
 }

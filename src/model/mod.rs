@@ -1,4 +1,5 @@
 //! The model the formulas talk about: kernel, scene, EOS and the SPH fields.
+pub mod columns;
 pub mod eos;
 pub mod fields;
 pub mod kernel;

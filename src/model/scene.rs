@@ -184,6 +184,11 @@ impl Scene {
         Self::validated(tau0, h, eos, particles, file)
     }
 
+    /// `validated`, for the other file readers of this module's parent.
+    pub(crate) fn validated_from(tau0: f64, h: f64, eos: Eos, particles: Vec<Particle>, file: &str) -> Result<Self, SceneError> {
+        Self::validated(tau0, h, eos, particles, file)
+    }
+
     /// The value rules of the scene model (README, Scene files), for files and for `new` alike.
     fn validated(tau0: f64, h: f64, eos: Eos, particles: Vec<Particle>, file: &str) -> Result<Self, SceneError> {
         let at = |particle, key: &str| Location { file: file.into(), particle, key: Some(key.into()) };
@@ -232,8 +237,11 @@ impl Scene {
         let file = path.display().to_string();
         let text = std::fs::read_to_string(path)
             .map_err(|e| SceneError::Unreadable { file: file.clone(), message: e.to_string() })?;
-        let is_json =
-            path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json")) || text.trim_start().starts_with('{');
+        let ext = |x: &str| path.extension().is_some_and(|e| e.eq_ignore_ascii_case(x));
+        if ext("txt") || ext("dat") {
+            return super::columns::from_columns_str(&text, &file);
+        }
+        let is_json = ext("json") || text.trim_start().starts_with('{');
         if is_json { Self::from_json_str(&text, &file) } else { Self::from_toml_str(&text, &file) }
     }
 
