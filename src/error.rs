@@ -75,7 +75,13 @@ pub enum FieldError {
 
 impl FieldError {
     /// A non-finite value named as such; a finite one by the error `otherwise` builds.
-    pub fn unless_finite(method: &'static str, what: &str, v: f64, at: [f64; 3], otherwise: impl FnOnce() -> FieldError) -> FieldError {
+    pub fn unless_finite(
+        method: &'static str,
+        what: &str,
+        v: f64,
+        at: [f64; 3],
+        otherwise: impl FnOnce() -> FieldError,
+    ) -> FieldError {
         if v.is_finite() {
             return otherwise();
         }
@@ -85,7 +91,11 @@ impl FieldError {
             tau: at[0],
             x: at[1],
             y: at[2],
-            why: if v.is_nan() { "loses all its digits" } else { "overflows f64 (the scene's scales are too far apart)" },
+            why: if v.is_nan() {
+                "loses all its digits"
+            } else {
+                "overflows f64 (the scene's scales are too far apart)"
+            },
         }
     }
 

@@ -55,8 +55,9 @@ struct Hostile {
 }
 
 fn hostile() -> impl Strategy<Value = Hostile> {
-    let particle = (number(), number(), -0.7..0.7f64, -0.7..0.7f64, number(), number(), positive(), positive(), number())
-        .prop_map(|(x, y, vx, vy, ax, ay, nu, sos, rate)| [x, y, vx, vy, ax * 0.1, ay * 0.1, nu, sos, rate * 0.1]);
+    let particle =
+        (number(), number(), -0.7..0.7f64, -0.7..0.7f64, number(), number(), positive(), positive(), number())
+            .prop_map(|(x, y, vx, vy, ax, ay, nu, sos, rate)| [x, y, vx, vy, ax * 0.1, ay * 0.1, nu, sos, rate * 0.1]);
     let speeds = prop::sample::select(vec![0.0, 0.3, 1.0 - 1e-16, 0.999_999_999]);
     (positive(), positive(), positive(), proptest::collection::vec(particle, 1..6), speeds, any::<bool>()).prop_map(
         |(tau0, h, kappa, mut particles, speed, coincide)| {
@@ -81,7 +82,8 @@ fn fmt(x: f64) -> String {
 }
 
 fn toml(s: &Hostile) -> String {
-    let mut t = format!("tau0 = {}\nh = {}\n[eos]\nkind = \"conformal\"\nkappa = {}\n", fmt(s.tau0), fmt(s.h), fmt(s.kappa));
+    let mut t =
+        format!("tau0 = {}\nh = {}\n[eos]\nkind = \"conformal\"\nkappa = {}\n", fmt(s.tau0), fmt(s.h), fmt(s.kappa));
     for p in &s.particles {
         t.push_str("[[particles]]\n");
         for (k, v) in KEYS.iter().zip(p) {
@@ -95,7 +97,12 @@ fn json(s: &Hostile) -> String {
     let ps: Vec<String> = s
         .particles
         .iter()
-        .map(|p| format!("{{{}}}", KEYS.iter().zip(p).map(|(k, v)| format!("\"{k}\": {}", fmt(*v))).collect::<Vec<_>>().join(", ")))
+        .map(|p| {
+            format!(
+                "{{{}}}",
+                KEYS.iter().zip(p).map(|(k, v)| format!("\"{k}\": {}", fmt(*v))).collect::<Vec<_>>().join(", ")
+            )
+        })
         .collect();
     format!(
         "{{\"tau0\": {}, \"h\": {}, \"eos\": {{\"kind\": \"conformal\", \"kappa\": {}}}, \"particles\": [{}]}}",
@@ -107,7 +114,13 @@ fn json(s: &Hostile) -> String {
 }
 
 fn columns(s: &Hostile) -> String {
-    let mut t = format!("# tau0 = {}\n# h = {}\n# eos = conformal\n# kappa = {}\n# columns: {}\n", fmt(s.tau0), fmt(s.h), fmt(s.kappa), KEYS.join(" "));
+    let mut t = format!(
+        "# tau0 = {}\n# h = {}\n# eos = conformal\n# kappa = {}\n# columns: {}\n",
+        fmt(s.tau0),
+        fmt(s.h),
+        fmt(s.kappa),
+        KEYS.join(" ")
+    );
     for p in &s.particles {
         t.push_str(&p.iter().map(|v| fmt(*v)).collect::<Vec<_>>().join(" "));
         t.push('\n');
@@ -161,12 +174,30 @@ fn load(kind: usize, text: &str) -> Result<Scene, derivcheck::error::SceneError>
 fn through_the_library(scene: &Scene, points: &[[f64; 3]]) -> Result<(), TestCaseError> {
     for &p in points {
         let results: Vec<Result<Vec<f64>, String>> = vec![
-            dual::gradients(scene, p).map(|g| g.values.iter().chain(g.grads.iter().flatten()).copied().collect()).map_err(|e| e.to_string()),
+            dual::gradients(scene, p)
+                .map(|g| g.values.iter().chain(g.grads.iter().flatten()).copied().collect())
+                .map_err(|e| e.to_string()),
             analytic::gradients(scene, p)
-                .map(|g| g.result.values.iter().chain(g.result.grads.iter().flatten()).chain(g.error.iter().flatten()).copied().collect())
+                .map(|g| {
+                    g.result
+                        .values
+                        .iter()
+                        .chain(g.result.grads.iter().flatten())
+                        .chain(g.error.iter().flatten())
+                        .copied()
+                        .collect()
+                })
                 .map_err(|e| e.to_string()),
             fd::richardson(scene, p)
-                .map(|g| g.result.values.iter().chain(g.result.grads.iter().flatten()).chain(g.error.iter().flatten()).copied().collect())
+                .map(|g| {
+                    g.result
+                        .values
+                        .iter()
+                        .chain(g.result.grads.iter().flatten())
+                        .chain(g.error.iter().flatten())
+                        .copied()
+                        .collect()
+                })
                 .map_err(|e| e.to_string()),
         ];
         for r in results {
@@ -185,7 +216,10 @@ fn points(scene: &Scene, offsets: &[(f64, f64, f64)]) -> Vec<[f64; 3]> {
 }
 
 fn offsets() -> impl Strategy<Value = Vec<(f64, f64, f64)>> {
-    proptest::collection::vec((prop_oneof![3 => -0.2..0.2f64, 1 => Just(40.0), 1 => Just(-0.999)], -2.5..2.5f64, -2.5..2.5f64), 1..4)
+    proptest::collection::vec(
+        (prop_oneof![3 => -0.2..0.2f64, 1 => Just(40.0), 1 => Just(-0.999)], -2.5..2.5f64, -2.5..2.5f64),
+        1..4,
+    )
 }
 
 /// Shrunk failures are kept beside this file, in tests/fuzz.proptest-regressions.
@@ -197,7 +231,12 @@ fn cases() -> u32 {
     std::env::var("FUZZ_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(300)
 }
 
-fn library_case(s: &Hostile, kind: usize, ops: &[(u8, usize, usize)], offs: &[(f64, f64, f64)]) -> Result<(), TestCaseError> {
+fn library_case(
+    s: &Hostile,
+    kind: usize,
+    ops: &[(u8, usize, usize)],
+    offs: &[(f64, f64, f64)],
+) -> Result<(), TestCaseError> {
     let text = [toml, json, columns][kind](s);
     for text in [text.clone(), mutate(&text, ops)] {
         match load(kind, &text) {
@@ -280,7 +319,9 @@ fn check_on_hostile_scenes_prints_no_non_finite_number() {
     let base = "tau0 = 2.216\nh = 0.9\n[eos]\nkind = \"conformal\"\n";
     let cases = [
         format!("{base}kappa = 1e-12\n[[particles]]\nx = 0.0\ny = 0.0\nvx = 0.3\nvy = 0.1\nnu = 1e150\n"),
-        format!("{base}kappa = 2.5\n[[particles]]\nx = 0.0\ny = 0.0\nvx = 0.9999999999999999\nvy = 0.0\nnu = 1.0\n[[particles]]\nx = 0.0\ny = 0.0\nvx = 0.0\nvy = 0.2\nnu = 1.0\n"),
+        format!(
+            "{base}kappa = 2.5\n[[particles]]\nx = 0.0\ny = 0.0\nvx = 0.9999999999999999\nvy = 0.0\nnu = 1.0\n[[particles]]\nx = 0.0\ny = 0.0\nvx = 0.0\nvy = 0.2\nnu = 1.0\n"
+        ),
     ];
     let dir = std::env::temp_dir().join(format!("derivcheck-fuzz-check-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -299,7 +340,16 @@ fn check_on_hostile_scenes_prints_no_non_finite_number() {
 #[test]
 #[ignore]
 fn long_run() {
-    let mut runner = proptest::test_runner::TestRunner::new(ProptestConfig { cases: cases(), failure_persistence: persistence(), ..ProptestConfig::default() });
-    let strategy = (hostile(), 0usize..3, proptest::collection::vec((any::<u8>(), any::<usize>(), any::<usize>()), 1..6), offsets());
+    let mut runner = proptest::test_runner::TestRunner::new(ProptestConfig {
+        cases: cases(),
+        failure_persistence: persistence(),
+        ..ProptestConfig::default()
+    });
+    let strategy = (
+        hostile(),
+        0usize..3,
+        proptest::collection::vec((any::<u8>(), any::<usize>(), any::<usize>()), 1..6),
+        offsets(),
+    );
     runner.run(&strategy, |(s, kind, ops, offs)| library_case(&s, kind, &ops, &offs)).unwrap();
 }

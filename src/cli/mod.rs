@@ -38,6 +38,9 @@ pub enum Command {
         method: crate::diff::Method,
         #[arg(long)]
         json: bool,
+        /// Print the time of each phase (read, compute, write) on stderr.
+        #[arg(long)]
+        timings: bool,
     },
     /// SVG charts: accuracy against cost, the fd V curve, the stability regimes.
     Chart {
@@ -134,7 +137,7 @@ where
     let result = match cli.command {
         Some(Command::Eval { scene, at, json }) => eval::run(&scene, &at, json),
         Some(Command::Verify(args)) => verify::run(&args),
-        Some(Command::Normals { scene, method, json }) => normals::run(&scene, method, json),
+        Some(Command::Normals { scene, method, json, timings }) => normals::run(&scene, method, json, timings),
         Some(Command::Check { scene, equations, notation, at, json }) => {
             verify::check(&scene, equations.as_deref(), notation.as_deref(), &at, json)
         }

@@ -2,9 +2,9 @@
 
 use super::Failure;
 use crate::diff::Method;
-use crate::diff::normals::normals_at_particles;
+use crate::diff::normals::{ParticleNormal, normals_in_cell_order};
+use crate::error::FieldError;
 use crate::model::Scene;
-use serde_json::{Value, json};
 use std::io::Write;
 use std::path::Path;
 use std::time::Instant;
@@ -12,7 +12,7 @@ use std::time::Instant;
 /// Progress goes to stderr once a run has taken this long.
 const PROGRESS_AFTER_SECONDS: f64 = 1.0;
 
-pub fn run(scene_path: &Path, method: Method, as_json: bool) -> Result<(), Failure> {
+pub fn run(scene_path: &Path, method: Method, as_json: bool, timings: bool) -> Result<(), Failure> {
     let start = Instant::now();
     let scene = Scene::load(scene_path)?;
     let n = scene.particles.len();
@@ -20,11 +20,14 @@ pub fn run(scene_path: &Path, method: Method, as_json: bool) -> Result<(), Failu
     if loaded > PROGRESS_AFTER_SECONDS {
         eprintln!("derivcheck: read {n} particles from {} in {loaded:.1} s", scene_path.display());
     }
-    let rows = normals_at_particles(&scene, method, |done| {
+    let computing = Instant::now();
+    let tau0 = scene.tau0;
+    let (rows, rank) = normals_in_cell_order(scene, method, |done| {
         if start.elapsed().as_secs_f64() > PROGRESS_AFTER_SECONDS {
             eprintln!("derivcheck: normals: {done}/{n} particles");
         }
     });
+    let computed = computing.elapsed().as_secs_f64();
     // The whole answer lost: say why once, exit 2.
     if let Some(Err(first)) = rows.first().filter(|_| rows.iter().all(|r| r.is_err())) {
         return Err(Failure {
@@ -33,49 +36,93 @@ pub fn run(scene_path: &Path, method: Method, as_json: bool) -> Result<(), Failu
         });
     }
     let stdout = std::io::stdout();
-    let mut out = std::io::BufWriter::new(stdout.lock());
+    let mut out = std::io::BufWriter::with_capacity(1 << 16, stdout.lock());
     let write_err = |e: std::io::Error| Failure { message: format!("writing output: {e}"), code: 2 };
+    // Streamed in the file's order, one row at a time: no document is built in memory.
+    let row_of = |i: usize| &rows[rank[i] as usize];
     if as_json {
-        let particles: Vec<Value> = rows
-            .iter()
-            .enumerate()
-            .map(|(i, r)| match r {
-                Ok(p) => match &p.normal {
-                    Ok(nm) => json!({"index": i, "T": p.T, "grad": p.grad, "normal": nm.n, "timelike": nm.timelike}),
-                    Err(e) => json!({"index": i, "T": p.T, "grad": p.grad, "normal": null, "error": e.to_string()}),
-                },
-                Err(e) => json!({"index": i, "T": null, "grad": null, "normal": null, "error": e.to_string()}),
-            })
-            .collect();
-        serde_json::to_writer(&mut out, &json!({"method": method.name(), "tau": scene.tau0, "particles": particles}))
-            .map_err(|e| Failure { message: format!("writing output: {e}"), code: 2 })?;
-        writeln!(out).map_err(write_err)?;
+        write!(out, "{{\"method\":{},\"tau\":{},\"particles\":[", json_str(method.name()), json_num(tau0))
+            .map_err(write_err)?;
+        for i in 0..n {
+            if i > 0 {
+                out.write_all(b",").map_err(write_err)?;
+            }
+            json_row(&mut out, i, row_of(i)).map_err(write_err)?;
+        }
+        writeln!(out, "]}}").map_err(write_err)?;
     } else {
-        writeln!(out, "# method {}, tau0 = {:?}, {n} particles", method.name(), scene.tau0).map_err(write_err)?;
+        writeln!(out, "# method {}, tau0 = {:?}, {n} particles", method.name(), tau0).map_err(write_err)?;
         writeln!(out, "# index T d_tau_T d_x_T d_y_T n_tau n_x n_y kind").map_err(write_err)?;
-        for (i, r) in rows.iter().enumerate() {
-            let line = match r {
-                Ok(p) => {
-                    let head = format!("{i} {:.12e} {:.12e} {:.12e} {:.12e}", p.T, p.grad[0], p.grad[1], p.grad[2]);
-                    match &p.normal {
-                        Ok(nm) => format!(
-                            "{head} {:.12e} {:.12e} {:.12e} {}",
-                            nm.n[0],
-                            nm.n[1],
-                            nm.n[2],
-                            if nm.timelike { "timelike" } else { "spacelike" }
-                        ),
-                        Err(e) => format!("{head} - - - undefined: {e}"),
-                    }
-                }
-                Err(e) => format!("{i} - - - - - - - undefined: {e}"),
-            };
-            writeln!(out, "{line}").map_err(write_err)?;
+        for i in 0..n {
+            text_row(&mut out, i, row_of(i)).map_err(write_err)?;
         }
     }
     out.flush().map_err(write_err)?;
+    if timings {
+        let total = start.elapsed().as_secs_f64();
+        eprintln!(
+            "derivcheck: timings: read {loaded:.4} s, compute {computed:.4} s, write {:.4} s, total {total:.4} s ({n} particles)",
+            total - loaded - computed
+        );
+    }
     if start.elapsed().as_secs_f64() > PROGRESS_AFTER_SECONDS {
         eprintln!("derivcheck: normals: done, {n} particles in {:.1} s", start.elapsed().as_secs_f64());
     }
     Ok(())
+}
+
+fn json_num(x: f64) -> String {
+    serde_json::to_string(&x).expect("a finite number")
+}
+
+fn json_str(s: &str) -> String {
+    serde_json::to_string(s).expect("a string")
+}
+
+fn json_row(out: &mut impl Write, i: usize, r: &Result<ParticleNormal, FieldError>) -> std::io::Result<()> {
+    let v3 = |g: [f64; 3]| format!("[{},{},{}]", json_num(g[0]), json_num(g[1]), json_num(g[2]));
+    match r {
+        Ok(p) => match &p.normal {
+            Ok(nm) => write!(
+                out,
+                "{{\"index\":{i},\"T\":{},\"grad\":{},\"normal\":{},\"timelike\":{}}}",
+                json_num(p.T),
+                v3(p.grad),
+                v3(nm.n),
+                nm.timelike
+            ),
+            Err(e) => write!(
+                out,
+                "{{\"index\":{i},\"T\":{},\"grad\":{},\"normal\":null,\"error\":{}}}",
+                json_num(p.T),
+                v3(p.grad),
+                json_str(&e.to_string())
+            ),
+        },
+        Err(e) => write!(
+            out,
+            "{{\"index\":{i},\"T\":null,\"grad\":null,\"normal\":null,\"error\":{}}}",
+            json_str(&e.to_string())
+        ),
+    }
+}
+
+fn text_row(out: &mut impl Write, i: usize, r: &Result<ParticleNormal, FieldError>) -> std::io::Result<()> {
+    match r {
+        Ok(p) => {
+            write!(out, "{i} {:.12e} {:.12e} {:.12e} {:.12e}", p.T, p.grad[0], p.grad[1], p.grad[2])?;
+            match &p.normal {
+                Ok(nm) => writeln!(
+                    out,
+                    " {:.12e} {:.12e} {:.12e} {}",
+                    nm.n[0],
+                    nm.n[1],
+                    nm.n[2],
+                    if nm.timelike { "timelike" } else { "spacelike" }
+                ),
+                Err(e) => writeln!(out, " - - - undefined: {e}"),
+            }
+        }
+        Err(e) => writeln!(out, "{i} - - - - - - - undefined: {e}"),
+    }
 }

@@ -211,7 +211,12 @@ pub fn gradients_with(
     // s = s*/(τγ).
     let sv = s_star.v / (tau * g);
     if !(sv > 0.0) || !sv.is_finite() {
-        return Err(FieldError::unless_finite("analytic", "s", sv, [tau, x, y], || FieldError::EntropyNotPositive { tau, x, y, s: sv }));
+        return Err(FieldError::unless_finite("analytic", "s", sv, [tau, x, y], || FieldError::EntropyNotPositive {
+            tau,
+            x,
+            y,
+            s: sv,
+        }));
     }
     let rel_g = gamma.vs / g; // relative value scale of γ
     let mut s = Carried { v: sv, vs: s_star.vs / (tau * g) + sv * rel_g + sv, ..Default::default() };

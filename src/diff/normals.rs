@@ -61,18 +61,13 @@ impl Densities {
     }
 }
 
-/// The rows for every particle, in the scene's order; `progress(done)` is called now and
-/// then (every 4096 particles).
-pub fn normals_at_particles(
-    scene: &Scene,
-    method: Method,
-    progress: impl Fn(usize) + Sync,
-) -> Vec<Result<ParticleNormal, FieldError>> {
+/// The rows in the scene's own order; `progress(done)` is called now and then (every 4096
+/// particles).
+fn rows(scene: &Scene, method: Method, progress: impl Fn(usize) + Sync) -> Vec<Result<ParticleNormal, FieldError>> {
     use rayon::prelude::*;
-    let n = scene.particles.len();
     let densities = Densities::build(scene, method);
     let done = std::sync::atomic::AtomicUsize::new(0);
-    (0..n)
+    (0..scene.particles.len())
         .into_par_iter()
         .with_min_len(256)
         .map(|i| {
@@ -85,4 +80,27 @@ pub fn normals_at_particles(
             row
         })
         .collect()
+}
+
+/// The rows computed on the scene sorted by cell (`Scene::sorted_by_cell`: the same sums,
+/// neighbours next to each other in memory), and for each particle of the file the index
+/// of its row there.
+pub fn normals_in_cell_order(
+    scene: Scene,
+    method: Method,
+    progress: impl Fn(usize) + Sync,
+) -> (Vec<Result<ParticleNormal, FieldError>>, Vec<u32>) {
+    let (sorted, rank) = scene.sorted_by_cell();
+    (rows(&sorted, method, progress), rank)
+}
+
+/// The rows for every particle, in the scene's order.
+pub fn normals_at_particles(
+    scene: &Scene,
+    method: Method,
+    progress: impl Fn(usize) + Sync,
+) -> Vec<Result<ParticleNormal, FieldError>> {
+    let (sorted, rank) = normals_in_cell_order(scene.clone(), method, progress);
+    let mut sorted: Vec<Option<_>> = sorted.into_iter().map(Some).collect();
+    rank.iter().map(|&k| sorted[k as usize].take().expect("a permutation")).collect()
 }

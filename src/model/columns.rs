@@ -121,7 +121,10 @@ pub fn from_columns_str(text: &str, file: &str) -> Result<Scene, SceneError> {
         });
     }
     let need = |x: Option<f64>, key: &str| {
-        x.ok_or_else(|| SceneError::Malformed { file: file.to_string(), message: format!("the header has no `# {key} = …`") })
+        x.ok_or_else(|| SceneError::Malformed {
+            file: file.to_string(),
+            message: format!("the header has no `# {key} = …`"),
+        })
     };
     let (tau0, h, kappa) = (need(tau0, "tau0")?, need(h, "h")?, need(kappa, "kappa")?);
     match eos.as_deref() {

@@ -73,6 +73,12 @@ impl CellList {
         }
     }
 
+    /// Particle indices grouped by cell, cells row by row: an order in which consecutive
+    /// particles are neighbours, so their neighbourhoods share the cache.
+    pub fn order(&self) -> impl Iterator<Item = usize> + '_ {
+        self.members.iter().map(|&m| m as usize)
+    }
+
     /// Calls `f(i)` for every particle that may lie within `radius` of `p` at τ0 + `dt`
     /// (a superset: those within `radius` + the motion bound at τ0; the caller tests the
     /// exact distance at τ).

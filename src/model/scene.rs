@@ -73,6 +73,117 @@ impl PartialEq for Scene {
     }
 }
 
+/// Scene files read straight into their typed form (no generic document in memory).
+mod typed {
+    use super::{Conformal, Eos, Location, PARTICLE_KEYS, Particle, Scene, SceneError};
+    use serde::Deserialize;
+
+    #[derive(Deserialize)]
+    #[serde(deny_unknown_fields)]
+    pub struct SceneFile {
+        tau0: f64,
+        h: f64,
+        eos: EosFile,
+        particles: Vec<ParticleFile>,
+    }
+
+    #[derive(Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct EosFile {
+        kind: String,
+        kappa: f64,
+    }
+
+    fn one() -> f64 {
+        1.0
+    }
+
+    #[derive(Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct ParticleFile {
+        x: f64,
+        y: f64,
+        vx: f64,
+        vy: f64,
+        #[serde(default)]
+        ax: f64,
+        #[serde(default)]
+        ay: f64,
+        nu: f64,
+        #[serde(default = "one")]
+        s_over_sigma: f64,
+        #[serde(default)]
+        s_over_sigma_rate: f64,
+    }
+
+    impl SceneFile {
+        /// The same checks, in the same order, as the generic reading.
+        pub fn into_scene(self, file: &str) -> Result<Scene, SceneError> {
+            let at = |particle, key: &str| Location { file: file.into(), particle, key: Some(key.into()) };
+            for (key, x) in [("tau0", self.tau0), ("h", self.h)] {
+                if !x.is_finite() {
+                    return Err(SceneError::NonFinite { at: at(None, key) });
+                }
+            }
+            if self.eos.kind != "conformal" {
+                return Err(SceneError::UnknownEos { file: file.to_string(), kind: self.eos.kind });
+            }
+            if !self.eos.kappa.is_finite() {
+                return Err(SceneError::NonFinite { at: at(None, "eos.kappa") });
+            }
+            if self.particles.is_empty() {
+                return Err(SceneError::NoParticles { file: file.to_string() });
+            }
+            let mut particles = Vec::with_capacity(self.particles.len());
+            for (i, p) in self.particles.into_iter().enumerate() {
+                let values = [p.x, p.y, p.vx, p.vy, p.ax, p.ay, p.nu, p.s_over_sigma, p.s_over_sigma_rate];
+                if let Some((key, _)) = PARTICLE_KEYS.iter().zip(values).find(|(_, x)| !x.is_finite()) {
+                    return Err(SceneError::NonFinite { at: at(Some(i), key) });
+                }
+                particles.push(Particle {
+                    position: [p.x, p.y],
+                    velocity: [p.vx, p.vy],
+                    acceleration: [p.ax, p.ay],
+                    nu: p.nu,
+                    s_over_sigma: p.s_over_sigma,
+                    s_over_sigma_rate: p.s_over_sigma_rate,
+                });
+            }
+            Scene::validated_from(
+                self.tau0,
+                self.h,
+                Eos::Conformal(Conformal { kappa: self.eos.kappa }),
+                particles,
+                file,
+            )
+        }
+    }
+}
+
+/// A parser's message, kept to its location and description: the echoed source lines go
+/// (they may hold any text the file has), and so do its hints that name the literals of
+/// non-finite floats, which no output prints.
+fn tidy_parse_error(m: &str) -> String {
+    let kept: Vec<String> = m
+        .lines()
+        .filter(|l| {
+            let t = l.trim_start();
+            !(t.starts_with('|')
+                || t.split_once('|')
+                    .is_some_and(|(n, _)| !n.trim().is_empty() && n.trim().chars().all(|c| c.is_ascii_digit())))
+        })
+        .map(|l| {
+            let mut l = l.trim().to_string();
+            for lit in ["`+inf`", "`-inf`", "`inf`", "`+nan`", "`-nan`", "`nan`"] {
+                l = l.replace(lit, "a float");
+            }
+            l
+        })
+        .filter(|l| !l.is_empty())
+        .collect();
+    kept.join(": ")
+}
+
 /// The ranges a scene may take. Every number's magnitude is at most 1e150, so that squares
 /// and products of two (separations squared, ν·W, v·a) stay finite; the positive scales
 /// (τ0, h, κ, ν, (s/σ)) are at least 1e-150, so that their reciprocals and squares do.
@@ -185,7 +296,13 @@ impl Scene {
     }
 
     /// `validated`, for the other file readers of this module's parent.
-    pub(crate) fn validated_from(tau0: f64, h: f64, eos: Eos, particles: Vec<Particle>, file: &str) -> Result<Self, SceneError> {
+    pub(crate) fn validated_from(
+        tau0: f64,
+        h: f64,
+        eos: Eos,
+        particles: Vec<Particle>,
+        file: &str,
+    ) -> Result<Self, SceneError> {
         Self::validated(tau0, h, eos, particles, file)
     }
 
@@ -246,12 +363,19 @@ impl Scene {
     }
 
     pub fn from_toml_str(text: &str, file: &str) -> Result<Self, SceneError> {
+        // The typed reading is the fast one; where it fails, the generic one names the error.
+        if let Ok(typed) = toml::from_str::<typed::SceneFile>(text) {
+            return typed.into_scene(file);
+        }
         let table: toml::Table = toml::from_str(text)
-            .map_err(|e| SceneError::Malformed { file: file.to_string(), message: e.to_string() })?;
+            .map_err(|e| SceneError::Malformed { file: file.to_string(), message: tidy_parse_error(&e.to_string()) })?;
         Self::from_raw(Raw::from(toml::Value::Table(table)), file)
     }
 
     pub fn from_json_str(text: &str, file: &str) -> Result<Self, SceneError> {
+        if let Ok(typed) = serde_json::from_str::<typed::SceneFile>(text) {
+            return typed.into_scene(file);
+        }
         let value: serde_json::Value = serde_json::from_str(text)
             .map_err(|e| SceneError::Malformed { file: file.to_string(), message: e.to_string() })?;
         Self::from_raw(Raw::from(value), file)
@@ -321,6 +445,33 @@ impl Scene {
             let acc: Vec<_> = self.particles.iter().map(|p| p.acceleration).collect();
             CellList::build(&pos, &vel, &acc, self.kernel.support())
         });
+    }
+
+    /// The same scene with its particles in cell order, and for each particle of `self` its
+    /// index there. Within a cell the order of `self` is kept (the cell list's counting sort
+    /// is stable), and the cell grid is the same, so every neighbour sum visits the same
+    /// particles in the same order: results are the same to the bit, computed with
+    /// neighbours next to each other in memory.
+    pub fn sorted_by_cell(self) -> (Scene, Vec<u32>) {
+        let order = self.cell_order();
+        let mut rank = vec![0u32; order.len()];
+        for (k, &i) in order.iter().enumerate() {
+            rank[i] = k as u32;
+        }
+        if self.cells.is_none() {
+            return (self, rank);
+        }
+        let particles = order.iter().map(|&i| self.particles[i]).collect();
+        let sorted = self.with_particles(particles);
+        (sorted, rank)
+    }
+
+    /// The particles in cell order (file order for a scene without a cell list).
+    pub fn cell_order(&self) -> Vec<usize> {
+        match &self.cells {
+            Some(c) => c.order().collect(),
+            None => (0..self.particles.len()).collect(),
+        }
     }
 
     pub fn kernel(&self) -> &CubicSpline2D {
