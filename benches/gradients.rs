@@ -35,7 +35,7 @@ fn normals_one_core(c: &mut Criterion) {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
     let mut group = c.benchmark_group("normals_all_particles_1core");
     group.sample_size(10);
-    for n in [100usize, 1_000, 10_000, 100_000] {
+    for n in [100usize, 1_000, 10_000, 100_000, 1_000_000] {
         let scene = uniform_scene(&mut rng(7), n, 0.9);
         for m in [Method::Analytic, Method::Dual] {
             group.bench_with_input(BenchmarkId::new(m.name(), n), &n, |b, _| {

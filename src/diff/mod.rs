@@ -41,6 +41,12 @@ pub fn finite(
     point: [f64; 3],
 ) -> Result<(), crate::error::FieldError> {
     const PARTS: [&str; 3] = ["d_tau", "d_x", "d_y"];
+    let all_finite = r.values.iter().chain(r.grads.iter().flatten()).all(|x| x.is_finite())
+        && error.is_none_or(|e| e.iter().flatten().all(|x| x.is_finite()));
+    if all_finite {
+        return Ok(());
+    }
+    // Only now name the first that is not (this allocates).
     let mut bad: Option<(String, f64)> = None;
     for (k, name) in FIELD_NAMES.iter().enumerate() {
         let mut items = vec![(name.to_string(), r.values[k])];

@@ -91,18 +91,29 @@ pub fn from_columns_str(text: &str, file: &str) -> Result<Scene, SceneError> {
         };
         let mut values = [f64::NAN; 9];
         let mut fields = 0;
-        let mut pos = 0;
-        for tok in raw.split_ascii_whitespace() {
-            let at = pos + raw[pos..].find(tok).expect("token of this line");
-            pos = at + tok.len();
+        // Tokens and their columns by one scan of the bytes (no substring searches).
+        let bytes = raw.as_bytes();
+        let mut at = 0;
+        while at < bytes.len() {
+            while at < bytes.len() && bytes[at].is_ascii_whitespace() {
+                at += 1;
+            }
+            if at == bytes.len() {
+                break;
+            }
+            let start = at;
+            while at < bytes.len() && !bytes[at].is_ascii_whitespace() {
+                at += 1;
+            }
+            let tok = &raw[start..at];
             if fields == map.len() {
-                return Err(malformed(file, line, at + 1, format!("more than the {} columns named", map.len())));
+                return Err(malformed(file, line, start + 1, format!("more than the {} columns named", map.len())));
             }
             let x: f64 = tok.parse().map_err(|_| {
-                malformed(file, line, at + 1, format!("`{tok}` is not a number (column `{}`)", KNOWN[map[fields]]))
+                malformed(file, line, start + 1, format!("`{tok}` is not a number (column `{}`)", KNOWN[map[fields]]))
             })?;
             if !x.is_finite() {
-                return Err(malformed(file, line, at + 1, format!("column `{}` is not finite", KNOWN[map[fields]])));
+                return Err(malformed(file, line, start + 1, format!("column `{}` is not finite", KNOWN[map[fields]])));
             }
             values[map[fields]] = x;
             fields += 1;
