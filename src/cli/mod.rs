@@ -3,6 +3,7 @@
 //! gate found an unlisted failure or a stale entry, 2 bad input.
 
 mod eval;
+mod gubser;
 mod normals;
 mod read;
 mod verify;
@@ -41,6 +42,18 @@ pub enum Command {
         /// Print the time of each phase (read, compute, write) on stderr.
         #[arg(long)]
         timings: bool,
+    },
+    /// SPH particles sampled from Gubser flow against the exact solution: T, its gradient
+    /// (analytic, dual, fd) and the normal, as the spacing and h/spacing change.
+    Gubser {
+        /// Lattice spacings, comma separated.
+        #[arg(long, default_value = "0.1,0.05,0.025")]
+        spacing: String,
+        /// Ratios h/spacing, comma separated.
+        #[arg(long, default_value = "1.3,2.0")]
+        h_ratio: String,
+        #[arg(long)]
+        json: bool,
     },
     /// SVG charts: accuracy against cost, the fd V curve, the stability regimes.
     Chart {
@@ -142,6 +155,7 @@ where
             verify::check(&scene, equations.as_deref(), notation.as_deref(), &at, json)
         }
         Some(Command::Read { file, notation, json }) => read::run(file.as_deref(), notation.as_deref(), json),
+        Some(Command::Gubser { spacing, h_ratio, json }) => gubser::main(&spacing, &h_ratio, json),
         Some(Command::Chart { out }) => match crate::study::chart::write_all(&out) {
             Ok((files, table)) => {
                 files.iter().for_each(|f| println!("{}", f.display()));

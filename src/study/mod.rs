@@ -3,6 +3,7 @@
 
 pub mod chart;
 pub mod cost;
+pub mod gubser;
 pub mod regimes;
 
 use crate::check::agreement::rounding_bound;

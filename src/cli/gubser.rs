@@ -1,0 +1,122 @@
+//! `derivcheck gubser`: SPH particles sampled from Gubser flow against the exact solution.
+
+use super::Failure;
+use crate::model::gubser::Gubser;
+use crate::study::gubser::{CHECK_RADIUS, HALF_WIDTH, Run, Stat, order, run};
+use serde_json::json;
+
+fn parse_list(s: &str, what: &str) -> Result<Vec<f64>, Failure> {
+    let bad = || Failure { message: format!("--{what} `{s}`: expected positive numbers separated by commas"), code: 2 };
+    let v: Vec<f64> = s.split(',').map(|x| x.trim().parse::<f64>()).collect::<Result<_, _>>().map_err(|_| bad())?;
+    if v.is_empty() || v.iter().any(|x| !(x.is_finite() && *x > 0.0)) {
+        return Err(bad());
+    }
+    Ok(v)
+}
+
+pub fn main(spacing: &str, h_ratio: &str, as_json: bool) -> Result<(), Failure> {
+    let spacings = parse_list(spacing, "spacing")?;
+    let ratios = parse_list(h_ratio, "h-ratio")?;
+    if let Some(d) = spacings.iter().find(|d| **d < 0.01 || **d > 0.5) {
+        return Err(Failure { message: format!("--spacing {d}: the study takes spacings in [0.01, 0.5]"), code: 2 });
+    }
+    if let Some(r) = ratios.iter().find(|r| **r < 0.8 || **r > 4.0) {
+        return Err(Failure { message: format!("--h-ratio {r}: the study takes h/Δ in [0.8, 4]"), code: 2 });
+    }
+    let g = Gubser::default();
+    let mut runs: Vec<Run> = Vec::new();
+    for &r in &ratios {
+        for &d in &spacings {
+            runs.push(run(&g, d, r)?);
+        }
+    }
+    let st = |s: &Stat| json!({"max_rel": s.max_rel, "median_rel": s.median_rel});
+    if as_json {
+        let out: Vec<_> = runs
+            .iter()
+            .map(|r| {
+                json!({
+                    "spacing": r.spacing, "h_ratio": r.h_ratio, "h": r.h, "particles": r.particles, "checked": r.checked,
+                    "T": st(&r.t),
+                    "grad": {"analytic": st(&r.grad[0]), "dual": st(&r.grad[1]), "fd": st(&r.grad[2])},
+                    "normal": st(&r.normal),
+                    "dual_ns_per_particle": r.dual_ns_per_particle,
+                    "undefined": r.undefined,
+                })
+            })
+            .collect();
+        println!("{}", serde_json::to_string_pretty(&json!({"runs": out})).expect("finite JSON"));
+        return Ok(());
+    }
+    println!(
+        "Gubser flow (q = {}, T0 = {}, tau0 = {}, kappa = {}): SPH particles on a lattice over |x|, |y| <= {HALF_WIDTH}, errors at the particles with r <= {CHECK_RADIUS}",
+        g.q, g.t_hat0, g.tau0, g.kappa
+    );
+    println!(
+        "relative errors: T |T - T_exact|/T_exact; grad max_c |d_c T - exact| / sum_c |exact|; normal max component error / largest exact component\n"
+    );
+    println!(
+        "{:>7} {:>5} {:>7} {:>9} {:>7}  {:>9} {:>9}  {:>9} {:>9} {:>9} {:>9}  {:>9} {:>9}  {:>8}",
+        "spacing",
+        "h/D",
+        "h",
+        "particles",
+        "checked",
+        "T max",
+        "T med",
+        "grad an.",
+        "grad dual",
+        "grad fd",
+        "dual med",
+        "normal",
+        "n. med",
+        "ns/point"
+    );
+    let e = |x: f64| format!("{x:.2e}");
+    for r in &runs {
+        println!(
+            "{:>7} {:>5} {:>7.4} {:>9} {:>7}  {:>9} {:>9}  {:>9} {:>9} {:>9} {:>9}  {:>9} {:>9}  {:>8.0}",
+            r.spacing,
+            r.h_ratio,
+            r.h,
+            r.particles,
+            r.checked,
+            e(r.t.max_rel),
+            e(r.t.median_rel),
+            e(r.grad[0].max_rel),
+            e(r.grad[1].max_rel),
+            e(r.grad[2].max_rel),
+            e(r.grad[1].median_rel),
+            e(r.normal.max_rel),
+            e(r.normal.median_rel),
+            r.dual_ns_per_particle
+        );
+    }
+    println!("\nobserved order of the largest error between successive spacings (fixed h/D):");
+    for &ratio in &ratios {
+        let rs: Vec<&Run> = runs.iter().filter(|r| r.h_ratio == ratio).collect();
+        for w in rs.windows(2) {
+            let o = |a: f64, b: f64| order(a, b, w[0].spacing, w[1].spacing);
+            println!(
+                "  h/D = {ratio}, spacing {} -> {}: T {:.2}, grad (dual) {:.2}, normal {:.2}",
+                w[0].spacing,
+                w[1].spacing,
+                o(w[0].t.max_rel, w[1].t.max_rel),
+                o(w[0].grad[1].max_rel, w[1].grad[1].max_rel),
+                o(w[0].normal.max_rel, w[1].normal.max_rel)
+            );
+        }
+    }
+    if ratios.len() > 1 {
+        println!("at fixed spacing, as h/D grows (largest error of grad, dual):");
+        for &d in &spacings {
+            let rs: Vec<String> = runs
+                .iter()
+                .filter(|r| r.spacing == d)
+                .map(|r| format!("h/D {} -> {:.2e}", r.h_ratio, r.grad[1].max_rel))
+                .collect();
+            println!("  spacing {d}: {}", rs.join(", "));
+        }
+    }
+    Ok(())
+}
