@@ -1,0 +1,115 @@
+//! SPH against Gubser flow: the closed form itself solves ideal hydrodynamics, the SPH
+//! weights reproduce τγs, T converges at second order as the spacing shrinks, a larger h/Δ
+//! lowers the gradient's error once the spacing is fine, and the three derivative paths
+//! agree on a Gubser scene as on random ones.
+
+use derivcheck::check::agreement::check_point;
+use derivcheck::diff::dual;
+use derivcheck::model::OwnDensities;
+use derivcheck::model::gubser::Gubser;
+use derivcheck::study::gubser::{HALF_WIDTH, checked_points, gradient_error, order};
+use num_dual::{DualNum, DualSVec64};
+
+const EPS: f64 = f64::EPSILON;
+
+/// ∂_μ(τ s u^μ) = ∂τ(τsγ) + ∂x(τsγv_x) + ∂y(τsγv_y): the entropy current is conserved.
+#[test]
+fn the_closed_form_conserves_entropy() {
+    let g = Gubser::default();
+    let mut worst = 0.0f64;
+    let mut scale_seen = 0.0f64;
+    for i in 0..20 {
+        for j in 0..20 {
+            let p = [0.4 + 0.09 * i as f64, -1.9 + 0.2 * j as f64, 0.7 - 0.07 * j as f64];
+            let [t, x, y] = [0, 1, 2].map(|k| DualSVec64::<3>::from_re(p[k]).derivative(k));
+            let v = g.velocity(t, x, y);
+            let gamma = (-(v[0] * v[0] + v[1] * v[1]) + 1.0).sqrt().recip();
+            let a = t * g.entropy(t, x, y) * gamma;
+            let (bx, by) = (a * v[0], a * v[1]);
+            let part = |d: &DualSVec64<3>, k: usize| d.eps.unwrap_generic(nalgebra::U3, nalgebra::U1)[k];
+            let terms = [part(&a, 0), part(&bx, 1), part(&by, 2)];
+            let residual: f64 = terms.iter().sum();
+            let scale: f64 = terms.iter().map(|x| x.abs()).sum();
+            worst = worst.max(residual.abs() / scale);
+            scale_seen = scale_seen.max(scale);
+        }
+    }
+    // Rounding of a few dozen operations per term: 64 ε of their magnitudes, as elsewhere.
+    assert!(worst <= 64.0 * EPS, "{worst:e}");
+    // And not a bound far above what happens: the residual is rounding, not exactly zero.
+    assert!(worst > 0.1 * EPS, "{worst:e}");
+    assert!(scale_seen > 1.0);
+}
+
+/// σ* at the particles approximates τγs to the interpolation error, which falls at second
+/// order with the spacing.
+#[test]
+fn the_weights_reproduce_tau_gamma_s() {
+    let g = Gubser::default();
+    let err = |spacing: f64| {
+        let scene = g.scene(spacing, 1.3, HALF_WIDTH).unwrap();
+        let mut worst = 0.0f64;
+        for p in checked_points(&scene) {
+            let f = derivcheck::model::fields(&scene, p[0], p[1], p[2]).unwrap();
+            let v = g.velocity(p[0], p[1], p[2]);
+            let want = p[0] * g.entropy(p[0], p[1], p[2]) / (1.0 - v[0] * v[0] - v[1] * v[1]).sqrt();
+            worst = worst.max((f.sigma_star - want).abs() / want);
+        }
+        worst
+    };
+    let (coarse, fine) = (err(0.1), err(0.05));
+    assert!(coarse < 2e-2 && fine < coarse, "{coarse:e} {fine:e}");
+    assert!(order(coarse, fine, 0.1, 0.05) >= 1.7, "{coarse:e} {fine:e}");
+}
+
+/// The largest relative error of T at the checked particles.
+fn t_error(g: &Gubser, spacing: f64, h_ratio: f64) -> f64 {
+    let scene = g.scene(spacing, h_ratio, HALF_WIDTH).unwrap();
+    checked_points(&scene)
+        .iter()
+        .map(|&p| {
+            let f = derivcheck::model::fields(&scene, p[0], p[1], p[2]).unwrap();
+            let (t, _) = g.temperature_gradient(p);
+            (f.T - t).abs() / t
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn temperature_converges_at_second_order() {
+    let g = Gubser::default();
+    let (e1, e2) = (t_error(&g, 0.1, 1.3), t_error(&g, 0.05, 1.3));
+    // Measured 3.6e-3 and 9.4e-4: order 1.94.
+    assert!(order(e1, e2, 0.1, 0.05) >= 1.7, "{e1:e} {e2:e}");
+}
+
+/// The gradient's error at the fine spacing falls from h/Δ = 1.3 to 2.0 (its discrete-sum
+/// part, set by h/Δ, dominates there; at Δ = 0.05 the smoothing part already dominates and
+/// the error grows instead, 6.2e-3 → 7.9e-3, as `derivcheck gubser` shows).
+#[test]
+fn a_larger_h_over_spacing_lowers_the_gradient_error_at_fine_spacing() {
+    let g = Gubser::default();
+    let err = |h_ratio: f64| {
+        let scene = g.scene(0.025, h_ratio, HALF_WIDTH).unwrap();
+        let cache = OwnDensities::dual(&scene, scene.tau0);
+        checked_points(&scene)
+            .iter()
+            .step_by(3)
+            .map(|&p| {
+                let d = dual::gradients_with(&scene, p, Some(&cache)).unwrap();
+                gradient_error(d.grads[0], g.temperature_gradient(p).1)
+            })
+            .fold(0.0, f64::max)
+    };
+    let (e13, e20) = (err(1.3), err(2.0));
+    assert!(e20 < 0.5 * e13, "{e13:e} {e20:e}");
+}
+
+#[test]
+fn the_three_paths_agree_on_a_gubser_scene() {
+    let g = Gubser::default();
+    let scene = g.scene(0.1, 1.3, HALF_WIDTH).unwrap();
+    for p in checked_points(&scene).iter().step_by(11) {
+        assert_eq!(check_point(&scene, *p).unwrap(), vec![], "at {p:?}");
+    }
+}
