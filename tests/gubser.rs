@@ -113,3 +113,40 @@ fn the_three_paths_agree_on_a_gubser_scene() {
         assert_eq!(check_point(&scene, *p).unwrap(), vec![], "at {p:?}");
     }
 }
+
+/// The errata measured against SPH's own error: a sign slip in ∂τT costs more than SPH does;
+/// Eq. 317's missing 1/τ costs nothing on these particles, which sit at τ0 = 1.
+#[test]
+fn which_errata_matter_on_a_gubser_scene() {
+    let g = Gubser::default();
+    let failing = [("315".to_string(), 3), ("317".to_string(), 1), ("307".to_string(), 3)];
+    let rows = derivcheck::study::gubser::errata(&g, 0.1, 1.3, &failing, 3);
+    let row = |id: &str| rows.iter().find(|r| r.id == id).unwrap_or_else(|| panic!("no row for {id}"));
+    assert!(row("315").printed_error > 5.0 * row("315").sph_error, "{:?}", row("315"));
+    assert_eq!(row("317").printed_error, 0.0);
+    assert!(row("307").printed_error > 0.1 && row("307").sph_error < 0.1, "{:?}", row("307"));
+}
+
+#[test]
+fn the_gubser_command_has_the_promised_json_shape() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_derivcheck"))
+        .args(["gubser", "--spacing", "0.1", "--h-ratio", "1.3", "--json"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let r = &v["runs"][0];
+    for key in ["spacing", "h_ratio", "h", "particles", "checked"] {
+        assert!(r[key].is_number(), "{key}: {r}");
+    }
+    for m in ["analytic", "dual", "fd"] {
+        assert!(r["grad"][m]["max_rel"].is_f64() && r["grad"][m]["median_rel"].is_f64(), "{r}");
+    }
+    assert!(r["T"]["max_rel"].as_f64().unwrap() < 1e-2 && r["normal"]["max_rel"].is_f64());
+    assert!(v["errata"].as_array().is_some_and(|a| a.len() >= 8), "{}", v["errata"]);
+    let bad = std::process::Command::new(env!("CARGO_BIN_EXE_derivcheck"))
+        .args(["gubser", "--spacing", "0,x"])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+}

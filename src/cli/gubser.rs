@@ -14,6 +14,10 @@ fn parse_list(s: &str, what: &str) -> Result<Vec<f64>, Failure> {
     Ok(v)
 }
 
+/// The scene the errata are measured on (the default, and the middle spacing).
+const ERRATA_SPACING: f64 = 0.05;
+const ERRATA_H_RATIO: f64 = 1.3;
+
 pub fn main(spacing: &str, h_ratio: &str, as_json: bool) -> Result<(), Failure> {
     let spacings = parse_list(spacing, "spacing")?;
     let ratios = parse_list(h_ratio, "h-ratio")?;
@@ -30,6 +34,22 @@ pub fn main(spacing: &str, h_ratio: &str, as_json: bool) -> Result<(), Failure> 
             runs.push(run(&g, d, r)?);
         }
     }
+    // Which errata matter: those the default report finds, on the default Gubser scene.
+    let failing: Vec<(String, usize)> = {
+        use crate::check::samples::Samples;
+        use crate::check::verify::{DEFAULT_SCENES, DEFAULT_SEED, POINTS_PER_SCENE, Verdict, fresh_samples, verify};
+        let report = verify(
+            &Samples::random(DEFAULT_SEED, DEFAULT_SCENES, POINTS_PER_SCENE),
+            &fresh_samples(DEFAULT_SEED, DEFAULT_SCENES),
+        );
+        report
+            .equations
+            .iter()
+            .filter(|e| e.verdict == Verdict::Fails && e.numbered)
+            .filter_map(|e| e.enters.map(|k| (e.id.clone(), k)))
+            .collect()
+    };
+    let errata = crate::study::gubser::errata(&g, ERRATA_SPACING, ERRATA_H_RATIO, &failing, 2);
     let st = |s: &Stat| json!({"max_rel": s.max_rel, "median_rel": s.median_rel});
     if as_json {
         let out: Vec<_> = runs
@@ -45,7 +65,11 @@ pub fn main(spacing: &str, h_ratio: &str, as_json: bool) -> Result<(), Failure> 
                 })
             })
             .collect();
-        println!("{}", serde_json::to_string_pretty(&json!({"runs": out})).expect("finite JSON"));
+        let errata: Vec<_> = errata
+            .iter()
+            .map(|e| json!({"id": e.id, "quantity": e.quantity, "line": e.line, "printed_error": e.printed_error, "sph_error": e.sph_error, "ratio": e.printed_error / e.sph_error}))
+            .collect();
+        println!("{}", serde_json::to_string_pretty(&json!({"runs": out, "errata": errata})).expect("finite JSON"));
         return Ok(());
     }
     println!(
@@ -117,6 +141,29 @@ pub fn main(spacing: &str, h_ratio: &str, as_json: bool) -> Result<(), Failure> 
                 .collect();
             println!("  spacing {d}: {}", rs.join(", "));
         }
+    }
+    println!(
+        "\nwhich errata matter, at spacing {ERRATA_SPACING} and h/D {ERRATA_H_RATIO} (largest error over the checked particles, relative to the largest value):"
+    );
+    println!("{:>5} {:>5}  {:>12} {:>12} {:>9}  quantity", "eq.", "line", "printed form", "SPH error", "ratio");
+    for x in &errata {
+        println!(
+            "{:>5} {:>5}  {:>12} {:>12} {:>9.1}  {}",
+            x.id,
+            x.line,
+            format!("{:.2e}", x.printed_error),
+            format!("{:.2e}", x.sph_error),
+            x.printed_error / x.sph_error,
+            x.quantity
+        );
+    }
+    let missing: Vec<&str> =
+        failing.iter().map(|f| f.0.as_str()).filter(|id| !errata.iter().any(|x| x.id == *id)).collect();
+    if !missing.is_empty() {
+        println!(
+            "  (not measured: {}: the printed form cannot be evaluated, as Eq. 323's |v| . grad W)",
+            missing.join(", ")
+        );
     }
     Ok(())
 }

@@ -202,9 +202,12 @@ impl<'a> Env<'a> {
                 Val::V([a, b])
             }
             Kind::SphSum { var, body, kernel_weighted } => {
-                let particles = if *kernel_weighted { s.in_support() } else { s.all_particles() };
+                // Outside the support a kernel-weighted summand is exactly zero.
+                let all = 0..s.particle_count();
+                let particles: Box<dyn Iterator<Item = usize>> =
+                    if *kernel_weighted { Box::new(s.in_support().iter().copied()) } else { Box::new(all) };
                 let mut acc: Option<Val> = None;
-                for &i in particles.iter() {
+                for i in particles {
                     self.vars.push((*var, i));
                     let v = self.eval_inner(body);
                     self.vars.pop();

@@ -26,9 +26,9 @@ pub struct Sample {
     pub fields: FieldGradients,
     /// Rounding scales of the fields' derivatives (analytic path), [field][τ, x, y].
     pub rounding: [[f64; 3]; 6],
+    /// The particles in the kernel's support at the point (sorted), and their quantities.
     support: Vec<usize>,
-    cached: Vec<Option<ParticleVals>>,
-    all: Vec<usize>,
+    cached: Vec<ParticleVals>,
 }
 
 fn tau_num(v: f64, rate: f64, sv: f64, srate: f64) -> Num {
@@ -51,12 +51,14 @@ impl Sample {
             }
         });
         support.sort_unstable();
-        let mut cached = vec![None; scene.particles.len()];
-        for &i in &support {
-            cached[i] = Some(particle_vals(&scene, i, tau));
-        }
-        let all = (0..scene.particles.len()).collect();
-        Ok(Sample { scene, point, fields, rounding, support, cached, all })
+        let cached = support.iter().map(|&i| particle_vals(&scene, i, tau)).collect();
+        Ok(Sample { scene, point, fields, rounding, support, cached })
+    }
+
+    /// The same sample with other field values and derivatives (an exact solution's), so
+    /// that an expression of the fields alone is evaluated on those.
+    pub fn with_fields(&self, fields: FieldGradients) -> Sample {
+        Sample { fields, rounding: [[0.0; 3]; 6], ..self.clone() }
     }
 
     pub fn describe(&self) -> String {
@@ -67,12 +69,15 @@ impl Sample {
     pub fn in_support(&self) -> &[usize] {
         &self.support
     }
-    pub fn all_particles(&self) -> &[usize] {
-        &self.all
+    pub fn particle_count(&self) -> usize {
+        self.scene.particles.len()
     }
 
     pub fn particle(&self, i: usize) -> ParticleVals {
-        self.cached[i].unwrap_or_else(|| particle_vals(&self.scene, i, self.point[0]))
+        match self.support.binary_search(&i) {
+            Ok(k) => self.cached[k],
+            Err(_) => particle_vals(&self.scene, i, self.point[0]),
+        }
     }
 
     /// Field k at the point with its derivatives (dual path) and their rounding scales.

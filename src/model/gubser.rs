@@ -11,7 +11,7 @@ use super::DualF64;
 use super::eos::{Conformal, Eos};
 use super::scene::{Particle, Scene};
 use crate::error::SceneError;
-use num_dual::DualSVec64;
+use num_dual::{DualNum, DualSVec64};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Gubser {
@@ -94,5 +94,32 @@ impl Gubser {
             }
         }
         Scene::new(self.tau0, h_ratio * spacing, Eos::Conformal(Conformal { kappa: self.kappa }), particles)
+    }
+}
+
+impl Gubser {
+    /// The six fields of the scene model as the exact solution has them at a point, with
+    /// their derivatives: T, s = κT³, s* = σ* = τγs (ideal fluid), ṽ = |v|, γ = 1/sqrt(1 − v²).
+    /// None where ṽ's derivative does not exist (v = 0, on the axis).
+    pub fn fields(&self, point: [f64; 3]) -> Option<crate::diff::FieldGradients> {
+        let [tau, x, y] = [0, 1, 2].map(|k| DualSVec64::<3>::from_re(point[k]).derivative(k));
+        let t = self.temperature(tau, x, y);
+        let s = t * t * t * self.kappa;
+        let v = self.velocity(tau, x, y);
+        let v2 = v[0] * v[0] + v[1] * v[1];
+        if v2.re == 0.0 {
+            return None;
+        }
+        let speed = v2.sqrt();
+        let gamma = (-v2 + 1.0).sqrt().recip();
+        let s_star = tau * gamma * s;
+        let all = [t, s, s_star, s_star, speed, gamma];
+        let mut out = crate::diff::FieldGradients { values: [0.0; 6], grads: [[0.0; 3]; 6] };
+        for (k, d) in all.into_iter().enumerate() {
+            let e = d.eps.unwrap_generic(nalgebra::U3, nalgebra::U1);
+            out.values[k] = d.re;
+            out.grads[k] = [e[0], e[1], e[2]];
+        }
+        out.values.iter().chain(out.grads.iter().flatten()).all(|x| x.is_finite()).then_some(out)
     }
 }

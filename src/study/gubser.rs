@@ -129,3 +129,113 @@ pub fn run(g: &Gubser, spacing: f64, h_ratio: f64) -> Result<Run, crate::error::
 pub fn order(e1: f64, e2: f64, d1: f64, d2: f64) -> f64 {
     (e1 / e2).ln() / (d1 / d2).ln()
 }
+
+/// One failing equation on a Gubser scene: how wrong its printed form is, beside how wrong
+/// SPH itself is for the same quantity.
+#[derive(Clone, Debug)]
+pub struct Erratum {
+    pub id: String,
+    /// The quantity, as printed on the left.
+    pub quantity: String,
+    /// The printed line used: the last of the chain the error enters.
+    pub line: usize,
+    /// max |printed − SPH truth| / max |SPH truth|, over the checked particles.
+    pub printed_error: f64,
+    /// max |SPH truth − exact| / max |exact|, over the same particles.
+    pub sph_error: f64,
+}
+
+fn max_norm(v: &crate::eval::Val) -> f64 {
+    v.components().iter().fold(0.0f64, |m, n| m.max(n.v.abs()))
+}
+
+fn max_diff(a: &crate::eval::Val, b: &crate::eval::Val) -> Option<f64> {
+    let (a, b) = (a.components(), b.components());
+    (a.len() == b.len()).then(|| a.iter().zip(&b).fold(0.0f64, |m, (x, y)| m.max((x.v - y.v).abs())))
+}
+
+/// The errata of the excerpt (those `failing` lists, entering at the given line) measured
+/// on the Gubser scene of `spacing` and `h_ratio`, at every `stride`-th checked particle.
+pub fn errata(g: &Gubser, spacing: f64, h_ratio: f64, failing: &[(String, usize)], stride: usize) -> Vec<Erratum> {
+    use crate::check::program::{ClaimKind, Program};
+    use crate::eval::{Env, Sample};
+    let p = Program::excerpt();
+    let scene = std::sync::Arc::new(g.scene(spacing, h_ratio, HALF_WIDTH).expect("a valid Gubser scene"));
+    let points: Vec<[f64; 3]> = checked_points(&scene).into_iter().step_by(stride.max(1)).collect();
+    let samples: Vec<(Sample, Sample)> = points
+        .par_iter()
+        .filter_map(|&pt| {
+            let sph = Sample::new(scene.clone(), pt).ok()?;
+            let exact = sph.with_fields(g.fields(pt)?);
+            Some((sph, exact))
+        })
+        .collect();
+    let mut out = Vec::new();
+    for (id, enters) in failing {
+        let Some(c) = p.equations.iter().find(|e| &e.id == id) else { continue };
+        if let ClaimKind::Normal { components } = &c.kind {
+            // Eq. 307: the printed normal against the one its covariant reading gives (n_y's
+            // sign repaired), and the SPH normal against the exact one.
+            let Ok(rows) = crate::check::normal::components(c, &p, components) else { continue };
+            let (mut e_print, mut e_sph, mut scale) = (0.0f64, 0.0f64, 0.0f64);
+            for (sph, exact) in &samples {
+                let n = |s: &Sample| -> Option<[f64; 3]> {
+                    let mut v = [0.0; 3];
+                    for (k, (e, _, _)) in rows.rows.iter().enumerate() {
+                        let crate::eval::Val::S(x) = Env::new(s, &p.defs, false).eval(e).ok()? else { return None };
+                        v[k] = x.v;
+                    }
+                    Some(v)
+                };
+                let (Some(a), Some(b)) = (n(sph), n(exact)) else { continue };
+                let repaired = [a[0], a[1], -a[2]];
+                let exact_repaired = [b[0], b[1], -b[2]];
+                e_print = e_print.max((0..3).map(|k| (a[k] - repaired[k]).abs()).fold(0.0, f64::max));
+                e_sph = e_sph.max((0..3).map(|k| (repaired[k] - exact_repaired[k]).abs()).fold(0.0, f64::max));
+                scale = scale.max(exact_repaired.iter().fold(0.0f64, |m, x| m.max(x.abs())));
+            }
+            out.push(Erratum {
+                id: id.clone(),
+                quantity: "n_mu (307-308)".into(),
+                line: *enters,
+                printed_error: e_print / scale,
+                sph_error: e_sph / scale,
+            });
+            continue;
+        }
+        let Some(ch) = c.chains.iter().find(|ch| ch.steps.iter().any(|s| s.0 == *enters)) else { continue };
+        let (Ok(lhs), Some((line, _, Ok(last)))) = (&ch.lhs, ch.steps.last()) else { continue };
+        let (mut e_print, mut e_sph, mut s_truth, mut s_exact) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+        let mut used = 0;
+        for (sph, exact) in &samples {
+            let truth = Env::new(sph, &p.defs, false).eval(&lhs.expr);
+            let printed = Env::new(sph, &p.defs, false).eval(&last.expr);
+            let exact_v = Env::new(exact, &p.defs, false).eval(&lhs.expr);
+            let (Ok(t), Ok(x)) = (&truth, &exact_v) else { continue };
+            if let Ok(pr) = &printed {
+                if let Some(d) = max_diff(pr, t) {
+                    e_print = e_print.max(d);
+                }
+            } else {
+                continue; // a printed form that cannot be evaluated (Eq. 323's shapes)
+            }
+            if let Some(d) = max_diff(t, x) {
+                e_sph = e_sph.max(d);
+            }
+            s_truth = s_truth.max(max_norm(t));
+            s_exact = s_exact.max(max_norm(x));
+            used += 1;
+        }
+        if used == 0 || s_truth == 0.0 || s_exact == 0.0 {
+            continue;
+        }
+        out.push(Erratum {
+            id: id.clone(),
+            quantity: p.source(ch.lhs_span).trim().to_string(),
+            line: *line,
+            printed_error: e_print / s_truth,
+            sph_error: e_sph / s_exact,
+        });
+    }
+    out
+}
