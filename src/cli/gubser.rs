@@ -18,7 +18,7 @@ fn parse_list(s: &str, what: &str) -> Result<Vec<f64>, Failure> {
 const ERRATA_SPACING: f64 = 0.05;
 const ERRATA_H_RATIO: f64 = 1.3;
 
-pub fn main(spacing: &str, h_ratio: &str, as_json: bool) -> Result<(), Failure> {
+pub fn main(spacing: &str, h_ratio: &str, as_json: bool, chart: Option<&std::path::Path>) -> Result<(), Failure> {
     let spacings = parse_list(spacing, "spacing")?;
     let ratios = parse_list(h_ratio, "h-ratio")?;
     if let Some(d) = spacings.iter().find(|d| **d < 0.01 || **d > 0.5) {
@@ -33,6 +33,11 @@ pub fn main(spacing: &str, h_ratio: &str, as_json: bool) -> Result<(), Failure> 
         for &d in &spacings {
             runs.push(run(&g, d, r)?);
         }
+    }
+    if let Some(dir) = chart {
+        let files = crate::study::chart::gubser_charts(dir, &runs)
+            .map_err(|e| Failure { message: format!("{}: {e}", dir.display()), code: 2 })?;
+        files.iter().for_each(|f| eprintln!("derivcheck: wrote {}", f.display()));
     }
     // Which errata matter: those the default report finds, on the default Gubser scene.
     let failing: Vec<(String, usize)> = {

@@ -54,6 +54,9 @@ pub enum Command {
         h_ratio: String,
         #[arg(long)]
         json: bool,
+        /// Also draw the two SVG charts into this folder (the README's: benches/charts).
+        #[arg(long)]
+        chart: Option<PathBuf>,
     },
     /// SVG charts: accuracy against cost, the fd V curve, the stability regimes.
     Chart {
@@ -155,7 +158,9 @@ where
             verify::check(&scene, equations.as_deref(), notation.as_deref(), &at, json)
         }
         Some(Command::Read { file, notation, json }) => read::run(file.as_deref(), notation.as_deref(), json),
-        Some(Command::Gubser { spacing, h_ratio, json }) => gubser::main(&spacing, &h_ratio, json),
+        Some(Command::Gubser { spacing, h_ratio, json, chart }) => {
+            gubser::main(&spacing, &h_ratio, json, chart.as_deref())
+        }
         Some(Command::Chart { out }) => match crate::study::chart::write_all(&out) {
             Ok((files, table)) => {
                 files.iter().for_each(|f| println!("{}", f.display()));

@@ -277,3 +277,53 @@ pub fn write_all(dir: &Path) -> Result<(Vec<PathBuf>, String), Box<dyn std::erro
     }
     Ok((written, table))
 }
+
+/// Gubser flow's two charts: the largest relative error of T, ∂_μT (dual) and the normal
+/// against h and against the cost per particle (the dual gradient's), one curve per h/Δ.
+pub fn gubser_charts(dir: &Path, runs: &[super::gubser::Run]) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
+    std::fs::create_dir_all(dir)?;
+    let mut ratios: Vec<f64> = runs.iter().map(|r| r.h_ratio).collect();
+    ratios.dedup();
+    let quantities: [(&str, fn(&super::gubser::Run) -> f64); 3] =
+        [("T", |r| r.t.max_rel), ("∂T", |r| r.grad[1].max_rel), ("normal", |r| r.normal.max_rel)];
+    let series = |x: fn(&super::gubser::Run) -> f64| -> Vec<Series> {
+        let mut out = Vec::new();
+        for (qi, (name, y)) in quantities.iter().enumerate() {
+            for (ri, &ratio) in ratios.iter().enumerate() {
+                out.push(Series {
+                    name: format!("{name}, h/Δ = {ratio}"),
+                    points: runs.iter().filter(|r| r.h_ratio == ratio).map(|r| (x(r), y(r).max(DRAWN_ZERO))).collect(),
+                    color: COLORS[(2 * qi + ri) % COLORS.len()],
+                    line: true,
+                });
+            }
+        }
+        out
+    };
+    let mut written = Vec::new();
+    let path = dir.join("gubser-error-vs-h.svg");
+    log_log(
+        &path,
+        "Gubser flow: SPH against the exact solution (largest error, r ≤ 1.2)",
+        "h",
+        "largest relative error",
+        &series(|r| r.h),
+        &[],
+        None,
+        &[],
+    )?;
+    written.push(path);
+    let path = dir.join("gubser-error-vs-cost.svg");
+    log_log(
+        &path,
+        "Gubser flow: error against cost",
+        "ns per particle (dual gradient, 2 cores)",
+        "largest relative error",
+        &series(|r| r.dual_ns_per_particle),
+        &[],
+        None,
+        &[],
+    )?;
+    written.push(path);
+    Ok(written)
+}
