@@ -13,5 +13,6 @@ pub mod samples;
 pub mod sampling;
 pub mod shrink;
 pub mod steps;
+pub mod surface;
 pub mod tensor;
 pub mod verify;

@@ -6,6 +6,7 @@ mod eval;
 mod gubser;
 mod normals;
 mod read;
+mod surface;
 mod verify;
 
 use crate::error::PointError;
@@ -57,6 +58,18 @@ pub enum Command {
         /// Also draw the two SVG charts into this folder (the README's: benches/charts).
         #[arg(long)]
         chart: Option<PathBuf>,
+    },
+    /// Audit a freeze-out surface's normals from its geometry alone (CCAKE, or columns).
+    Surface {
+        file: Option<PathBuf>,
+        /// ccake-24, ccake-40 or columns (default: detected from the file).
+        #[arg(long)]
+        format: Option<String>,
+        #[arg(long)]
+        json: bool,
+        /// Write the exact isotherm T = 1 of Gubser flow (5,000 elements) to this file first.
+        #[arg(long)]
+        write_gubser: Option<PathBuf>,
     },
     /// SVG charts: accuracy against cost, the fd V curve, the stability regimes.
     Chart {
@@ -160,6 +173,9 @@ where
         Some(Command::Read { file, notation, json }) => read::run(file.as_deref(), notation.as_deref(), json),
         Some(Command::Gubser { spacing, h_ratio, json, chart }) => {
             gubser::main(&spacing, &h_ratio, json, chart.as_deref())
+        }
+        Some(Command::Surface { file, format, json, write_gubser }) => {
+            surface::run(file.as_deref(), format.as_deref(), json, write_gubser.as_deref())
         }
         Some(Command::Chart { out }) => match crate::study::chart::write_all(&out) {
             Ok((files, table)) => {

@@ -1,0 +1,101 @@
+//! The freeze-out surface audit on surfaces the project makes itself: Gubser flow's exact
+//! isotherm, in each supported format, and the same with planted errors.
+
+use derivcheck::check::surface::{Element, Format, audit, gubser_isotherm, read, write_ccake24, write_columns};
+use derivcheck::model::gubser::Gubser;
+use std::sync::OnceLock;
+
+fn exact() -> &'static Vec<Element> {
+    static E: OnceLock<Vec<Element>> = OnceLock::new();
+    E.get_or_init(|| gubser_isotherm(&Gubser::default(), 1.0, 2.5, 3000, 7))
+}
+
+fn with(f: impl Fn(&Element) -> Element) -> Vec<Element> {
+    exact().iter().map(f).collect()
+}
+
+#[test]
+fn the_exact_isotherm_is_consistent_in_every_format() {
+    for (text, format) in [(write_columns(exact()), Format::Columns), (write_ccake24(exact()), Format::Ccake24)] {
+        let (detected, elements) = read(&text, "fo", None).unwrap();
+        assert_eq!(detected, format);
+        assert_eq!(elements.len(), exact().len());
+        let a = audit(&elements);
+        assert!(a.consistent, "{:?}", a.readings);
+        assert_eq!(a.best, "as written");
+        // Within the fit's own scatter, and far from every wrong reading.
+        assert!(a.readings[0].median_deg < a.scatter_deg, "{} vs {}", a.readings[0].median_deg, a.scatter_deg);
+        assert!(a.readings[1..].iter().all(|r| r.median_deg > 10.0 * a.readings[0].median_deg), "{:?}", a.readings);
+        assert_eq!(a.minkowski_unit, a.elements);
+        assert_eq!(a.sign_flips, 0);
+    }
+    // CCAKE's 40-column layout after its `# B S Q` line.
+    let forty: String = std::iter::once("# 0 0 0\n".to_string())
+        .chain(write_ccake24(exact()).lines().map(|l| format!("{l} 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 1\n")))
+        .collect();
+    let (f, e) = read(&forty, "fo40", None).unwrap();
+    assert_eq!((f, e.len()), (Format::Ccake40, exact().len()));
+}
+
+#[test]
+fn a_flipped_n_y_is_named() {
+    let a = audit(&with(|e| Element { n: [e.n[0], e.n[1], -e.n[2]], ..*e }));
+    assert!(!a.consistent);
+    assert_eq!(a.best, "n_y flipped");
+}
+
+#[test]
+fn a_contravariant_normal_stored_as_covariant_is_named() {
+    let a = audit(&with(|e| Element { n: [e.n[0], -e.n[1], -e.n[2]], ..*e }));
+    assert!(!a.consistent);
+    assert_eq!(a.best, "contravariant");
+}
+
+#[test]
+fn a_flip_on_one_quadrant_only_is_flagged() {
+    let planted = with(|e| if e.x > 0.0 && e.y > 0.0 { Element { n: [e.n[0], e.n[1], -e.n[2]], ..*e } } else { *e });
+    let a = audit(&planted);
+    assert!(!a.consistent);
+    let in_quadrant = planted.iter().filter(|e| e.x > 0.0 && e.y > 0.0).count();
+    // Most of the quadrant is flagged (away from the axes, where n_y is small), nothing else.
+    assert!(a.flagged.len() > in_quadrant / 2, "{} of {in_quadrant}", a.flagged.len());
+    assert!(a.flagged.iter().all(|(i, _)| planted[*i].x > 0.0 && planted[*i].y > 0.0));
+}
+
+#[test]
+fn noise_at_the_level_of_an_sph_surface_stays_consistent() {
+    use rand::RngExt;
+    let mut r = derivcheck::check::sampling::rng(3);
+    // 0.5% relative noise on each normal component (SPH's ∂T errors are ~5e-3).
+    let noisy: Vec<Element> = exact()
+        .iter()
+        .map(|e| Element { n: e.n.map(|c| c * (1.0 + 0.005 * r.random_range(-1.0..1.0))), ..*e })
+        .collect();
+    let a = audit(&noisy);
+    assert!(a.consistent, "{:?}", a.readings);
+}
+
+#[test]
+fn duplicated_elements_and_flipped_orientation_are_counted_not_fitted_wrongly() {
+    let mut dup = exact().clone();
+    dup.extend(exact().iter().step_by(20).copied());
+    let a = audit(&dup);
+    assert!(a.consistent && a.best == "as written");
+    // A normal whose overall sign flips between neighbours: the line is right, the sign not.
+    let flipped = with(|e| if e.x > 0.0 { Element { n: e.n.map(|c| -c), ..*e } } else { *e });
+    let a = audit(&flipped);
+    assert_eq!(a.best, "as written");
+    assert!(a.sign_flips > 0);
+}
+
+#[test]
+fn malformed_files_are_named_errors_with_line_and_column() {
+    let mut lines: Vec<String> = write_columns(exact()).lines().map(String::from).collect();
+    lines[5] = lines[5].replacen(' ', " oops ", 1);
+    let e = read(&lines.join("\n"), "bad", None).unwrap_err().to_string();
+    assert!(e.contains("line 6") && e.contains("column"), "{e}");
+    let e = read("1 2 3 4 5\n", "five", None).unwrap_err().to_string();
+    assert!(e.contains("5 columns: not a known layout"), "{e}");
+    let legacy: String = (0..20).map(|_| format!("{}\n", vec!["1"; 25].join(" "))).collect();
+    assert!(read(&legacy, "legacy", None).unwrap_err().to_string().contains("could not be confirmed"));
+}
