@@ -99,3 +99,47 @@ fn malformed_files_are_named_errors_with_line_and_column() {
     let legacy: String = (0..20).map(|_| format!("{}\n", vec!["1"; 25].join(" "))).collect();
     assert!(read(&legacy, "legacy", None).unwrap_err().to_string().contains("could not be confirmed"));
 }
+
+/// The second family: a surface made from an SPH scene (Gubser flow's particles) by
+/// derivcheck's own normals, at particle positions r_i(τ) within 1% of the isotherm over a
+/// window of τ. Its elements scatter about the isotherm as an SPH code's do.
+fn sph_surface(flip_y: bool) -> Vec<Element> {
+    use derivcheck::diff::dual;
+    use derivcheck::model::normal::covariant_unit_normal;
+    let g = Gubser::default();
+    let scene = g.scene(0.05, 1.3, 2.6).unwrap();
+    let t_fo = 3.5;
+    let mut out = Vec::new();
+    // τ steps fine enough that a neighbourhood spans several of them (on a few widely
+    // spaced τ layers the 12 nearest lie on one ring, nearly a line, and the fit fails).
+    for k in 0..24 {
+        let tau = scene.tau0 + 0.02 * k as f64;
+        let dt = tau - scene.tau0;
+        for p in &scene.particles {
+            let r = p.position_at(dt);
+            if !(1.3..2.0).contains(&r[0].hypot(r[1])) {
+                continue;
+            }
+            let Ok(f) = derivcheck::model::fields(&scene, tau, r[0], r[1]) else { continue };
+            if (f.T - t_fo).abs() > 0.01 * t_fo {
+                continue;
+            }
+            let d = dual::gradients(&scene, [tau, r[0], r[1]]).unwrap();
+            let Ok(n) = covariant_unit_normal(d.grads[0], [0.0; 3]) else { continue };
+            let n = if flip_y { [n.n[0], n.n[1], -n.n[2]] } else { n.n };
+            out.push(Element { tau, x: r[0], y: r[1], n, u: None });
+        }
+    }
+    out
+}
+
+#[test]
+fn a_surface_from_derivcheck_s_own_sph_normals_is_audited_right() {
+    let right = sph_surface(false);
+    assert!(right.len() > 500, "{}", right.len());
+    let a = audit(&right);
+    assert!(a.consistent, "{:?} scatter {}", a.readings, a.scatter_deg);
+    let a = audit(&sph_surface(true));
+    assert!(!a.consistent);
+    assert_eq!(a.best, "n_y flipped");
+}

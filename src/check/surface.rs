@@ -258,6 +258,10 @@ pub struct Audit {
     pub negative_flux: usize,
     /// Elements whose normal points against most of its neighbours'.
     pub sign_flips: usize,
+    /// Per reading (in `READINGS` order), the angle of every fitted element (degrees).
+    pub angles: Vec<Vec<f64>>,
+    /// Per element, the angle as written (None where its neighbourhood is degenerate).
+    pub element_angle: Vec<Option<f64>>,
 }
 
 fn quantile(sorted: &[f64], q: f64) -> f64 {
@@ -371,8 +375,10 @@ pub fn audit(elements: &[Element]) -> Audit {
     };
     let mut readings = Vec::new();
     let mut as_written: Vec<(usize, f64)> = Vec::new();
+    let mut angles = Vec::new();
     for (name, signs) in READINGS {
         let mut a: Vec<f64> = (0..n).filter_map(|i| angle(i, signs)).collect();
+        angles.push(a.clone());
         if name == "as written" {
             as_written = (0..n).filter_map(|i| angle(i, signs).map(|x| (i, x))).collect();
         }
@@ -426,7 +432,10 @@ pub fn audit(elements: &[Element]) -> Audit {
             2 * against > nb[i].len()
         })
         .count();
+    let element_angle = (0..n).map(|i| angle(i, READINGS[0].1)).collect();
     Audit {
+        angles,
+        element_angle,
         elements: n,
         tau_scale,
         readings,

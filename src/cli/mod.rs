@@ -70,6 +70,9 @@ pub enum Command {
         /// Write the exact isotherm T = 1 of Gubser flow (5,000 elements) to this file first.
         #[arg(long)]
         write_gubser: Option<PathBuf>,
+        /// Draw the surface coloured by angle and the readings' histograms into this SVG.
+        #[arg(long)]
+        svg: Option<PathBuf>,
     },
     /// SVG charts: accuracy against cost, the fd V curve, the stability regimes.
     Chart {
@@ -174,8 +177,8 @@ where
         Some(Command::Gubser { spacing, h_ratio, json, chart }) => {
             gubser::main(&spacing, &h_ratio, json, chart.as_deref())
         }
-        Some(Command::Surface { file, format, json, write_gubser }) => {
-            surface::run(file.as_deref(), format.as_deref(), json, write_gubser.as_deref())
+        Some(Command::Surface { file, format, json, write_gubser, svg }) => {
+            surface::run(file.as_deref(), format.as_deref(), json, write_gubser.as_deref(), svg.as_deref())
         }
         Some(Command::Chart { out }) => match crate::study::chart::write_all(&out) {
             Ok((files, table)) => {

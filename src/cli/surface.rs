@@ -10,6 +10,7 @@ pub fn run(
     format: Option<&str>,
     as_json: bool,
     write_gubser: Option<&Path>,
+    svg: Option<&Path>,
 ) -> Result<(), Failure> {
     let forced = match format {
         Some(f) => Some(Format::from_name(f).ok_or_else(|| Failure {
@@ -39,6 +40,11 @@ pub fn run(
         .map_err(|e| surface::SurfaceError::Unreadable { file: name.clone(), message: e.to_string() })?;
     let (format, elements) = surface::read(&text, &name, forced)?;
     let a = surface::audit(&elements);
+    if let Some(out) = svg {
+        crate::study::chart::surface_chart(out, &elements, &a)
+            .map_err(|e| Failure { message: format!("{}: {e}", out.display()), code: 2 })?;
+        eprintln!("derivcheck: wrote {}", out.display());
+    }
     let verdict = if a.consistent { "consistent" } else { "inconsistent" };
     if as_json {
         let out = json!({

@@ -327,3 +327,61 @@ pub fn gubser_charts(dir: &Path, runs: &[super::gubser::Run]) -> Result<Vec<Path
     written.push(path);
     Ok(written)
 }
+
+/// A freeze-out surface audit: the elements in (x, y) coloured by the angle between the
+/// written normal and the fitted plane's, beside each reading's histogram of angles.
+pub fn surface_chart(
+    path: &Path,
+    elements: &[crate::check::surface::Element],
+    audit: &crate::check::surface::Audit,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let root = SVGBackend::new(path, (1300, 600)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let (left, right) = root.split_horizontally(620);
+    let (x0, x1) = elements.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), e| (a.min(e.x), b.max(e.x)));
+    let (y0, y1) = elements.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), e| (a.min(e.y), b.max(e.y)));
+    let mut chart = ChartBuilder::on(&left)
+        .caption("angle of the written normal to the surface (degrees)", ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(50)
+        .build_cartesian_2d(x0..x1, y0..y1)?;
+    chart.configure_mesh().x_desc("x").y_desc("y").draw()?;
+    // 0° blue through 5° green to ≥ 45° red (a log-like scale: small angles matter).
+    let colour = |a: f64| {
+        let t = ((a.max(0.05) / 0.05).ln() / (45.0f64 / 0.05).ln()).clamp(0.0, 1.0);
+        RGBColor((255.0 * t) as u8, (160.0 * (1.0 - (2.0 * t - 1.0).abs())) as u8, (255.0 * (1.0 - t)) as u8)
+    };
+    chart.draw_series(elements.iter().zip(&audit.element_angle).map(|(e, a)| match a {
+        Some(a) => Circle::new((e.x, e.y), 2, colour(*a).filled()),
+        None => Circle::new((e.x, e.y), 3, BLACK.filled()),
+    }))?;
+    let mut hist = ChartBuilder::on(&right)
+        .caption("angle to the fitted plane, by reading", ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0.0..90.0f64, 0.0..1.0f64)?;
+    hist.configure_mesh().x_desc("angle (degrees)").y_desc("fraction of elements per 2° bin (scaled)").draw()?;
+    for (k, (name, _)) in crate::check::surface::READINGS.iter().enumerate() {
+        let a = &audit.angles[k];
+        let mut bins = [0usize; 45];
+        for x in a {
+            bins[((x / 2.0) as usize).min(44)] += 1;
+        }
+        let top = *bins.iter().max().unwrap_or(&1) as f64;
+        let c = COLORS[k % COLORS.len()];
+        let pts: Vec<(f64, f64)> =
+            bins.iter().enumerate().map(|(b, &n)| (2.0 * b as f64 + 1.0, n as f64 / top.max(1.0))).collect();
+        hist.draw_series(LineSeries::new(pts, c.stroke_width(2)))?
+            .label(name.to_string())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+    }
+    hist.configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()?;
+    root.present()?;
+    Ok(())
+}
