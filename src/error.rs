@@ -74,6 +74,22 @@ pub enum FieldError {
 }
 
 impl FieldError {
+    /// `what` at `at` is not finite: overflowed, or lost all its digits (a NaN).
+    pub fn not_finite(method: &'static str, what: impl Into<String>, value: f64, at: [f64; 3]) -> FieldError {
+        FieldError::NotFinite {
+            method,
+            what: what.into(),
+            tau: at[0],
+            x: at[1],
+            y: at[2],
+            why: if value.is_nan() {
+                "loses all its digits (an overflow cancelled by another, or 0/0, on the way)"
+            } else {
+                "overflows f64 (the scene's scales are too far apart)"
+            },
+        }
+    }
+
     /// A non-finite value named as such; a finite one by the error `otherwise` builds.
     pub fn unless_finite(
         method: &'static str,
@@ -82,21 +98,7 @@ impl FieldError {
         at: [f64; 3],
         otherwise: impl FnOnce() -> FieldError,
     ) -> FieldError {
-        if v.is_finite() {
-            return otherwise();
-        }
-        FieldError::NotFinite {
-            method,
-            what: what.to_string(),
-            tau: at[0],
-            x: at[1],
-            y: at[2],
-            why: if v.is_nan() {
-                "loses all its digits"
-            } else {
-                "overflows f64 (the scene's scales are too far apart)"
-            },
-        }
+        if v.is_finite() { otherwise() } else { FieldError::not_finite(method, what, v, at) }
     }
 
     /// A kink found from Δ = τ − τ0 names the time τ.

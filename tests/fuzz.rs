@@ -173,32 +173,21 @@ fn load(kind: usize, text: &str) -> Result<Scene, derivcheck::error::SceneError>
 /// Every path at every point: a finite result or a named error without a non-finite word.
 fn through_the_library(scene: &Scene, points: &[[f64; 3]]) -> Result<(), TestCaseError> {
     for &p in points {
+        let numbers = |g: &derivcheck::diff::Estimated| -> Vec<f64> {
+            g.result
+                .values
+                .iter()
+                .chain(g.result.grads.iter().flatten())
+                .chain(g.error.iter().flatten())
+                .copied()
+                .collect()
+        };
         let results: Vec<Result<Vec<f64>, String>> = vec![
             dual::gradients(scene, p)
                 .map(|g| g.values.iter().chain(g.grads.iter().flatten()).copied().collect())
                 .map_err(|e| e.to_string()),
-            analytic::gradients(scene, p)
-                .map(|g| {
-                    g.result
-                        .values
-                        .iter()
-                        .chain(g.result.grads.iter().flatten())
-                        .chain(g.error.iter().flatten())
-                        .copied()
-                        .collect()
-                })
-                .map_err(|e| e.to_string()),
-            fd::richardson(scene, p)
-                .map(|g| {
-                    g.result
-                        .values
-                        .iter()
-                        .chain(g.result.grads.iter().flatten())
-                        .chain(g.error.iter().flatten())
-                        .copied()
-                        .collect()
-                })
-                .map_err(|e| e.to_string()),
+            analytic::gradients(scene, p).map(|g| numbers(&g)).map_err(|e| e.to_string()),
+            fd::richardson(scene, p).map(|g| numbers(&g)).map_err(|e| e.to_string()),
         ];
         for r in results {
             match r {

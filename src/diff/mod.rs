@@ -61,18 +61,7 @@ pub fn finite(
     }
     match bad {
         None => Ok(()),
-        Some((what, x)) => Err(crate::error::FieldError::NotFinite {
-            method,
-            what,
-            tau: point[0],
-            x: point[1],
-            y: point[2],
-            why: if x.is_nan() {
-                "loses all its digits (an overflow cancelled by another, or 0/0, on the way)"
-            } else {
-                "overflows f64 (the scene's scales are too far apart)"
-            },
-        }),
+        Some((what, x)) => Err(crate::error::FieldError::not_finite(method, what, x, point)),
     }
 }
 

@@ -176,14 +176,7 @@ pub fn fields_with<D: DualF64>(
     if sigma_star.re() == 0.0 {
         return Err(FieldError::OutsideSupport { tau: tau_re, x: x_re, y: y_re });
     }
-    let not_finite = |what: &str, x: f64| FieldError::NotFinite {
-        method: "fields",
-        what: what.to_string(),
-        tau: tau_re,
-        x: x_re,
-        y: y_re,
-        why: if x.is_nan() { "loses all its digits" } else { "overflows f64 (the scene's scales are too far apart)" },
-    };
+    let not_finite = |what: &str, x: f64| FieldError::not_finite("fields", what, x, [tau_re, x_re, y_re]);
     for (what, v) in [("sigma_star", sigma_star.re()), ("s_star", s_star.re()), ("vtilde", vtilde.re())] {
         if !v.is_finite() {
             return Err(not_finite(what, v));
