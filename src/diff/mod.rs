@@ -17,10 +17,6 @@ pub struct FieldGradients {
 }
 
 impl FieldGradients {
-    pub fn field(&self, name: &str) -> (f64, [f64; 3]) {
-        let k = field_index(name);
-        (self.values[k], self.grads[k])
-    }
     #[allow(non_snake_case)]
     pub fn grad_T(&self) -> [f64; 3] {
         self.grads[0]

@@ -15,10 +15,6 @@ impl CubicSpline2D {
         Self { h, norm: 10.0 / (7.0 * PI * h * h) }
     }
 
-    pub fn h(&self) -> f64 {
-        self.h
-    }
-
     /// Radius beyond which W and all its derivatives vanish.
     pub fn support(&self) -> f64 {
         2.0 * self.h
