@@ -1,7 +1,9 @@
 //! The freeze-out surface audit on surfaces the project makes itself: Gubser flow's exact
 //! isotherm, in each supported format, and the same with planted errors.
 
-use derivcheck::check::surface::{Element, Format, audit, gubser_isotherm, read, write_ccake24, write_columns};
+use derivcheck::check::surface::{
+    Element, Format, audit, gubser_isotherm, read, write_ccake24, write_columns, write_vusphydro,
+};
 use derivcheck::model::gubser::Gubser;
 use std::sync::OnceLock;
 
@@ -16,7 +18,14 @@ fn with(f: impl Fn(&Element) -> Element) -> Vec<Element> {
 
 #[test]
 fn the_exact_isotherm_is_consistent_in_every_format() {
-    for (text, format) in [(write_columns(exact()), Format::Columns), (write_ccake24(exact()), Format::Ccake24)] {
+    let v = |f| (write_vusphydro(exact(), f), f);
+    for (text, format) in [
+        (write_columns(exact()), Format::Columns),
+        (write_ccake24(exact()), Format::Ccake24),
+        v(Format::VusphydroIdeal),
+        v(Format::VusphydroBulk),
+        v(Format::VusphydroShearBulk),
+    ] {
         let (detected, elements) = read(&text, "fo", None).unwrap();
         assert_eq!(detected, format);
         assert_eq!(elements.len(), exact().len());

@@ -10,8 +10,9 @@
 //! Formats (detected, or forced): CCAKE `freeze_out.dat` in its 24-column layout without a
 //! header and its 40-column layout after a `#` line (columns confirmed from CCAKE's
 //! `print_freeze_out`: n_τ n_x n_y at 0–2, γ at 3, u^x u^y at 4–5, τ at 13, x y at 14–15);
-//! and derivcheck's own columns, a `# columns:` line naming at least tau x y n_tau n_x n_y
-//! (optionally ux uy, the spatial 4-velocity, and gamma).
+//! v-USPhydro's freeze-out files (its `FOprint`, `vFOprint`, `svFOprint`: the same first six
+//! columns, τ at 7, 8 or 13); and derivcheck's own columns, a `# columns:` line naming at
+//! least tau x y n_tau n_x n_y (optionally ux uy, the spatial 4-velocity, and gamma).
 
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 use std::collections::HashMap;
@@ -34,19 +35,39 @@ pub struct Element {
 pub enum Format {
     Ccake24,
     Ccake40,
+    /// v-USPhydro's `freezeout_ev*.dat` (ideal), `bvfreezeout_ev*.dat` (bulk) and
+    /// `sbvfreezeout_ev*.dat` (shear and bulk), 2+1D.
+    VusphydroIdeal,
+    VusphydroBulk,
+    VusphydroShearBulk,
     Columns,
 }
+
+const ALL_FORMATS: [Format; 6] = [
+    Format::Ccake24,
+    Format::Ccake40,
+    Format::VusphydroIdeal,
+    Format::VusphydroBulk,
+    Format::VusphydroShearBulk,
+    Format::Columns,
+];
 
 impl Format {
     pub fn name(self) -> &'static str {
         match self {
             Format::Ccake24 => "ccake-24",
             Format::Ccake40 => "ccake-40",
+            Format::VusphydroIdeal => "vusphydro-ideal",
+            Format::VusphydroBulk => "vusphydro-bulk",
+            Format::VusphydroShearBulk => "vusphydro-shear-bulk",
             Format::Columns => "columns",
         }
     }
     pub fn from_name(s: &str) -> Option<Format> {
-        [Format::Ccake24, Format::Ccake40, Format::Columns].into_iter().find(|f| f.name() == s)
+        ALL_FORMATS.into_iter().find(|f| f.name() == s)
+    }
+    pub fn names() -> String {
+        ALL_FORMATS.map(|f| f.name()).join(", ")
     }
 }
 
@@ -108,6 +129,9 @@ pub fn read(text: &str, file: &str, forced: Option<Format>) -> Result<(Format, V
         None => match first_data.map(|l| tokens(l).len()) {
             Some(24) => Format::Ccake24,
             Some(40) if has_hash => Format::Ccake40,
+            Some(12) => Format::VusphydroIdeal,
+            Some(13) => Format::VusphydroBulk,
+            Some(18) => Format::VusphydroShearBulk,
             Some(25) => {
                 return Err(layout("25 columns: CCAKE's legacy layout with three spatial normal components, whose columns could not be confirmed from its writer; give the surface in derivcheck's columns format".into()));
             }
@@ -123,6 +147,11 @@ pub fn read(text: &str, file: &str, forced: Option<Format>) -> Result<(Format, V
     let (width, pos, flow): (Option<usize>, [usize; 6], Option<[usize; 3]>) = match format {
         Format::Ccake24 => (Some(24), [13, 14, 15, 0, 1, 2], Some([3, 4, 5])),
         Format::Ccake40 => (Some(40), [13, 14, 15, 0, 1, 2], Some([3, 4, 5])),
+        // v-USPhydro's FOprint, vFOprint, svFOprint: divTtemp divT_x divT_y gsub u^x u^y
+        // swsub [bulksub [π00 π11 π22 π33 π12]] τ x y sFO Tfluc.
+        Format::VusphydroIdeal => (Some(12), [7, 8, 9, 0, 1, 2], Some([3, 4, 5])),
+        Format::VusphydroBulk => (Some(13), [8, 9, 10, 0, 1, 2], Some([3, 4, 5])),
+        Format::VusphydroShearBulk => (Some(18), [13, 14, 15, 0, 1, 2], Some([3, 4, 5])),
         Format::Columns => {
             let k = columns_line.ok_or_else(|| layout("no `# columns:` line".into()))?;
             let names: Vec<&str> = text
@@ -512,6 +541,24 @@ pub fn write_ccake24(elements: &[Element]) -> String {
         let [g, ux, uy] = e.u.unwrap_or([1.0, 0.0, 0.0]);
         s.push_str(&format!(
             "{:?} {:?} {:?} {g:?} {ux:?} {uy:?} 1 0 0 0 0 0 0 {:?} {:?} {:?} 1 1 0.15 0 0 0 1 0.333\n",
+            e.n[0], e.n[1], e.n[2], e.tau, e.x, e.y
+        ));
+    }
+    s
+}
+
+/// v-USPhydro's layouts (ideal 12, bulk 13, shear and bulk 18 columns).
+pub fn write_vusphydro(elements: &[Element], format: Format) -> String {
+    let extra = match format {
+        Format::VusphydroIdeal => "",
+        Format::VusphydroBulk => " 0",
+        _ => " 0 0 0 0 0 0",
+    };
+    let mut s = String::new();
+    for e in elements {
+        let [g, ux, uy] = e.u.unwrap_or([1.0, 0.0, 0.0]);
+        s.push_str(&format!(
+            "{:?} {:?} {:?}  {g:?} {ux:?} {uy:?}  1{extra} {:?} {:?} {:?}  1 0.15\n",
             e.n[0], e.n[1], e.n[2], e.tau, e.x, e.y
         ));
     }

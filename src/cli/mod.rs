@@ -62,7 +62,8 @@ pub enum Command {
     /// Audit a freeze-out surface's normals from its geometry alone (CCAKE, or columns).
     Surface {
         file: Option<PathBuf>,
-        /// ccake-24, ccake-40 or columns (default: detected from the file).
+        /// ccake-24, ccake-40, vusphydro-ideal, vusphydro-bulk, vusphydro-shear-bulk or
+        /// columns (default: detected from the file).
         #[arg(long)]
         format: Option<String>,
         #[arg(long)]

@@ -14,7 +14,7 @@ pub fn run(
 ) -> Result<(), Failure> {
     let forced = match format {
         Some(f) => Some(Format::from_name(f).ok_or_else(|| Failure {
-            message: format!("--format `{f}`: known formats are ccake-24, ccake-40, columns"),
+            message: format!("--format `{f}`: known formats are {}", Format::names()),
             code: 2,
         })?),
         None => None,
@@ -24,6 +24,9 @@ pub fn run(
         let elements = surface::gubser_isotherm(&crate::model::gubser::Gubser::default(), 1.0, 2.5, 5000, 1);
         let text = match forced.unwrap_or(Format::Columns) {
             Format::Ccake24 => surface::write_ccake24(&elements),
+            f @ (Format::VusphydroIdeal | Format::VusphydroBulk | Format::VusphydroShearBulk) => {
+                surface::write_vusphydro(&elements, f)
+            }
             _ => surface::write_columns(&elements),
         };
         std::fs::write(out, text).map_err(|e| Failure { message: format!("{}: {e}", out.display()), code: 2 })?;
