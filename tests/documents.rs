@@ -89,3 +89,43 @@ fn a_bulk_scene_checks_every_equation_that_does_not_depend_on_the_ideal_premise(
         assert_eq!(word(id), "not-checkable", "{id}");
     }
 }
+
+/// `derivcheck read` shows how each equation was read: canonical trees, bindings with their
+/// positions, the rules used, and errors with line and column.
+#[test]
+fn read_shows_the_reading() {
+    let run = |args: &[&str]| {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_derivcheck"))
+            .args(args)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .unwrap();
+        (out.status.code(), String::from_utf8_lossy(&out.stdout).into_owned())
+    };
+    let (code, out) = run(&["read", "--json"]);
+    assert_eq!(code, Some(0));
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let eqs = v["equations"].as_array().unwrap();
+    let e313 = eqs.iter().find(|e| e["id"] == "313").unwrap();
+    assert_eq!(e313["premise"], "ideal");
+    assert!(e313["rules"].as_array().unwrap().iter().any(|r| r == "free-index-in-sum"), "{}", e313["rules"]);
+    let step = &e313["claims"][0]["steps"][0];
+    assert!(step["canonical"].as_str().unwrap().contains("\\sum_{i}"), "{step}");
+    assert!(
+        e313["bindings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|b| b["meaning"].as_str().unwrap().contains("field gamma") && b["column"].is_u64())
+    );
+    let e324 = eqs.iter().find(|e| e["id"] == "324").unwrap();
+    assert!(
+        e324["claims"][0]["lhs"]["error"].is_string() || e324["claims"][0]["steps"][0]["error"].is_string(),
+        "{e324}"
+    );
+    // Text: a document with an unbound symbol names it with its line and column.
+    let (code, out) = run(&["read", "tests/documents/steps.md"]);
+    assert_eq!(code, Some(0));
+    assert!(out.contains("unbound symbol `\\Xi`") && out.contains("line 31, column 98"), "{out}");
+    assert!(out.contains("rule unsubscripted-in-sum") || out.contains("rule point-unsubscripted"), "{out}");
+}
