@@ -129,3 +129,33 @@ fn read_shows_the_reading() {
     assert!(out.contains("unbound symbol `\\Xi`") && out.contains("line 31, column 98"), "{out}");
     assert!(out.contains("rule unsubscripted-in-sum") || out.contains("rule point-unsubscripted"), "{out}");
 }
+
+/// The diagnosis multiplies inside a sum by a particle factor (σ_i), and spells a starred
+/// factor as printed.
+#[test]
+fn particle_factors_and_starred_spellings_in_corrections() {
+    let text = "<!-- derivcheck: premise = bulk -->\n$$\\tilde{v} = \\sum_i \\nu_i |\\vec{v}_i| W(|\\mathbf{r} - \\mathbf{r}_i|) \\tag{m1}$$\n";
+    let nt = Notation::default_notation();
+    let doc = document::read(text, "m.md", false, &nt).unwrap();
+    let r = verify_program(&Program::new(doc, nt), &Samples::random(6, 12, 4), &fresh_samples(6, 12));
+    let e = r.equation("m1").unwrap();
+    assert_eq!((e.verdict, e.enters), (Verdict::Fails, Some(1)));
+    let c = e
+        .corrections
+        .iter()
+        .find(|c| c.edits.join(" ").contains("divide"))
+        .unwrap_or_else(|| panic!("{:?}", e.corrections));
+    assert!(c.edits.join(" ").contains("\\sigma_i") && c.holds_on_fresh_samples && c.reread, "{c:?}");
+    assert!(c.latex.contains("\\frac{1}{\\sigma_i}"), "{}", c.latex);
+    // A notation that lets the diagnosis use s* spells it as the line prints it.
+    let mut nt = Notation::default_notation();
+    nt.diagnosis.factors.push("s_star".into());
+    let src = "\\frac{\\gamma}{\\tau} s_\\alpha^*";
+    let toks = derivcheck::read::lex::lex(src, 0).unwrap();
+    let (line, _) = derivcheck::read::parse::parse_side(&toks, src, &nt, None, &["\\alpha".into()]).unwrap();
+    let described: Vec<String> = derivcheck::check::edits::candidates(&line, src, &nt)
+        .iter()
+        .map(|e| derivcheck::check::edits::describe(&line, src, e))
+        .collect();
+    assert!(described.iter().any(|d| d.ends_with("by s_\\alpha^*")), "{described:?}");
+}
