@@ -61,6 +61,13 @@ fn pos_name(i: &Index) -> String {
     format!("{}{}", i.0, if i.1 { "↑" } else { "↓" })
 }
 
+/// A tensor's free indices as a set: each name with its position, sorted.
+fn index_set(idx: &[Index]) -> Vec<String> {
+    let mut names: Vec<String> = idx.iter().map(pos_name).collect();
+    names.sort();
+    names
+}
+
 fn shape(span: Span, message: String) -> EvalError {
     EvalError::Shape { span, message }
 }
@@ -241,10 +248,7 @@ impl Tensor {
     }
 
     fn plus(&self, o: &Tensor, negate: bool, span: Span) -> Result<Tensor, EvalError> {
-        let mut a_names: Vec<String> = self.idx.iter().map(pos_name).collect();
-        let mut b_names: Vec<String> = o.idx.iter().map(pos_name).collect();
-        a_names.sort();
-        b_names.sort();
+        let (a_names, b_names) = (index_set(&self.idx), index_set(&o.idx));
         if a_names != b_names {
             return Err(shape(
                 span,
@@ -439,10 +443,7 @@ impl TensorEnv<'_> {
                         t
                     }
                 };
-                let mut want: Vec<String> = def.indices.iter().map(pos_name).collect();
-                let mut got: Vec<String> = value.idx.iter().map(pos_name).collect();
-                want.sort();
-                got.sort();
+                let (want, got) = (index_set(&def.indices), index_set(&value.idx));
                 if want != got {
                     return Err(shape(
                         span,
