@@ -216,6 +216,14 @@ fn persistence() -> Option<Box<dyn proptest::test_runner::FailurePersistence>> {
     Some(Box::new(proptest::test_runner::FileFailurePersistence::WithSource("proptest-regressions")))
 }
 
+/// The same file for the runners built by hand (they know no source file).
+fn persistence_direct() -> Option<Box<dyn proptest::test_runner::FailurePersistence>> {
+    Some(Box::new(proptest::test_runner::FileFailurePersistence::Direct(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fuzz.proptest-regressions"
+    ))))
+}
+
 fn cases() -> u32 {
     std::env::var("FUZZ_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(300)
 }
@@ -341,4 +349,56 @@ fn long_run() {
         offsets(),
     );
     runner.run(&strategy, |(s, kind, ops, offs)| library_case(&s, kind, &ops, &offs)).unwrap();
+}
+
+/// Hostile documents: byte-mutated copies of the excerpt through the document reader, the
+/// parser and the evaluator (every parsed side at one sample, and the tensor sides at one
+/// velocity): no panic, and every error message free of non-finite words.
+#[test]
+fn mutated_documents_through_the_reader() {
+    use derivcheck::check::program::Program;
+    use derivcheck::eval::tensor::{TensorCtx, TensorEnv};
+    use derivcheck::eval::{Env, Sample};
+    use derivcheck::read::{Notation, document};
+    let nt = Notation::default_notation();
+    let base = include_str!("../derivations/excerpt.md");
+    let scene = std::sync::Arc::new(derivcheck::model::gubser::Gubser::default().scene(0.2, 1.3, 1.0).unwrap());
+    let sample = Sample::new(scene, [1.1, 0.1, -0.2]).unwrap();
+    let tensor = TensorCtx::milne(3.0, [0.6, 0.0, 0.8], 1.7);
+    let mut runner = proptest::test_runner::TestRunner::new(ProptestConfig {
+        cases: (cases() / 4).max(16),
+        failure_persistence: persistence_direct(),
+        ..ProptestConfig::default()
+    });
+    let ops = proptest::collection::vec((any::<u8>(), any::<usize>(), any::<usize>()), 1..12);
+    runner
+        .run(&ops, |ops| {
+            let text = mutate(base, &ops);
+            let doc = match document::read(&text, "mutated.md", false, &nt) {
+                Ok(d) => d,
+                Err(e) => {
+                    prop_assert!(non_finite_token(&e.to_string()).is_none(), "{e}");
+                    return Ok(());
+                }
+            };
+            let p = Program::new(doc, nt.clone());
+            for c in &p.equations {
+                for ch in &c.chains {
+                    let sides = std::iter::once(&ch.lhs).chain(ch.steps.iter().map(|s| &s.2));
+                    for side in sides {
+                        match side {
+                            Ok(s) => {
+                                if let Err(e) = Env::new(&sample, &p.defs, false).eval(&s.expr) {
+                                    prop_assert!(non_finite_token(e.message()).is_none(), "{}", e.message());
+                                }
+                                let _ = TensorEnv { ctx: &tensor, nt: &p.notation }.eval(&s.expr);
+                            }
+                            Err(e) => prop_assert!(non_finite_token(&p.located(e)).is_none(), "{}", p.located(e)),
+                        }
+                    }
+                }
+            }
+            Ok(())
+        })
+        .unwrap();
 }

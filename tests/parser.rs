@@ -212,6 +212,12 @@ fn errors_name_the_symbol_and_its_column() {
     assert!(m.contains("derivative with respect to"), "{m}");
     let (m, _) = error("s ;");
     assert!(m.contains("outside the LaTeX subset"), "{m}");
+    // A star or a prime where a term belongs (found by the document fuzzer: it panicked).
+    let (m, c) = error("s + * \\gamma");
+    assert!(m.contains("expected a term, found `*`"), "{m}");
+    assert_eq!(c, 5);
+    let (m, _) = error("' s");
+    assert!(m.contains("found `'`"), "{m}");
     // A side handed over with its `=` (the document splits at it): the `=` ends the side.
     let (m, c) = error("s = \\gamma");
     assert!(m.contains("unexpected `=` after a complete expression"), "{m}");

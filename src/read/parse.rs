@@ -438,7 +438,7 @@ impl<'a> Parser<'a> {
                 }
                 _ => self.symbol(),
             },
-            Tok::Letter(_) => self.symbol(),
+            Tok::Letter(c) if c.is_ascii_alphabetic() => self.symbol(),
             other => Err(ReadError::new(span, format!("expected a term, found `{}`", describe(other)))),
         }
     }
