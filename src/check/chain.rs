@@ -25,27 +25,7 @@ pub fn residual_at(s: &Sample, p: &Program, lhs: &Expr, rhs: &Expr, pg: bool) ->
 
 /// Over every sample (`stop_early`: at the first failing one).
 pub fn outcome(samples: &[&SphSample], p: &Program, lhs: &Expr, rhs: &Expr, pg: bool, stop_early: bool) -> Outcome {
-    let mut worst = (0.0f64, usize::MAX);
-    let mut undefined = None;
-    for (k, s) in samples.iter().enumerate() {
-        match residual_at(&s.sample, p, lhs, rhs, pg) {
-            Ok(r) => {
-                if r > worst.0 || worst.1 == usize::MAX {
-                    worst = (r.max(worst.0), if r >= worst.0 { k } else { worst.1 });
-                }
-                if stop_early && r > tolerance() {
-                    break;
-                }
-            }
-            Err(EvalError::Shape { message, .. }) => return Outcome::Shape(message),
-            Err(EvalError::Unsupported { message, .. }) => return Outcome::Unsupported(message),
-            Err(EvalError::Undefined { message }) => undefined = Some(message),
-        }
-    }
-    if worst.1 == usize::MAX {
-        return Outcome::Unsupported(undefined.unwrap_or_else(|| "no sample".into()));
-    }
-    Outcome::Residual(worst.0, worst.1)
+    steps::fold(samples.iter().map(|s| residual_at(&s.sample, p, lhs, rhs, pg)), stop_early)
 }
 
 fn holds_on(samples: &[&SphSample], p: &Program, lhs: &Expr, rhs: &Expr, pg: bool) -> bool {

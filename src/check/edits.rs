@@ -231,8 +231,7 @@ pub fn apply(line: &Expr, edits: &[Edit]) -> (Expr, bool) {
                 let span = e.span;
                 e = Expr::new(Kind::Sum(vec![(true, e)]), span);
             }
-            Edit::Multiply(s @ Summand { sum: None, .. }, f) | Edit::Divide(s @ Summand { sum: None, .. }, f) => {
-                let _ = s;
+            Edit::Multiply(Summand { sum: None, .. }, f) | Edit::Divide(Summand { sum: None, .. }, f) => {
                 e = multiply(e, f, matches!(ed, Edit::Divide(..)));
             }
             _ => {}
@@ -457,8 +456,7 @@ fn splices_for(line: &Expr, side: Span, text: &str, ed: &Edit) -> Vec<Splice> {
             };
             if let Some(fr) = frac {
                 let Kind::Frac(num, den) = &fr.kind else { unreachable!() };
-                let (into, other) = if divide { (den, num) } else { (num, den) };
-                let _ = other;
+                let into = if divide { den } else { num };
                 if let Some(sp) = raise_power(into, text, &f.expr, 1) {
                     return vec![sp];
                 }

@@ -61,6 +61,34 @@ impl Outcome {
     }
 }
 
+/// A line's outcome from its residual at each sample, in order (`stop_early`: at the first
+/// that fails). A shape or an unsupported construct decides at once; samples where the line
+/// is undefined are passed over, and a line undefined at every sample is not checkable.
+pub fn fold(residuals: impl Iterator<Item = Result<f64, crate::eval::EvalError>>, stop_early: bool) -> Outcome {
+    use crate::eval::EvalError;
+    let mut worst: Option<(f64, usize)> = None;
+    let mut undefined = None;
+    for (k, r) in residuals.enumerate() {
+        match r {
+            Ok(x) => {
+                if worst.is_none_or(|(w, _)| x > w) {
+                    worst = Some((x, k));
+                }
+                if stop_early && x > super::lines::tolerance() {
+                    break;
+                }
+            }
+            Err(EvalError::Shape { message, .. }) => return Outcome::Shape(message),
+            Err(EvalError::Unsupported { message, .. }) => return Outcome::Unsupported(message),
+            Err(EvalError::Undefined { message }) => undefined = Some(message),
+        }
+    }
+    match worst {
+        Some((x, k)) => Outcome::Residual(x, k),
+        None => Outcome::Unsupported(undefined.unwrap_or_else(|| "no sample".into())),
+    }
+}
+
 /// The report of one line from its outcome; `consistent`: against the line before.
 pub fn line_report(l: &Step, o: &Outcome, consistent: Option<bool>) -> LineReport {
     let (holds, residual, note) = match o {

@@ -20,27 +20,7 @@ fn residual(ctx: &TensorCtx, p: &Program, lhs: &Expr, rhs: &Expr) -> Result<(f64
 }
 
 fn outcome(ctxs: &[TensorCtx], p: &Program, lhs: &Expr, rhs: &Expr, stop_early: bool) -> Outcome {
-    let mut worst = 0.0f64;
-    let mut at = None;
-    for (k, c) in ctxs.iter().enumerate() {
-        match residual(c, p, lhs, rhs) {
-            Ok((r, _)) => {
-                if at.is_none() || r > worst {
-                    (worst, at) = (r.max(worst), Some(k));
-                }
-                if stop_early && r > tolerance() {
-                    break;
-                }
-            }
-            Err(EvalError::Shape { message, .. }) => return Outcome::Shape(message),
-            Err(EvalError::Unsupported { message, .. }) => return Outcome::Unsupported(message),
-            Err(EvalError::Undefined { .. }) => {}
-        }
-    }
-    match at {
-        Some(k) => Outcome::Residual(worst, k),
-        None => Outcome::Unsupported("undefined at every sample".into()),
-    }
+    steps::fold(ctxs.iter().map(|c| residual(c, p, lhs, rhs).map(|(rel, _)| rel)), stop_early)
 }
 
 type Line<'a> = Step<'a>;

@@ -178,10 +178,6 @@ fn displays(text: &str, file: &str, tex: bool, nt: &Notation) -> Result<Vec<Disp
                 premise: premise.clone(),
             });
             i = body_start + k + close.len();
-            if let Some(nl) = text[i..].find('\n') {
-                // Resume at the next line start for heading detection.
-                let _ = nl;
-            }
             continue;
         }
         let c = rest.chars().next().expect("in bounds");
