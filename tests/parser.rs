@@ -326,3 +326,35 @@ proptest! {
         }
     }
 }
+
+/// Every node's span covers whole groups: its text has balanced braces. Corrections are
+/// spliced into the printed text by these spans, so a span that stops inside `^{-12}` would
+/// splice broken LaTeX.
+#[test]
+fn every_span_covers_whole_groups() {
+    let mut programs = Program::defaults();
+    let extra =
+        "$$s = \\left(1 + 10^{-12}\\right) \\frac{s^*}{\\tau \\gamma} + s^{2} \\tau_{\\alpha}^{1/2} \\tag{x}$$\n";
+    let doc = derivcheck::read::document::read(extra, "x.md", false, nt()).unwrap();
+    programs.push(Program::new(doc, nt().clone()));
+    let mut n = 0;
+    for p in &programs {
+        for c in &p.equations {
+            for ch in &c.chains {
+                let sides = std::iter::once(ch.lhs.as_ref().ok()).chain(ch.steps.iter().map(|s| s.2.as_ref().ok()));
+                for side in sides.flatten() {
+                    side.expr.walk(&mut |e| {
+                        let text = p.source(e.span);
+                        let depth = text.chars().try_fold(0i32, |d, ch| {
+                            let d = d + i32::from(ch == '{') - i32::from(ch == '}');
+                            (d >= 0).then_some(d)
+                        });
+                        assert_eq!(depth, Some(0), "{}: `{text}`", c.id);
+                        n += 1;
+                    });
+                }
+            }
+        }
+    }
+    assert!(n > 500, "{n}");
+}

@@ -354,7 +354,8 @@ impl<'a> Parser<'a> {
         while self.is(&Tok::Caret) {
             let caret = self.bump().span;
             let e = self.exponent(caret)?;
-            let span = a.span.join(e.span);
+            // To the last token read: a braced exponent's `}` belongs to the power.
+            let span = a.span.join(Span { start: e.span.start, end: self.prev_end() });
             a = Expr::new(Kind::Pow(Box::new(a), Box::new(e)), span);
         }
         Ok(a)
