@@ -1,0 +1,216 @@
+//! Bounds tested both ways: each bounds the error it is meant to bound, and is not much
+//! larger than that error. A loose bound passes every soundness test and lets small errata
+//! through, so each has a test that fails when it is inflated (issue 12, class 1).
+//!
+//! - The residual of a line is |L − R| / (S_L + S_R), with S the rounding scales the
+//!   evaluator propagates (README, "Residuals"). The scale rules are pinned exactly: lines
+//!   with a planted relative error δ have a residual of δ/k with k derived by hand from the
+//!   rules, and a planted error just above / below the tolerance fails / holds.
+//! - The analytic path's rounding scales are reached by its actual difference from the dual
+//!   path, per field and direction; Richardson's error estimate is reached by its actual
+//!   error; the null-surface slack of the unit normal is exactly the first-order change of
+//!   the Minkowski square under perturbations within the stated uncertainty.
+
+use derivcheck::check::agreement::{AGREEMENT_ULPS, FD_ESTIMATE_TRUST};
+use derivcheck::check::lines::tolerance;
+use derivcheck::check::program::Program;
+use derivcheck::check::samples::Samples;
+use derivcheck::check::sampling::{SceneOptions, random_points, random_scene, rng};
+use derivcheck::check::verify::{EquationReport, Report, Verdict, fresh_samples, verify_program};
+use derivcheck::diff::{analytic, dual, fd};
+use derivcheck::error::NormalError;
+use derivcheck::model::FIELD_NAMES;
+use derivcheck::model::normal::{SQUARE_ROUNDING_ULPS, covariant_unit_normal};
+use derivcheck::read::{Notation, document};
+use std::sync::OnceLock;
+
+const EPS: f64 = f64::EPSILON;
+
+/// δ as the document prints it (a plain decimal), and the value the reader takes from it.
+fn decimal(delta: f64) -> (String, f64) {
+    let text = format!("{delta:.30}").trim_end_matches('0').to_string();
+    let value = text.parse().unwrap();
+    (text, value)
+}
+
+fn samples() -> &'static (Samples, Samples) {
+    static S: OnceLock<(Samples, Samples)> = OnceLock::new();
+    S.get_or_init(|| (Samples::random(3, 8, 4), fresh_samples(3, 8)))
+}
+
+fn report(text: &str) -> Report {
+    let nt = Notation::default_notation();
+    let doc = document::read(text, "t.md", false, &nt).unwrap();
+    let (s, f) = samples();
+    verify_program(&Program::new(doc, nt), s, f)
+}
+
+fn equation<'a>(r: &'a Report, id: &str) -> &'a EquationReport {
+    r.equation(id).unwrap_or_else(|| panic!("no equation {id}"))
+}
+
+/// (premise, left side, right side with `D` standing for the planted 1 + δ, and the residual
+/// as a function of δ derived from the scale rules).
+type Calibration = (&'static str, &'static str, &'static str, fn(f64) -> f64);
+
+/// The scale rules (eval::num): a leaf or constant x has scale |x|; a sum adds its terms'
+/// scales; a product ab has s_a|b| + |a|s_b; f(a) has |f'(a)| s_a + |f(a)|; a derivative
+/// part ∂f of a·b has s(∂a)|b| + |∂a|s_b + s_a|∂b| + |a|s(∂b), of f(a) |f'|s(∂a) +
+/// |f''∂a| s_a + |f'∂a|. Tensors (eval::tensor): a component's scale is the sum of the
+/// products of the factors' scales contracted into it, a sum adds them.
+const CALIBRATIONS: [Calibration; 5] = [
+    // s = D s*/(τγ): τγ has 2|τγ|, its reciprocal 2/|τγ| + 1/|τγ|, the quotient 4|s|,
+    // D·(...) 4D|s| + D|s|; the left side |s|. Residual δ|s| / (|s| + 5D|s|).
+    ("bulk", "s", "D \\frac{s^*}{\\tau \\gamma}", |d| d / (6.0 + 5.0 * d)),
+    // ∂τ(τ²): the part of τ² is |2|·|τ| + |2τ| = 4|τ|; 2τD: 4D|τ| + 2D|τ|; δ·2|τ| / (10|τ| + ...).
+    ("bulk", "\\frac{\\partial}{\\partial \\tau} \\left(\\tau^2\\right)", "2 \\tau D", |d| 2.0 * d / (10.0 + 6.0 * d)),
+    // √(τ²): τ² has 3τ², the root (1/(2|τ|))·3τ² + |τ| = 2.5|τ|; D·(...) 3.5D|τ|.
+    ("bulk", "\\tau", "D \\sqrt{\\tau^2}", |d| d / (4.5 + 3.5 * d)),
+    // A sum: τ + γ has τ + γ; D(γ + τ) has 2D(τ + γ).
+    ("bulk", "\\tau + \\gamma", "D \\left(\\gamma + \\tau\\right)", |d| d / (3.0 + 2.0 * d)),
+    // A contraction: g_{μν}g^{μν} sums four products of scale 1: 4; 4D: 4D.
+    ("tensor", "g_{\\mu\\nu} g^{\\mu\\nu}", "4 D", |d| 4.0 * d / (8.0 + 4.0 * d)),
+];
+
+fn planted(premise: &str, lhs: &str, rhs: &str, delta_text: &str, id: &str) -> String {
+    let rhs = rhs.replace('D', &format!("\\left(1 + {delta_text}\\right)"));
+    format!("<!-- derivcheck: premise = {premise} -->\n$${lhs} = {rhs} \\tag{{{id}}}$$\n")
+}
+
+/// Each rule's residual is what the rules say, to within the rounding the tolerance
+/// allows: a scale inflated or deflated by any factor moves it off.
+#[test]
+fn residuals_of_planted_errors_follow_the_scale_rules() {
+    let (text, delta) = decimal(1e-9);
+    for (k, (premise, lhs, rhs, expected)) in CALIBRATIONS.iter().enumerate() {
+        let r = report(&planted(premise, lhs, rhs, &text, &format!("c{k}")));
+        let e = equation(&r, &format!("c{k}"));
+        let got = e.lines[0].max_rel_residual;
+        let want = expected(delta);
+        assert!((got - want).abs() <= tolerance(), "{lhs} = {rhs}: residual {got:e}, the rules give {want:e}");
+    }
+}
+
+/// The rank-2 projector Δ^μ_μ: Δ^{μν} = g^{μν} − u^μu^ν lowered through the metric has
+/// trace scale Σ_μ (1 + |u^μ u_μ|) = 4 + (2γ² − 1) in both metrics; the worst sample is the
+/// one with the smallest γ.
+#[test]
+fn a_defined_tensor_raised_and_lowered_follows_the_scale_rules() {
+    let (text, delta) = decimal(1e-9);
+    let r = report(&planted("tensor", "\\Delta^\\mu_\\mu", "3 D", &text, "t"));
+    let got = equation(&r, "t").lines[0].max_rel_residual;
+    let gamma = samples().0.projector.iter().map(|c| c.gamma).fold(f64::INFINITY, f64::min);
+    let want = 3.0 * delta / (3.0 + 2.0 * gamma * gamma + 3.0 * (1.0 + delta));
+    assert!((got - want).abs() <= tolerance(), "residual {got:e}, the rules give {want:e} (γ_min = {gamma})");
+}
+
+/// The tolerance decides: a planted error twice the tolerance fails, half of it holds (in
+/// a sum, a product, a quotient and a contraction).
+#[test]
+fn an_error_just_above_the_tolerance_fails_and_just_below_holds() {
+    for (premise, lhs, rhs, expected) in &CALIBRATIONS {
+        // δ for a residual of `factor` tolerances, from the rule's k (δ/k to first order).
+        let k_rule = 1e-9 / expected(1e-9);
+        for (factor, verdict) in [(2.0, Verdict::Fails), (0.5, Verdict::Holds)] {
+            let (text, _) = decimal(factor * k_rule * tolerance());
+            let r = report(&planted(premise, lhs, rhs, &text, "e"));
+            let e = equation(&r, "e");
+            assert_eq!(e.verdict, verdict, "{lhs} = {rhs} with δ = {text}: residual {:e}", e.lines[0].max_rel_residual);
+        }
+    }
+}
+
+fn quantile(mut v: Vec<f64>, p: f64) -> f64 {
+    v.retain(|x| x.is_finite());
+    v.sort_by(f64::total_cmp);
+    v[((v.len() - 1) as f64 * p) as usize]
+}
+
+/// The analytic rounding scales, field by field and direction by direction: the actual
+/// difference from the dual path never exceeds AGREEMENT_ULPS ε times the scale (sound),
+/// and reaches at least ε/8 times it somewhere in ~600 components (not inflated: a term
+/// of the scale grown tenfold where it dominates would leave every difference below).
+/// Measured (seed 5, 150 scenes): the largest differences are 0.28 to 0.63 ε·scale.
+#[test]
+fn analytic_rounding_scales_are_reached_by_the_actual_differences() {
+    let mut r = rng(5);
+    let mut ratios = vec![vec![Vec::new(); 3]; 6];
+    for _ in 0..150 {
+        let scene = random_scene(&mut r, SceneOptions { max_particles: 24, bulk: true, max_speed: 0.95 });
+        for p in random_points(&scene, &mut r, 4) {
+            let (Ok(a), Ok(d)) = (analytic::gradients(&scene, p), dual::gradients(&scene, p)) else { continue };
+            for f in 0..6 {
+                for k in 0..3 {
+                    let diff = (a.result.grads[f][k] - d.grads[f][k]).abs();
+                    if diff > 0.0 {
+                        ratios[f][k].push(diff / (EPS * a.error[f][k]));
+                    }
+                }
+            }
+        }
+    }
+    for (f, per) in ratios.iter().enumerate() {
+        for (k, v) in per.iter().enumerate() {
+            let worst = v.iter().cloned().fold(0.0, f64::max);
+            assert!(v.len() > 200, "{} {k}: {} differences", FIELD_NAMES[f], v.len());
+            assert!(worst <= AGREEMENT_ULPS, "{} {k}: {worst}", FIELD_NAMES[f]);
+            assert!(worst >= 1.0 / 8.0, "{} {k}: the largest difference is {worst} ε·scale", FIELD_NAMES[f]);
+        }
+    }
+}
+
+/// Richardson's estimate both ways with the one factor the checks trust it to
+/// (FD_ESTIMATE_TRUST): the actual error exceeds 10× the estimate nowhere, and reaches a
+/// tenth of it at the 99th percentile (measured 0.47), so an estimate grown tenfold fails.
+#[test]
+fn richardson_estimate_is_reached_by_its_actual_error() {
+    let mut r = rng(5);
+    let mut ratios = Vec::new();
+    for _ in 0..60 {
+        let scene = random_scene(&mut r, SceneOptions { max_particles: 24, bulk: true, max_speed: 0.95 });
+        for p in random_points(&scene, &mut r, 4) {
+            let (Ok(x), Ok(d)) = (fd::richardson(&scene, p), dual::gradients(&scene, p)) else { continue };
+            for f in 0..6 {
+                for k in 0..3 {
+                    ratios.push((x.result.grads[f][k] - d.grads[f][k]).abs() / x.error[f][k]);
+                }
+            }
+        }
+    }
+    assert!(ratios.len() > 2000);
+    assert!(quantile(ratios.clone(), 1.0) <= FD_ESTIMATE_TRUST);
+    let p99 = quantile(ratios, 0.99);
+    assert!(p99 >= 1.0 / FD_ESTIMATE_TRUST, "99th percentile of actual/estimate: {p99}");
+}
+
+/// The null-surface slack is the first-order change of (∂τT)² − (∂xT)² − (∂yT)² when each
+/// component moves within its uncertainty, plus the square's rounding: perturbations
+/// aligned with the gradient's signs reach it, so a surface just outside it has a normal
+/// and one just inside does not.
+#[test]
+fn null_surface_slack_is_the_reachable_change_of_the_square() {
+    let (a, u) = (0.8f64, 1e-6);
+    for b in [0.3f64, -0.5] {
+        let grad_unc = [u, u, 0.0];
+        let slack = 2.0 * (a.abs() + b.abs()) * u + SQUARE_ROUNDING_ULPS * EPS * (a * a + b * b);
+        // The perturbation that reaches it: δτ = −u sign(a), δx = +u sign(b).
+        let moved = [a - u * a.signum(), b + u * b.signum()];
+        let change = (a * a - b * b) - (moved[0] * moved[0] - moved[1] * moved[1]);
+        assert!(change <= slack && change >= 0.99 * (slack - SQUARE_ROUNDING_ULPS * EPS * (a * a + b * b)));
+        for (factor, ok) in [(1.05, true), (0.95, false)] {
+            // The τ component that makes the Minkowski square `factor` × its own slack.
+            let slack_at = |t: f64| 2.0 * (t.abs() + b.abs()) * u + SQUARE_ROUNDING_ULPS * EPS * (t * t + b * b);
+            let mut t = b.abs();
+            for _ in 0..50 {
+                t = (b * b + factor * slack_at(t)).sqrt();
+            }
+            let (grad, s) = ([t, b, 0.0], slack_at(t));
+            let m2 = t * t - b * b;
+            let r = covariant_unit_normal(grad, grad_unc);
+            assert_eq!(r.is_ok(), ok, "square {m2:e} against slack {s:e}: {r:?}");
+            if !ok {
+                assert!(matches!(r, Err(NormalError::NullSurface { .. })));
+            }
+        }
+    }
+}
