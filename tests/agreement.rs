@@ -155,3 +155,37 @@ fn a_second_order_dual_takes_the_general_path_and_agrees() {
     // A wrong second derivative would leave a constant error: the ratio would tend to 1.
     assert!(e2 < e1 / 3.0, "{e1:e} {e2:e} (T'' = {})", x.T.v2);
 }
+
+/// The agreement bounds decide, both ways: moving a method's result to 1.5× its bound from
+/// the dual one is reported (with everything a reader needs to reproduce it), to 0.5× not.
+#[test]
+fn a_disagreement_is_reported_beyond_the_bound_and_not_within() {
+    use derivcheck::check::agreement::{FD_ESTIMATE_TRUST, rounding_bound};
+    let scene = relativistic_scene();
+    let p = [2.75, 0.1, 0.2];
+    let w = with_fault(&scene, p, Fault::None);
+    assert!(disagreements(&scene, p, &w).is_empty());
+    let (f, k) = (0, 1); // ∂T/∂x
+    let rounding = rounding_bound(w.analytic.error[f][k]);
+    let bounds = [("analytic", rounding), ("fd", FD_ESTIMATE_TRUST * w.fd.error[f][k] + rounding)];
+    for (method, bound) in bounds {
+        assert!(bound > 0.0 && bound < 1e-3 * w.dual.grads[f][k].abs(), "{method}: {bound:e}");
+        for (factor, reported) in [(1.5, true), (0.5, false)] {
+            let mut moved = w;
+            let target = if method == "analytic" { &mut moved.analytic } else { &mut moved.fd };
+            target.result.grads[f][k] = w.dual.grads[f][k] + factor * bound;
+            let d = disagreements(&scene, p, &moved);
+            assert_eq!(
+                d.iter().any(|x| x.method == method && x.field == "T" && x.component == "d_x"),
+                reported,
+                "{method} at {factor}× its bound: {d:?}"
+            );
+            if reported {
+                let text = d[0].to_string();
+                for part in ["T d_x", method, "allowed", "tau0"] {
+                    assert!(text.contains(part), "`{part}` missing from: {text}");
+                }
+            }
+        }
+    }
+}

@@ -96,3 +96,67 @@ fn the_sampling_ranges_are_the_promised_ones() {
         assert!((0.5..1.5).contains(&p.nu));
     }
 }
+
+mod evaluation {
+    //! The evaluator's rules that no excerpt equation reaches: nested and circular
+    //! definitions, a dot between scalars, a second derivative of a tuple, the messages.
+    use derivcheck::check::program::Program;
+    use derivcheck::check::samples::Samples;
+    use derivcheck::check::verify::{Report, Verdict, fresh_samples, verify_program};
+    use derivcheck::read::{Notation, document};
+
+    fn run(text: &str, nt: Notation) -> Report {
+        let doc = document::read(text, "e.md", false, &nt).unwrap();
+        verify_program(&Program::new(doc, nt), &Samples::random(2, 4, 2), &fresh_samples(2, 4))
+    }
+
+    fn verdict_and_reason(r: &Report, id: &str) -> (Verdict, String) {
+        let e = r.equation(id).unwrap();
+        (e.verdict, e.reason.clone().unwrap_or_default())
+    }
+
+    /// a := b := … := q := s: nine nested definitions are evaluated, and used many times in
+    /// one line; a definition that refers to itself is reported as a circle.
+    #[test]
+    fn nested_definitions_are_evaluated_and_a_circle_is_named() {
+        let mut nt = Notation::default_notation();
+        let mut text = String::from("<!-- derivcheck: premise = bulk -->\n");
+        let names = ["a", "b", "d", "e", "f", "k", "m", "p", "q"];
+        for (k, name) in names.iter().enumerate() {
+            nt.definitions.insert(name.to_string(), format!("d{k}"));
+            let next = names.get(k + 1).copied().unwrap_or("s");
+            text += &format!("$${name} = {next} \\tag{{d{k}}}$$\n");
+        }
+        text += &format!("$${} = s^{{11}} \\tag{{many}}$$\n", [names[0]; 11].join(" "));
+        let r = run(&text, nt.clone());
+        assert_eq!(verdict_and_reason(&r, "d0").0, Verdict::Holds, "{:?}", verdict_and_reason(&r, "d0"));
+        assert_eq!(verdict_and_reason(&r, "many").0, Verdict::Holds, "{:?}", verdict_and_reason(&r, "many"));
+        nt.definitions.insert("a".into(), "loop".into());
+        let r = run("<!-- derivcheck: premise = bulk -->\n$$a = 2 a \\tag{loop}$$\n", nt);
+        let (v, why) = verdict_and_reason(&r, "loop");
+        assert!(v == Verdict::NotCheckable && why.contains("in a circle"), "{v:?}: {why}");
+    }
+
+    #[test]
+    fn a_dot_between_scalars_is_their_product() {
+        let r = run(
+            "<!-- derivcheck: premise = bulk -->\n$$s \\cdot \\tau = \\tau s \\tag{g}$$\n",
+            Notation::default_notation(),
+        );
+        assert_eq!(verdict_and_reason(&r, "g").0, Verdict::Holds);
+    }
+
+    /// A derivative of a tuple one of whose entries is already a derivative is a second
+    /// derivative, whichever entry it is; the reason names it.
+    #[test]
+    fn a_second_derivative_in_either_entry_of_a_tuple_is_not_checkable() {
+        for tuple in ["\\frac{\\partial s}{\\partial x}, s", "s, \\frac{\\partial s}{\\partial x}"] {
+            let text = format!(
+                "<!-- derivcheck: premise = bulk -->\n$$\\frac{{\\partial}}{{\\partial x}} \\left({tuple}\\right) = \\left(0, 0\\right) \\tag{{g}}$$\n"
+            );
+            let r = run(&text, Notation::default_notation());
+            let (v, why) = verdict_and_reason(&r, "g");
+            assert!(v == Verdict::NotCheckable && why.contains("differentiates once"), "{tuple}: {v:?}: {why}");
+        }
+    }
+}

@@ -159,3 +159,25 @@ fn particle_factors_and_starred_spellings_in_corrections() {
         .collect();
     assert!(described.iter().any(|d| d.ends_with("by s_\\alpha^*")), "{described:?}");
 }
+
+/// A normal's components are matched to the names the notation declares, in order: printed
+/// in another order they are not checkable, and the reason names the component.
+#[test]
+fn a_normal_with_its_components_out_of_order_is_named() {
+    let rows = |a: &str, b: &str| {
+        format!(
+            "$$\\begin{{aligned}}(n_\\tau)_\\alpha &= c_\\alpha \\frac{{\\partial T_\\alpha}}{{\\partial \\tau}} \\\\ ({a})_\\alpha &= c_\\alpha \\frac{{\\partial T_\\alpha}}{{\\partial x}} \\\\ ({b})_\\alpha &= c_\\alpha \\frac{{\\partial T_\\alpha}}{{\\partial y}}\\end{{aligned}}\\tag{{307}}$$\n\n$$c_\\alpha = \\frac{{1}}{{\\sqrt{{\\left(\\frac{{\\partial T_\\alpha}}{{\\partial \\tau}}\\right)^2 + \\left(\\frac{{\\partial T_\\alpha}}{{\\partial x}}\\right)^2 + \\left(\\frac{{\\partial T_\\alpha}}{{\\partial y}}\\right)^2}}}}\\tag{{308}}$$\n"
+        )
+    };
+    let nt = Notation::default_notation();
+    for (a, b, verdict) in [("n_x", "n_y", Verdict::Holds), ("n_y", "n_x", Verdict::NotCheckable)] {
+        let doc = document::read(&rows(a, b), "n.md", false, &nt).unwrap();
+        let r = verify_program(&Program::new(doc, nt.clone()), &Samples::random(4, 8, 4), &fresh_samples(4, 8));
+        let e = r.equation("307").unwrap();
+        assert_eq!(e.verdict, verdict, "{a}, {b}: {:?}", e.reason);
+        if verdict == Verdict::NotCheckable {
+            let why = e.reason.as_deref().unwrap_or_default();
+            assert!(why.contains("`(n_y)_\\alpha` where the notation names `(n_x)_\\alpha`"), "{why}");
+        }
+    }
+}

@@ -280,3 +280,19 @@ fn the_default_command_is_verify() {
     assert_eq!(code, 0);
     assert!(out.contains("equation") && out.contains("313"), "{out}");
 }
+
+/// Corrections are searched for the lines that fail, never for a line that holds or for a
+/// side claim (the search would find edits that leave a holding line holding).
+#[test]
+fn corrections_are_proposed_only_for_failing_lines() {
+    let (_, r) = report();
+    let mut n = 0;
+    for e in &r.equations {
+        for c in &e.corrections {
+            let failing = e.lines.iter().any(|l| l.index == c.line && !l.side_claim && l.checkable && !l.holds);
+            assert!(failing, "Eq. {}: a correction of line {} ({:?}), which does not fail", e.id, c.line, c.edits);
+            n += 1;
+        }
+    }
+    assert!(n >= 10, "{n}");
+}
