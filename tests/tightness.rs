@@ -28,7 +28,10 @@ const EPS: f64 = f64::EPSILON;
 
 /// δ as the document prints it (a plain decimal), and the value the reader takes from it.
 fn decimal(delta: f64) -> (String, f64) {
-    let text = format!("{delta:.30}").trim_end_matches('0').to_string();
+    let mut text = format!("{delta:.30}").trim_end_matches('0').to_string();
+    if text.ends_with('.') {
+        text.push('0');
+    }
     let value = text.parse().unwrap();
     (text, value)
 }
@@ -212,5 +215,82 @@ fn null_surface_slack_is_the_reachable_change_of_the_square() {
                 assert!(matches!(r, Err(NormalError::NullSurface { .. })));
             }
         }
+    }
+}
+
+/// The normal's properties are judged against the verdict tolerance widened by ∇T's own
+/// relative rounding (a unit normal c∇T carries it into every n·t): tol = tolerance ×
+/// Σ_k scale(∂_kT)/|∇T| (≥ 1, since each scale includes |∂_kT|; measured ≥ 48 here). A planted error δ in n_τ gives n·t = δ n_τ t_τ, so the δ
+/// predicted to reach the tolerance at the worst sample decides the verdict: 1.1× fails,
+/// 0.9× holds.
+#[test]
+fn a_planted_error_in_the_normal_is_judged_by_the_widened_tolerance() {
+    use derivcheck::check::normal::tangents;
+    let text = |delta: &str| {
+        format!(
+            "$$\\begin{{aligned}}(n_\\tau)_\\alpha &= \\left(1 + {delta}\\right) c_\\alpha \\frac{{\\partial T_\\alpha}}{{\\partial \\tau}} \\\\ (n_x)_\\alpha &= c_\\alpha \\frac{{\\partial T_\\alpha}}{{\\partial x}} \\\\ (n_y)_\\alpha &= c_\\alpha \\frac{{\\partial T_\\alpha}}{{\\partial y}}\\end{{aligned}}\\tag{{307}}$$\n\n$$c_\\alpha = \\frac{{1}}{{\\sqrt{{\\left(\\frac{{\\partial T_\\alpha}}{{\\partial \\tau}}\\right)^2 + \\left(\\frac{{\\partial T_\\alpha}}{{\\partial x}}\\right)^2 + \\left(\\frac{{\\partial T_\\alpha}}{{\\partial y}}\\right)^2}}}}\\tag{{308}}$$\n"
+        )
+    };
+    let (s, _) = samples();
+    // The predicted residual per unit δ, in tolerances, at the worst sample.
+    let per_delta = s
+        .ideal
+        .iter()
+        .chain(&s.bulk)
+        .map(|x| {
+            let grad = x.sample.fields.grads[0];
+            let norm = grad.iter().map(|g| g * g).sum::<f64>().sqrt();
+            let tol = tolerance() * x.sample.rounding[0].iter().sum::<f64>() / norm;
+            tangents(grad).iter().map(|t| (grad[0] / norm * t[0]).abs() / tol).fold(0.0, f64::max)
+        })
+        .fold(0.0, f64::max);
+    for (factor, verdict) in [(0.0, Verdict::Holds), (1.1, Verdict::Fails), (0.9, Verdict::Holds)] {
+        let (delta, _) = decimal(factor / per_delta);
+        let r = report(&text(&delta));
+        let e = equation(&r, "307");
+        assert_eq!(e.verdict, verdict, "δ = {delta} ({factor} tolerances): {:?}", e.max_rel_residual);
+    }
+}
+
+/// Samples where ∇T is zero or its square overflows have no normal: they are left out of
+/// the normal's checks (a zero norm would make their tolerance infinite).
+#[test]
+fn samples_without_a_normal_are_left_out() {
+    use derivcheck::check::normal::prepare;
+    let (s, _) = samples();
+    let base = &s.ideal[0];
+    assert_eq!(prepare(&[base]).len(), 1);
+    for grad in [[0.0; 3], [1e200, 0.0, 0.0]] {
+        let mut x = base.clone();
+        x.sample.fields.grads[0] = grad;
+        assert!(prepare(&[&x]).is_empty(), "{grad:?}");
+    }
+}
+
+/// The fixed stencils' estimates are a priori (derivatives of order |f|/L^k), orders of
+/// magnitude rather than bounds (README): their median ratio to the actual error lies within
+/// two decades of 1 on either side (measured 1.7e-2 central, 3.7e-2 five-point), so an
+/// estimate grown or shrunk a hundredfold is seen.
+#[test]
+fn fixed_stencil_estimates_are_right_in_order_of_magnitude() {
+    let mut r = rng(5);
+    let (mut central, mut five) = (Vec::new(), Vec::new());
+    for _ in 0..40 {
+        let scene = random_scene(&mut r, SceneOptions { max_particles: 24, bulk: true, max_speed: 0.95 });
+        for p in random_points(&scene, &mut r, 4) {
+            let Ok(d) = dual::gradients(&scene, p) else { continue };
+            for (out, est) in [(&mut central, fd::central(&scene, p)), (&mut five, fd::five_point(&scene, p))] {
+                let Ok(x) = est else { continue };
+                for f in 0..6 {
+                    for k in 0..3 {
+                        out.push((x.result.grads[f][k] - d.grads[f][k]).abs() / x.error[f][k]);
+                    }
+                }
+            }
+        }
+    }
+    for (name, v) in [("central", central), ("five-point", five)] {
+        let median = quantile(v, 0.5);
+        assert!((1e-2..=1e2).contains(&median), "{name}: median actual/estimate {median:e}");
     }
 }

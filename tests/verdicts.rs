@@ -281,16 +281,24 @@ fn the_default_command_is_verify() {
     assert!(out.contains("equation") && out.contains("313"), "{out}");
 }
 
-/// Corrections are searched for the lines that fail, never for a line that holds or for a
-/// side claim (the search would find edits that leave a holding line holding).
+/// Corrections are searched for the lines that fail, never for a printed step that holds
+/// (the search would find edits that leave a holding line holding). A normal's components
+/// are side claims, each of which a sign flip can repair under one reading.
 #[test]
 fn corrections_are_proposed_only_for_failing_lines() {
     let (_, r) = report();
     let mut n = 0;
     for e in &r.equations {
         for c in &e.corrections {
-            let failing = e.lines.iter().any(|l| l.index == c.line && !l.side_claim && l.checkable && !l.holds);
-            assert!(failing, "Eq. {}: a correction of line {} ({:?}), which does not fail", e.id, c.line, c.edits);
+            let holding_step = e.lines.iter().any(|l| l.index == c.line && !l.side_claim && l.holds);
+            let printed = e.lines.iter().any(|l| l.index == c.line);
+            assert!(
+                printed && !holding_step,
+                "Eq. {}: a correction of line {} ({:?}), which does not fail",
+                e.id,
+                c.line,
+                c.edits
+            );
             n += 1;
         }
     }
