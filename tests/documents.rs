@@ -181,3 +181,23 @@ fn a_normal_with_its_components_out_of_order_is_named() {
         }
     }
 }
+
+/// A failing side claim (an `\underbrace`) in a step that holds: the equation fails at that
+/// line, the worst sample is the side claim's (not the holding step's, which shares its line
+/// number), and no correction is searched for it (multiplying by τ would make it hold).
+#[test]
+fn a_failing_side_claim_is_reported_with_its_own_worst_sample_and_not_corrected() {
+    let text =
+        "<!-- derivcheck: premise = bulk -->\n$$s = \\underbrace{\\frac{s^*}{\\tau \\gamma}}_{= \\tau s} \\tag{u}$$\n";
+    let nt = Notation::default_notation();
+    let doc = document::read(text, "u.md", false, &nt).unwrap();
+    let r = verify_program(&Program::new(doc, nt), &Samples::random(4, 8, 4), &fresh_samples(4, 8));
+    let e = r.equation("u").unwrap();
+    assert_eq!((e.verdict, e.enters), (Verdict::Fails, Some(1)));
+    assert!(e.lines.iter().any(|l| l.side_claim && !l.holds) && e.lines.iter().any(|l| !l.side_claim && l.holds));
+    assert!(e.corrections.is_empty(), "{:?}", e.corrections);
+    let w = e.worst.as_ref().expect("a worst sample");
+    assert!(w.rel_residual > 0.1, "{}", w.rel_residual);
+    let shown = derivcheck::report::text::render(&r);
+    assert!(shown.contains("reported, not corrected"), "{shown}");
+}

@@ -74,14 +74,15 @@ pub fn check(
         return;
     }
     for (l, o) in lines.iter().zip(&outcomes) {
-        if l.side_claim || o.holds() || matches!(o, Outcome::Unsupported(_)) {
+        if !needs_correction(l, o) {
             continue;
         }
         for edits in search(l, p, samples).into_iter().take(4) {
             r.corrections.push(correction(l, p, c, &edits, fresh));
         }
     }
-    let entering = lines.iter().zip(&outcomes).find(|(l, _)| Some(l.index) == r.enters);
+    // A side claim shares its step's line number: the failing one of them.
+    let entering = lines.iter().zip(&outcomes).find(|(l, o)| Some(l.index) == r.enters && !o.holds());
     if let Some((l, Outcome::Residual(rel, at))) = entering {
         let s = samples[*at];
         let point = s.point;
@@ -98,6 +99,13 @@ pub fn check(
             shrunk_toml: small.to_toml(),
         });
     }
+}
+
+/// A printed step that fails is searched for corrections; a side claim is reported, not
+/// corrected (its edits would rewrite the printed step it sits in). Searching a line that
+/// holds or cannot be evaluated finds nothing new: skipping it only saves time.
+fn needs_correction(l: &Line, o: &Outcome) -> bool {
+    !l.side_claim && !o.holds() && !matches!(o, Outcome::Unsupported(_))
 }
 
 /// Edit sets under which the line holds: single edits first, pairs only where none works.

@@ -154,7 +154,7 @@ pub fn candidates(line: &Expr, text: &str, nt: &Notation) -> Vec<Edit> {
         out.push(Edit::FlipSign(s.clone()));
         if let Some(p) = &s.sum {
             let Kind::Sum(ts) = &node(line, p).kind else { unreachable!() };
-            if ts.len() > 1 {
+            if can_drop_from(ts.len()) {
                 out.push(Edit::Drop(s.clone()));
             }
         }
@@ -169,10 +169,22 @@ pub fn candidates(line: &Expr, text: &str, nt: &Notation) -> Vec<Edit> {
     }
     let mut path = Vec::new();
     strips(line, &mut path, &mut out);
-    if crate::check::program::has_gradient_in_sum(line) && nt.gradient.alternative.is_some() {
+    if offers_particle_gradient(line, nt) {
         out.push(Edit::ParticleGradient);
     }
     out
+}
+
+/// A term can be dropped from a sum of more than one (`apply` keeps a one-term sum whole,
+/// so offering it there would only add an identity edit to the search).
+fn can_drop_from(terms: usize) -> bool {
+    terms > 1
+}
+
+/// The particle-position reading is an edit where a ∇ sits in a sum and the notation names
+/// the alternative (elsewhere it changes nothing: an identity edit, only time).
+fn offers_particle_gradient(line: &Expr, nt: &Notation) -> bool {
+    crate::check::program::has_gradient_in_sum(line) && nt.gradient.alternative.is_some()
 }
 
 fn strips(e: &Expr, path: &mut Path, out: &mut Vec<Edit>) {

@@ -64,8 +64,10 @@ pub fn prepare<'a>(samples: &[&'a SphSample]) -> Vec<NormalSample<'a>> {
             let q = s.point;
             let rp = [q[0], cs * q[1] - sn * q[2], sn * q[1] + cs * q[2]];
             let rotated = Sample::new(Arc::new(s.scene.rotated(ROTATION_ANGLE)), rp).ok()?;
+            // ∇T's relative rounding enters every n·t; it is ≥ 1 (each scale includes
+            // |∂_kT|), so it also covers the rounding of n·t itself.
             let rounding: f64 = s.sample.rounding[0].iter().sum();
-            Some(NormalSample { sample: s, rotated, grad, tol: tolerance() * (1.0 + rounding / norm) })
+            Some(NormalSample { sample: s, rotated, grad, tol: tolerance() * rounding / norm })
         })
         .collect()
 }

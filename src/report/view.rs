@@ -91,7 +91,13 @@ pub fn equation(e: &EquationReport) -> EquationView {
         facts.push(format!("the error enters at line {k}"));
     }
     if e.corrections.is_empty() && e.verdict == Verdict::Fails {
-        facts.push("no single edit or pair of edits of the printed form makes it hold".into());
+        // Only printed steps are searched (check::chain): say so where a side claim fails.
+        let failing_step = e.lines.iter().any(|l| l.checkable && !l.holds && !l.side_claim);
+        facts.push(if failing_step {
+            "no single edit or pair of edits of the printed form makes it hold".into()
+        } else {
+            "a failing side claim (\\underbrace) is reported, not corrected: its edits would rewrite the step it sits in".into()
+        });
     }
     if let Some(pg) = e.particle_gradient {
         facts.push(format!("with ∇ inside the sums read as ∂/∂r_i (particle position): {}", pg.word()));
