@@ -61,7 +61,7 @@ type Calibration = (&'static str, &'static str, &'static str, fn(f64) -> f64);
 /// part ∂f of a·b has s(∂a)|b| + |∂a|s_b + s_a|∂b| + |a|s(∂b), of f(a) |f'|s(∂a) +
 /// |f''∂a| s_a + |f'∂a|. Tensors (eval::tensor): a component's scale is the sum of the
 /// products of the factors' scales contracted into it, a sum adds them.
-const CALIBRATIONS: [Calibration; 5] = [
+const CALIBRATIONS: [Calibration; 8] = [
     // s = D s*/(τγ): τγ has 2|τγ|, its reciprocal 2/|τγ| + 1/|τγ|, the quotient 4|s|,
     // D·(...) 4D|s| + D|s|; the left side |s|. Residual δ|s| / (|s| + 5D|s|).
     ("bulk", "s", "D \\frac{s^*}{\\tau \\gamma}", |d| d / (6.0 + 5.0 * d)),
@@ -73,6 +73,14 @@ const CALIBRATIONS: [Calibration; 5] = [
     ("bulk", "\\tau + \\gamma", "D \\left(\\gamma + \\tau\\right)", |d| d / (3.0 + 2.0 * d)),
     // A contraction: g_{μν}g^{μν} sums four products of scale 1: 4; 4D: 4D.
     ("tensor", "g_{\\mu\\nu} g^{\\mu\\nu}", "4 D", |d| 4.0 * d / (8.0 + 4.0 * d)),
+    // |τ|: 1·|τ| + |τ|; Dτ: 2D|τ|.
+    ("bulk", "|\\tau|", "D \\tau", |d| d / (4.0 + 2.0 * d)),
+    // A fractional power: τ^{3/2} has (3/2 + 1)|τ^{3/2}|; τ√τ: |τ|^{3/2}(1 + 3/2), D·(...) 3.5D.
+    ("bulk", "\\tau^{3/2}", "D \\tau \\sqrt{\\tau}", |d| d / (6.0 + 3.5 * d)),
+    // The product rule on the parts: ∂τ(τ·τ) has 0 + 1·|τ| + |τ|·1 + 0 = 2|τ|; 2τD 6D|τ|.
+    ("bulk", "\\frac{\\partial}{\\partial \\tau} \\left(\\tau \\tau\\right)", "2 \\tau D", |d| {
+        2.0 * d / (8.0 + 6.0 * d)
+    }),
 ];
 
 fn planted(premise: &str, lhs: &str, rhs: &str, delta_text: &str, id: &str) -> String {
