@@ -160,3 +160,83 @@ mod evaluation {
         }
     }
 }
+
+mod num_rules {
+    //! The evaluator's number, operation by operation: values, dual parts and scales exactly,
+    //! and the points where an operation is undefined (kinks, 0 to a negative power).
+    use derivcheck::eval::{Num, Val, num::relative_residual};
+
+    fn n(v: f64, d: [f64; 3], sv: f64, sd: [f64; 3]) -> Num {
+        Num { v, d, sv, sd, exact: true }
+    }
+
+    #[test]
+    fn sums_and_products_carry_parts_and_scales() {
+        let a = n(2.0, [1.0, -1.0, 0.5], 3.0, [0.5, 0.25, 0.0]);
+        let b = n(-4.0, [0.0, 2.0, -1.0], 5.0, [1.0, 0.0, 2.0]);
+        let s = a.add(&b);
+        assert_eq!((s.v, s.d, s.sv, s.sd), (-2.0, [1.0, 1.0, -0.5], 8.0, [1.5, 0.25, 2.0]));
+        let p = a.mul(&b);
+        assert_eq!(p.v, -8.0);
+        assert_eq!(p.d, [-4.0, 8.0, -4.0]);
+        assert_eq!(p.sv, 3.0 * 4.0 + 2.0 * 5.0);
+        // sd = sd_a|b| + |d_a| sv_b + sv_a |d_b| + |a| sd_b
+        assert_eq!(p.sd, [0.5 * 4.0 + 5.0 + 0.0 + 2.0, 0.25 * 4.0 + 5.0 + 6.0 + 0.0, 0.0 + 2.5 + 3.0 + 4.0]);
+        let m = a.neg();
+        assert_eq!((m.v, m.d, m.sv, m.sd), (-2.0, [-1.0, 1.0, -0.5], 3.0, [0.5, 0.25, 0.0]));
+        assert!(!a.add(&Num { exact: false, ..b }).exact && !a.mul(&Num { exact: false, ..b }).exact);
+    }
+
+    #[test]
+    fn functions_carry_the_chain_rule_on_parts_and_scales() {
+        let x = n(2.0, [1.0, 0.0, -2.0], 2.0, [0.0, 1.0, 0.0]);
+        // f = x², f' = 4, f'' = 2.
+        let f = x.powf(2.0).unwrap();
+        assert_eq!((f.v, f.d, f.sv), (4.0, [4.0, 0.0, -8.0], 4.0 * 2.0 + 4.0));
+        // sd = |f'| sd + |f'' d| sv + |f' d|
+        assert_eq!(f.sd, [0.0 + 2.0 * 2.0 + 4.0, 4.0, 8.0 + 8.0]);
+        let r = x.recip();
+        assert_eq!((r.v, r.d, r.sv), (0.5, [-0.25, 0.0, 0.5], 0.25 * 2.0 + 0.5));
+        let h = x.powf(0.5).unwrap();
+        assert!((h.v - 2f64.sqrt()).abs() < 1e-15 && (h.d[0] - 0.5 / 2f64.sqrt()).abs() < 1e-15);
+        assert_eq!(x.powf(1.0).unwrap(), x);
+        let c = x.powf(0.0).unwrap();
+        assert_eq!((c.v, c.d), (1.0, [0.0; 3]));
+        let inv = x.powf(-1.0).unwrap();
+        assert_eq!((inv.v, inv.d), (0.5, [-0.25, 0.0, 0.5]));
+    }
+
+    #[test]
+    fn undefined_points_are_none_and_flat_zeros_are_defined() {
+        let zero_moving = n(0.0, [1.0, 0.0, 0.0], 0.0, [0.0; 3]);
+        let zero_flat = n(0.0, [0.0; 3], 0.0, [0.0; 3]);
+        assert!(zero_moving.abs().is_none(), "|x| at a kink");
+        assert_eq!(zero_flat.abs(), Some(zero_flat));
+        assert_eq!(n(-3.0, [1.0, 2.0, 0.0], 3.0, [0.0; 3]).abs().unwrap().d, [-1.0, -2.0, 0.0]);
+        assert!(zero_flat.powf(-2.0).is_none(), "0 to a negative power");
+        assert!(n(-1.0, [0.0; 3], 1.0, [0.0; 3]).powf(0.5).is_none(), "a negative base, fractional power");
+        assert!(zero_moving.powf(0.5).is_none(), "√x at 0 with x varying");
+        let z = zero_flat.powf(0.5).unwrap();
+        assert_eq!((z.v, z.d, z.sv), (0.0, [0.0; 3], 0.0));
+        assert_eq!(zero_moving.powf(1.5).unwrap().v, 0.0);
+        assert!(Num::norm(&[zero_moving, zero_flat]).is_none(), "|v| at 0 with v varying");
+        assert_eq!(Num::norm(&[zero_flat, zero_flat]).unwrap().v, 0.0);
+        let v = Num::norm(&[n(3.0, [1.0, 0.0, 0.0], 3.0, [0.0; 3]), n(4.0, [0.0; 3], 4.0, [0.0; 3])]).unwrap();
+        assert!((v.v - 5.0).abs() < 1e-15 && (v.d[0] - 0.6).abs() < 1e-15);
+    }
+
+    #[test]
+    fn residuals_are_relative_to_both_scales() {
+        let a = Val::S(n(1.0, [0.0; 3], 3.0, [0.0; 3]));
+        let b = Val::S(n(1.5, [0.0; 3], 2.0, [0.0; 3]));
+        assert_eq!(relative_residual(&a, &b), Ok(0.5 / 5.0));
+        assert_eq!(relative_residual(&a, &a), Ok(0.0));
+        let exact_but_different = Val::S(n(2.0, [0.0; 3], 0.0, [0.0; 3]));
+        let zero_scale = Val::S(n(1.0, [0.0; 3], 0.0, [0.0; 3]));
+        assert_eq!(relative_residual(&zero_scale, &exact_but_different), Ok(f64::MAX));
+        let v = Val::V([n(1.0, [0.0; 3], 1.0, [0.0; 3]), n(0.0, [0.0; 3], 1.0, [0.0; 3])]);
+        let w = Val::V([n(1.0, [0.0; 3], 1.0, [0.0; 3]), n(0.5, [0.0; 3], 1.0, [0.0; 3])]);
+        assert_eq!(relative_residual(&v, &w), Ok(0.25));
+        assert!(relative_residual(&a, &v).is_err());
+    }
+}
