@@ -7,3 +7,8 @@ pub const CATALOGUE_ULPS: f64 = 64.0;
 pub fn tolerance() -> f64 {
     CATALOGUE_ULPS * f64::EPSILON
 }
+
+/// Whether a residual holds (false for NaN: a residual that is not a number fails).
+pub fn within_tolerance(residual: f64) -> bool {
+    residual <= tolerance()
+}

@@ -5,8 +5,12 @@
 //!   which returns the error estimate from its own tableau.
 //!
 //! L is the scale on which the fields vary: the kernel length h in x and y; min(τ, h) in τ
-//! (the 1/τ of s = s*/(τγ), and kernel motion at |v| < 1). The a priori estimates of the
-//! fixed stencils assume derivatives of order |f|/L^k; Richardson's is a posteriori.
+//! (the 1/τ of s = s*/(τγ), and kernel motion at |v| < 1). The fixed stencils' estimate is
+//! a priori: the rounding at their step, which balances one ulp of rounding against a
+//! truncation of order |f|(h/L)^k/L (derivatives of order |f|/L^k). With the value rounding
+//! assumed below (VALUE_ROUNDING_ULPS), that truncation is 1/192 (central) and 1/1440
+//! (five-point) of the rounding term at the step, so it is not added. Richardson's estimate
+//! is a posteriori.
 
 use super::{Estimated, FieldGradients};
 use crate::error::FieldError;
@@ -36,18 +40,10 @@ pub fn estimate(
     cache: Option<&OwnDensities>,
 ) -> Result<Estimated, FieldError> {
     match stencil {
-        Stencil::Central => {
-            fixed(scene, point, 1.0 / 3.0, &[(1.0, 1.0), (-1.0, -1.0)], 2.0, |f, hl| f * hl * hl / 6.0, cache)
+        Stencil::Central => fixed(scene, point, 1.0 / 3.0, &[(1.0, 1.0), (-1.0, -1.0)], 2.0, cache),
+        Stencil::FivePoint => {
+            fixed(scene, point, 1.0 / 5.0, &[(2.0, -1.0), (1.0, 8.0), (-1.0, -8.0), (-2.0, 1.0)], 12.0, cache)
         }
-        Stencil::FivePoint => fixed(
-            scene,
-            point,
-            1.0 / 5.0,
-            &[(2.0, -1.0), (1.0, 8.0), (-1.0, -8.0), (-2.0, 1.0)],
-            12.0,
-            |f, hl| f * hl.powi(4) / 30.0,
-            cache,
-        ),
         Stencil::Richardson => ridders(scene, point, cache),
     }
 }
@@ -78,7 +74,6 @@ fn fixed(
     step_exponent: f64,
     taps: &[(f64, f64)],
     divisor: f64,
-    truncation: impl Fn(f64, f64) -> f64,
     cache: Option<&OwnDensities>,
 ) -> Result<Estimated, FieldError> {
     let base = eval(scene, point, cache)?;
@@ -98,8 +93,7 @@ fn fixed(
         }
         for f in 0..6 {
             grads[f][k] = acc[f] / (divisor * h);
-            let rounding = VALUE_ROUNDING_ULPS * EPS * abs[f] / (divisor * h);
-            error[f][k] = rounding + truncation(base[f].abs().max(abs[f] / taps.len() as f64), h / l[k]) / l[k];
+            error[f][k] = VALUE_ROUNDING_ULPS * EPS * abs[f] / (divisor * h);
         }
     }
     let out = Estimated { result: FieldGradients { values: base, grads }, error };
