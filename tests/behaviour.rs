@@ -185,6 +185,17 @@ mod num_rules {
         let m = a.neg();
         assert_eq!((m.v, m.d, m.sv, m.sd), (-2.0, [-1.0, 1.0, -0.5], 3.0, [0.5, 0.25, 0.0]));
         assert!(!a.add(&Num { exact: false, ..b }).exact && !a.mul(&Num { exact: false, ..b }).exact);
+        // Finite only if the value, the parts and every scale are.
+        assert!(a.is_finite());
+        for broken in [
+            Num { v: f64::NAN, ..a },
+            Num { sv: f64::INFINITY, ..a },
+            Num { d: [0.0, f64::INFINITY, 0.0], ..a },
+            Num { sd: [0.0, 0.0, f64::NAN], ..a },
+        ] {
+            assert!(!broken.is_finite(), "{broken:?}");
+            assert!(!Val::S(broken).is_finite());
+        }
     }
 
     #[test]

@@ -201,3 +201,21 @@ fn a_failing_side_claim_is_reported_with_its_own_worst_sample_and_not_corrected(
     let shown = derivcheck::report::text::render(&r);
     assert!(shown.contains("reported, not corrected"), "{shown}");
 }
+
+/// A normal's component printed as a sum of terms with the wrong sign: the correction negates
+/// the whole row, not its first term.
+#[test]
+fn a_component_printed_as_a_sum_is_flipped_whole() {
+    let half = "\\frac{c_\\alpha}{2} \\frac{\\partial T_\\alpha}{\\partial y}";
+    let text = format!(
+        "$$\\begin{{aligned}}(n_\\tau)_\\alpha &= c_\\alpha \\frac{{\\partial T_\\alpha}}{{\\partial \\tau}} \\\\ (n_x)_\\alpha &= c_\\alpha \\frac{{\\partial T_\\alpha}}{{\\partial x}} \\\\ (n_y)_\\alpha &= -{half} - {half}\\end{{aligned}}\\tag{{307}}$$\n\n$$c_\\alpha = \\frac{{1}}{{\\sqrt{{\\left(\\frac{{\\partial T_\\alpha}}{{\\partial \\tau}}\\right)^2 + \\left(\\frac{{\\partial T_\\alpha}}{{\\partial x}}\\right)^2 + \\left(\\frac{{\\partial T_\\alpha}}{{\\partial y}}\\right)^2}}}}\\tag{{308}}$$\n"
+    );
+    let nt = Notation::default_notation();
+    let doc = document::read(&text, "n.md", false, &nt).unwrap();
+    let r = verify_program(&Program::new(doc, nt), &Samples::random(4, 8, 4), &fresh_samples(4, 8));
+    let e = r.equation("307").unwrap();
+    assert_eq!((e.verdict, e.enters), (Verdict::Fails, Some(3)));
+    let c = e.corrections.iter().find(|c| c.line == 3 && c.edits[0].contains("covariant")).expect("a flip of n_y");
+    assert_eq!(c.latex, format!("-\\left(-{half} - {half}\\right)"));
+    assert!(c.holds_on_fresh_samples);
+}

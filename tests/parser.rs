@@ -358,3 +358,18 @@ fn every_span_covers_whole_groups() {
     }
     assert!(n > 500, "{n}");
 }
+
+/// An evaluation error says what is wrong, in words a reader can act on.
+#[test]
+fn evaluation_errors_say_what_is_wrong() {
+    let defs = BTreeMap::new();
+    for (src, says) in [
+        ("\\frac{\\partial}{\\partial x} \\frac{\\partial s}{\\partial x}", "differentiates once"),
+        ("\\nabla s \\cdot s", "a dot product needs two vectors"),
+        ("\\frac{s}{\\nabla s}", "a vector in a denominator"),
+    ] {
+        let e = read(src);
+        let err = Env::new(sample(), &defs, false).eval(&e).expect_err(src);
+        assert!(err.message().contains(says), "{src}: {}", err.message());
+    }
+}

@@ -136,11 +136,13 @@ fn readings(ns: &[NormalSample], p: &Program, comps: &Components, signs: [f64; 3
     (c.max(r) <= 1.0, ct.max(r) <= 1.0)
 }
 
-/// The printed row with its leading sign flipped (the smallest splice).
+/// The printed row with its sign flipped (the smallest splice): a leading minus dropped, a
+/// minus put before a single term, a sum of several terms negated whole.
 fn flipped_row(p: &Program, span: Span, e: &Expr) -> String {
     let text = p.source(span).trim();
     match &e.kind {
         Kind::Sum(ts) if ts.len() == 1 && ts[0].0 => text.trim_start_matches('-').trim_start().to_string(),
+        Kind::Sum(ts) if ts.len() > 1 => format!("-\\left({text}\\right)"),
         _ => format!("-{text}"),
     }
 }

@@ -190,8 +190,3 @@ pub fn relative_residual(a: &Val, b: &Val) -> Result<f64, String> {
     }
     Ok(worst)
 }
-
-/// The largest absolute difference over components (shapes assumed equal).
-pub fn absolute_residual(a: &Val, b: &Val) -> f64 {
-    a.components().iter().zip(b.components()).map(|(p, q)| (p.v - q.v).abs()).fold(0.0, f64::max)
-}
