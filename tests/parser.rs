@@ -373,3 +373,16 @@ fn evaluation_errors_say_what_is_wrong() {
         assert!(err.message().contains(says), "{src}: {}", err.message());
     }
 }
+
+/// A sum without a kernel runs over every particle of the scene (not only those in the
+/// kernel's support at the point): Σ_i ν_i is the total weight.
+#[test]
+fn a_sum_without_a_kernel_runs_over_every_particle() {
+    let s = sample();
+    assert!(s.scene.particles.len() > 1);
+    let total: f64 = s.scene.particles.iter().map(|p| p.nu).sum();
+    let Ok(Val::S(x)) = Env::new(s, &BTreeMap::new(), false).eval(&read("\\sum_i \\nu_i")) else { panic!() };
+    // Two orders of summing n positive terms differ by at most (n − 1) ε of the total.
+    let n = s.scene.particles.len() as f64;
+    assert!((x.v - total).abs() <= (n - 1.0) * f64::EPSILON * total, "{} against {total}", x.v);
+}
