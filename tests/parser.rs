@@ -386,3 +386,56 @@ fn a_sum_without_a_kernel_runs_over_every_particle() {
     let n = s.scene.particles.len() as f64;
     assert!((x.v - total).abs() <= (n - 1.0) * f64::EPSILON * total, "{} against {total}", x.v);
 }
+
+/// A particle's quantities at τ are computed from its values at τ0 and dt = τ − τ0; their
+/// scales are the magnitudes they are formed from, with dt's own rounding ε(|τ| + |τ0|)
+/// carried by the rates: (s/σ)_i(τ) from |s/σ| + |rate dt| + |rate|(|τ| + |τ0|), v_i(τ) from
+/// |v| + |a dt| + |a|(|τ| + |τ0|), r_i(τ) likewise. Summed over every particle, the scales add.
+#[test]
+fn particle_quantities_carry_the_scales_they_are_formed_from() {
+    let s = sample();
+    let (tau, tau0) = (s.point[0], s.scene.tau0);
+    let dt = tau - tau0;
+    let dt_scale = tau.abs() + tau0.abs();
+    let eval = |src: &str| Env::new(s, &BTreeMap::new(), false).eval(&read(src)).unwrap();
+    // Each term is a few roundings deep, and the sum n − 1 more: 4nε relative covers both.
+    let bound = 4.0 * s.scene.particles.len() as f64 * f64::EPSILON;
+    let Val::S(sos) = eval("\\sum_i \\left(\\frac{s}{\\sigma}\\right)_i(t)") else { panic!() };
+    let want: f64 = s
+        .scene
+        .particles
+        .iter()
+        .map(|p| p.s_over_sigma.abs() + (p.s_over_sigma_rate * dt).abs() + p.s_over_sigma_rate.abs() * dt_scale)
+        .sum();
+    assert!((sos.sv - want).abs() <= bound * want, "{} against {want}", sos.sv);
+    let Val::V(v) = eval("\\sum_i \\vec{v}_i") else { panic!() };
+    for k in 0..2 {
+        let want: f64 = s
+            .scene
+            .particles
+            .iter()
+            .map(|p| {
+                let a = p.acceleration[k];
+                p.velocity[k].abs() + (a * dt).abs() + a.abs() * dt_scale
+            })
+            .sum();
+        assert!((v[k].sv - want).abs() <= bound * want, "v {k}: {} against {want}", v[k].sv);
+    }
+    // r_i(τ) from |r| + |v dt| + |a dt²/2| + (|v| + |a dt|)(|τ| + |τ0|).
+    let Val::V(r) = eval("\\sum_i \\mathbf{r}_i") else { panic!() };
+    for k in 0..2 {
+        let want: f64 = s
+            .scene
+            .particles
+            .iter()
+            .map(|p| {
+                let (v0, a) = (p.velocity[k], p.acceleration[k]);
+                p.position[k].abs()
+                    + (v0 * dt).abs()
+                    + (0.5 * a * dt * dt).abs()
+                    + (v0.abs() + (a * dt).abs()) * dt_scale
+            })
+            .sum();
+        assert!((r[k].sv - want).abs() <= bound * want, "r {k}: {} against {want}", r[k].sv);
+    }
+}

@@ -61,7 +61,7 @@ type Calibration = (&'static str, &'static str, &'static str, fn(f64) -> f64);
 /// part ∂f of a·b has s(∂a)|b| + |∂a|s_b + s_a|∂b| + |a|s(∂b), of f(a) |f'|s(∂a) +
 /// |f''∂a| s_a + |f'∂a|. Tensors (eval::tensor): a component's scale is the sum of the
 /// products of the factors' scales contracted into it, a sum adds them.
-const CALIBRATIONS: [Calibration; 8] = [
+const CALIBRATIONS: [Calibration; 9] = [
     // s = D s*/(τγ): τγ has 2|τγ|, its reciprocal 2/|τγ| + 1/|τγ|, the quotient 4|s|,
     // D·(...) 4D|s| + D|s|; the left side |s|. Residual δ|s| / (|s| + 5D|s|).
     ("bulk", "s", "D \\frac{s^*}{\\tau \\gamma}", |d| d / (6.0 + 5.0 * d)),
@@ -80,6 +80,12 @@ const CALIBRATIONS: [Calibration; 8] = [
     // The product rule on the parts: ∂τ(τ·τ) has 0 + 1·|τ| + |τ|·1 + 0 = 2|τ|; 2τD 6D|τ|.
     ("bulk", "\\frac{\\partial}{\\partial \\tau} \\left(\\tau \\tau\\right)", "2 \\tau D", |d| {
         2.0 * d / (8.0 + 6.0 * d)
+    }),
+    // The chain rule on a fractional power's part: ∂τ τ^{3/2} has |f''|·1·|τ| + |f'| =
+    // (3/4 + 3/2)√τ; 3/2 has 3·½ + 3·(¼·2 + ½) = 4.5, √τ 1.5√τ, their product 6.75√τ,
+    // D·(...) 8.25D√τ.
+    ("bulk", "\\frac{\\partial}{\\partial \\tau} \\tau^{3/2}", "\\frac{3}{2} \\sqrt{\\tau} D", |d| {
+        1.5 * d / (10.5 + 8.25 * d)
     }),
 ];
 
@@ -170,9 +176,11 @@ fn analytic_rounding_scales_are_reached_by_the_actual_differences() {
     }
 }
 
-/// Richardson's estimate both ways with the one factor the checks trust it to
-/// (FD_ESTIMATE_TRUST): the actual error exceeds 10× the estimate nowhere, and reaches a
-/// tenth of it at the 99th percentile (measured 0.47), so an estimate grown tenfold fails.
+/// Richardson's estimate both ways: the actual error exceeds the trust factor the checks
+/// allow it (FD_ESTIMATE_TRUST, 10×) nowhere, and at the 99th percentile reaches a quarter of
+/// the estimate (measured 0.47). A quarter is what a cleanly converging component gives: for
+/// an h² sequence shrinking by 2 the remaining error is a third of the last change, the
+/// estimate TAIL = 4/3 of it. An estimate grown threefold fails.
 #[test]
 fn richardson_estimate_is_reached_by_its_actual_error() {
     let mut r = rng(5);
@@ -191,7 +199,7 @@ fn richardson_estimate_is_reached_by_its_actual_error() {
     assert!(ratios.len() > 2000);
     assert!(quantile(ratios.clone(), 1.0) <= FD_ESTIMATE_TRUST);
     let p99 = quantile(ratios, 0.99);
-    assert!(p99 >= 1.0 / FD_ESTIMATE_TRUST, "99th percentile of actual/estimate: {p99}");
+    assert!(p99 >= 0.25, "99th percentile of actual/estimate: {p99}");
 }
 
 /// The null-surface slack is the first-order change of (∂τT)² − (∂xT)² − (∂yT)² when each
