@@ -367,6 +367,8 @@ fn evaluation_errors_say_what_is_wrong() {
         ("\\frac{\\partial}{\\partial x} \\frac{\\partial s}{\\partial x}", "differentiates once"),
         ("\\nabla s \\cdot s", "a dot product needs two vectors"),
         ("\\frac{s}{\\nabla s}", "a vector in a denominator"),
+        // Undefined at a point: the message names the point.
+        ("\\frac{s}{\\tau - \\tau}", "a denominator is 0 ((tau, x, y) = ("),
     ] {
         let e = read(src);
         let err = Env::new(sample(), &defs, false).eval(&e).expect_err(src);
