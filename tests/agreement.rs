@@ -189,3 +189,17 @@ fn a_disagreement_is_reported_beyond_the_bound_and_not_within() {
         }
     }
 }
+
+/// A cache of own densities taken at another τ is not used: the result is the uncached one.
+#[test]
+fn own_densities_from_another_time_are_ignored() {
+    use derivcheck::diff::analytic::{gradients, gradients_with, own_densities};
+    let scene = relativistic_scene();
+    let p = [2.75, 0.1, 0.2];
+    let plain = gradients(&scene, p).unwrap();
+    let same = gradients_with(&scene, p, Fault::None, Some(&own_densities(&scene, p[0]))).unwrap();
+    let other = gradients_with(&scene, p, Fault::None, Some(&own_densities(&scene, p[0] + 0.05))).unwrap();
+    assert_eq!(same.result, plain.result);
+    assert_eq!(other.result, plain.result);
+    assert_eq!(other.error, plain.error);
+}

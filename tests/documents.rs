@@ -219,3 +219,18 @@ fn a_component_printed_as_a_sum_is_flipped_whole() {
     assert_eq!(c.latex, format!("-\\left(-{half} - {half}\\right)"));
     assert!(c.holds_on_fresh_samples);
 }
+
+/// Dropping the first summand of a sum splices the printed text up to the next summand's
+/// sign: the correction reads as the physicist would write it.
+#[test]
+fn dropping_a_first_summand_keeps_the_next_sign() {
+    // (Spaced as typed: the splice must find the sign, not assume one space before it.)
+    let text = "<!-- derivcheck: premise = bulk -->\n$$s = \\tau   - \\frac{s^*}{\\tau \\gamma} + 2 s \\tag{d}$$\n";
+    let nt = Notation::default_notation();
+    let doc = document::read(text, "d.md", false, &nt).unwrap();
+    let r = verify_program(&Program::new(doc, nt), &Samples::random(4, 8, 4), &fresh_samples(4, 8));
+    let e = r.equation("d").unwrap();
+    let c = e.corrections.iter().find(|c| c.edits.iter().any(|x| x.starts_with("drop"))).expect("a drop");
+    assert_eq!(c.latex.trim(), "- \\frac{s^*}{\\tau \\gamma} + 2 s");
+    assert!(c.holds_on_fresh_samples && c.reread, "{c:?}");
+}

@@ -64,3 +64,48 @@ fn normalized() {
         assert_relative_eq!(integral, 1.0, epsilon = 1e-8);
     }
 }
+
+/// The cell list only prunes: for large scenes (above the plain-sum limit) with fast,
+/// accelerating particles, every particle within the radius at τ ≠ τ0, before and after,
+/// is among the candidates.
+#[test]
+fn the_cell_list_finds_every_particle_within_the_radius() {
+    use derivcheck::check::sampling::{SceneOptions, random_scene, rng};
+    use derivcheck::model::{Particle, Scene};
+    use rand::RngExt;
+    let mut r = rng(23);
+    let mut checked = 0;
+    for _ in 0..12 {
+        let random = random_scene(&mut r, SceneOptions { max_particles: 400, bulk: false, max_speed: 0.95 });
+        if random.particles.len() <= derivcheck::model::neighbours::PLAIN_SUM_LIMIT {
+            continue;
+        }
+        // And the same particles all moving along −x at their speeds (so that no velocity
+        // component of either sign can stand in for the speed).
+        let leftwards: Vec<Particle> = random
+            .particles
+            .iter()
+            .map(|p| Particle { velocity: [-p.velocity[0].hypot(p.velocity[1]), 0.0], ..*p })
+            .collect();
+        let left = Scene::new(random.tau0, random.h, random.eos, leftwards).unwrap();
+        for scene in [random, left] {
+            let radius = scene.kernel().support();
+            for _ in 0..200 {
+                let dt = r.random_range(-0.1..0.1) * scene.tau0.min(1.0);
+                let tau = scene.tau0 + dt;
+                let k = r.random_range(0..scene.particles.len());
+                let at = scene.particles[k].position_at(dt);
+                let p = [at[0] + r.random_range(-radius..radius), at[1] + r.random_range(-radius..radius)];
+                let mut found = vec![false; scene.particles.len()];
+                scene.for_each_candidate(tau, p, radius, |i| found[i] = true);
+                for (i, q) in scene.particles.iter().enumerate() {
+                    let x = q.position_at(dt);
+                    let d2 = (x[0] - p[0]).powi(2) + (x[1] - p[1]).powi(2);
+                    assert!(d2 >= radius * radius || found[i], "particle {i} at {x:?} missed from {p:?} at τ = {tau}");
+                }
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked >= 2000, "{checked}");
+}

@@ -441,3 +441,14 @@ fn particle_quantities_carry_the_scales_they_are_formed_from() {
         assert!((r[k].sv - want).abs() <= bound * want, "r {k}: {} against {want}", r[k].sv);
     }
 }
+
+/// A composite symbol in plain brackets, (s/σ)_i, is the one `\left( \right)` prints.
+#[test]
+fn a_composite_symbol_in_plain_brackets_reads_like_the_sized_one() {
+    let plain =
+        read_with("\\sum_i (\\frac{s}{\\sigma})_i \\nu_i W(|\\mathbf{r} - \\mathbf{r}_i|)", Some("bulk")).unwrap();
+    let sized =
+        read_with("\\sum_i \\left(\\frac{s}{\\sigma}\\right)_i \\nu_i W(|\\mathbf{r} - \\mathbf{r}_i|)", Some("bulk"))
+            .unwrap();
+    assert!(plain.same_tree(&sized), "{} against {}", plain.canonical(), sized.canonical());
+}

@@ -95,6 +95,12 @@ fn duplicated_elements_and_flipped_orientation_are_counted_not_fitted_wrongly() 
     let a = audit(&flipped);
     assert_eq!(a.best, "as written");
     assert!(a.sign_flips > 0);
+    // One element turned over: it alone points against most of its neighbours (each of
+    // theirs sees one against, of twelve).
+    let one = exact().len() / 2;
+    let mut single = exact().clone();
+    single[one].n = single[one].n.map(|c| -c);
+    assert_eq!(audit(&single).sign_flips, 1);
 }
 
 #[test]
