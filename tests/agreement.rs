@@ -203,3 +203,31 @@ fn own_densities_from_another_time_are_ignored() {
     assert_eq!(other.result, plain.result);
     assert_eq!(other.error, plain.error);
 }
+
+/// The three paths' field values agree too (the checks compare derivatives; a report of the
+/// fields themselves must not differ by path): within the rounding bound of the analytic
+/// value's scale (near the support's edge W ∝ (2 − q)³ is formed by cancellation, and the
+/// scale says so), over relativistic scenes of both kinds.
+#[test]
+fn the_three_paths_give_the_same_field_values() {
+    use derivcheck::check::agreement::rounding_bound;
+    use derivcheck::check::sampling::{SceneOptions, random_points, random_scene, rng};
+    let mut r = rng(31);
+    let mut n = 0;
+    for k in 0..30 {
+        let scene = random_scene(&mut r, SceneOptions { max_particles: 24, bulk: k % 2 == 0, max_speed: 0.95 });
+        for p in random_points(&scene, &mut r, 3) {
+            let Ok(w) = derivcheck::check::agreement::three_ways(&scene, p) else { continue };
+            for f in 0..6 {
+                let d = w.dual.values[f];
+                assert!(d.is_finite());
+                for (method, v) in [("analytic", w.analytic.result.values[f]), ("fd", w.fd.result.values[f])] {
+                    let bound = rounding_bound(w.analytic.value_error[f]);
+                    assert!((v - d).abs() <= bound, "{method} field {f}: {v} against {d} (bound {bound:e})");
+                }
+            }
+            n += 1;
+        }
+    }
+    assert!(n > 40, "{n}");
+}

@@ -81,6 +81,9 @@ type Fd = fn(&Scene, [f64; 3]) -> Result<Estimated, derivcheck::error::FieldErro
 
 fn both(name: &str, a: Estimated, b: Estimated) {
     assert_scales(name, &a.result, &b.result, Some((&a.error, &b.error)));
+    for (f, (fv, _)) in factors().iter().enumerate() {
+        assert_eq!(b.value_error[f], a.value_error[f] * fv, "{name}: {} value's error bound", FIELD_NAMES[f]);
+    }
 }
 
 #[test]

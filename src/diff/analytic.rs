@@ -251,6 +251,7 @@ pub fn gradients_with(
     let out = Estimated {
         result: FieldGradients { values: all.map(|c| c.v), grads: all.map(|c| c.d) },
         error: all.map(|c| c.ds),
+        value_error: all.map(|c| c.vs),
     };
     super::finite("analytic", &out.result, Some(&out.error), point)?;
     Ok(out)

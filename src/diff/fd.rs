@@ -67,6 +67,11 @@ fn shifted(p: [f64; 3], k: usize, by: f64) -> [f64; 3] {
 /// Rounding in one value, relative: the field evaluation is a few dozen roundings deep.
 const VALUE_ROUNDING_ULPS: f64 = 32.0;
 
+/// The values' own error under that model.
+fn value_rounding(values: &[f64; 6]) -> [f64; 6] {
+    values.map(|v| VALUE_ROUNDING_ULPS * EPS * v.abs())
+}
+
 /// The fixed stencils share this shape: per coordinate, a combination of shifted values.
 fn fixed(
     scene: &Scene,
@@ -96,7 +101,7 @@ fn fixed(
             error[f][k] = VALUE_ROUNDING_ULPS * EPS * abs[f] / (divisor * h);
         }
     }
-    let out = Estimated { result: FieldGradients { values: base, grads }, error };
+    let out = Estimated { result: FieldGradients { values: base, grads }, error, value_error: value_rounding(&base) };
     super::finite("fd", &out.result, Some(&out.error), point)?;
     Ok(out)
 }
@@ -205,7 +210,7 @@ fn ridders(scene: &Scene, point: [f64; 3], cache: Option<&OwnDensities>) -> Resu
             }
         }
     }
-    let out = Estimated { result: FieldGradients { values: base, grads }, error };
+    let out = Estimated { result: FieldGradients { values: base, grads }, error, value_error: value_rounding(&base) };
     super::finite("fd", &out.result, Some(&out.error), point)?;
     Ok(out)
 }

@@ -68,6 +68,8 @@ pub fn finite(
 pub struct Estimated {
     pub result: FieldGradients,
     pub error: [[f64; 3]; 6],
+    /// The same for each field's value.
+    pub value_error: [f64; 6],
 }
 
 /// The ways to differentiate, as named on the command line and in reports.
