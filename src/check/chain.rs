@@ -5,7 +5,7 @@
 //! fresh samples; the worst sample shrunk to a minimal scene.
 
 use super::edits::{self, Edit};
-use super::lines::tolerance;
+use super::lines::{tolerance, within_tolerance};
 use super::program::{Compiled, Program, has_gradient_in_sum};
 use super::samples::SphSample;
 use super::shrink::shrink;
@@ -56,7 +56,7 @@ pub fn check(
     for l in &lines {
         let o = outcome(samples, p, l.lhs, l.rhs, false, false);
         let consistent = l.previous.map(|prev| {
-            samples.iter().all(|s| residual_at(&s.sample, p, prev, l.rhs, false).is_ok_and(|x| x <= tolerance()))
+            samples.iter().all(|s| residual_at(&s.sample, p, prev, l.rhs, false).is_ok_and(within_tolerance))
         });
         if let Some(x) = o.residual() {
             worst_all = worst_all.max(x);

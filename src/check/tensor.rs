@@ -4,7 +4,7 @@
 //! metrics; the residual profile as γ grows; sign and drop edits where a step fails.
 
 use super::edits::{self, Edit};
-use super::lines::tolerance;
+use super::lines::within_tolerance;
 use super::program::{Compiled, Program};
 use super::steps::{self, Outcome, Step};
 use super::verify::{Correction, EquationReport, GammaBin, Verdict};
@@ -33,7 +33,7 @@ pub fn check(r: &mut EquationReport, c: &Compiled, p: &Program, ctxs: &[TensorCt
         let o = outcome(ctxs, p, l.lhs, l.rhs, false);
         let consistent = l
             .previous
-            .map(|prev| ctxs.iter().all(|c| residual(c, p, prev, l.rhs).is_ok_and(|(x, _)| x <= tolerance())));
+            .map(|prev| ctxs.iter().all(|c| residual(c, p, prev, l.rhs).is_ok_and(|(x, _)| within_tolerance(x))));
         if let Some(x) = o.residual() {
             worst_all = Some(worst_all.unwrap_or(0.0).max(x));
         }
