@@ -2,6 +2,9 @@
 //! with planted errors, single equations and chains, both premises, an unbound symbol, in
 //! Markdown and in LaTeX. Their verdicts and the line where an error enters.
 
+mod common;
+
+use common::{c_dt, normal_document, verify_text};
 use derivcheck::check::program::Program;
 use derivcheck::check::samples::Samples;
 use derivcheck::check::verify::{Report, Verdict, fresh_samples, verify_program};
@@ -164,15 +167,9 @@ fn particle_factors_and_starred_spellings_in_corrections() {
 /// in another order they are not checkable, and the reason names the component.
 #[test]
 fn a_normal_with_its_components_out_of_order_is_named() {
-    let rows = |a: &str, b: &str| {
-        format!(
-            "$$\\begin{{aligned}}(n_\\tau)_\\alpha &= c_\\alpha \\frac{{\\partial T_\\alpha}}{{\\partial \\tau}} \\\\ ({a})_\\alpha &= c_\\alpha \\frac{{\\partial T_\\alpha}}{{\\partial x}} \\\\ ({b})_\\alpha &= c_\\alpha \\frac{{\\partial T_\\alpha}}{{\\partial y}}\\end{{aligned}}\\tag{{307}}$$\n\n$$c_\\alpha = \\frac{{1}}{{\\sqrt{{\\left(\\frac{{\\partial T_\\alpha}}{{\\partial \\tau}}\\right)^2 + \\left(\\frac{{\\partial T_\\alpha}}{{\\partial x}}\\right)^2 + \\left(\\frac{{\\partial T_\\alpha}}{{\\partial y}}\\right)^2}}}}\\tag{{308}}$$\n"
-        )
-    };
-    let nt = Notation::default_notation();
     for (a, b, verdict) in [("n_x", "n_y", Verdict::Holds), ("n_y", "n_x", Verdict::NotCheckable)] {
-        let doc = document::read(&rows(a, b), "n.md", false, &nt).unwrap();
-        let r = verify_program(&Program::new(doc, nt.clone()), &Samples::random(4, 8, 4), &fresh_samples(4, 8));
+        let text = normal_document([("n_\\tau", &c_dt("\\tau")), (a, &c_dt("x")), (b, &c_dt("y"))]);
+        let r = verify_text(&text, 4, 8);
         let e = r.equation("307").unwrap();
         assert_eq!(e.verdict, verdict, "{a}, {b}: {:?}", e.reason);
         if verdict == Verdict::NotCheckable {
@@ -189,9 +186,7 @@ fn a_normal_with_its_components_out_of_order_is_named() {
 fn a_failing_side_claim_is_reported_with_its_own_worst_sample_and_not_corrected() {
     let text =
         "<!-- derivcheck: premise = bulk -->\n$$s = \\underbrace{\\frac{s^*}{\\tau \\gamma}}_{= \\tau s} \\tag{u}$$\n";
-    let nt = Notation::default_notation();
-    let doc = document::read(text, "u.md", false, &nt).unwrap();
-    let r = verify_program(&Program::new(doc, nt), &Samples::random(4, 8, 4), &fresh_samples(4, 8));
+    let r = verify_text(text, 4, 8);
     let e = r.equation("u").unwrap();
     assert_eq!((e.verdict, e.enters), (Verdict::Fails, Some(1)));
     assert!(e.lines.iter().any(|l| l.side_claim && !l.holds) && e.lines.iter().any(|l| !l.side_claim && l.holds));
@@ -207,12 +202,8 @@ fn a_failing_side_claim_is_reported_with_its_own_worst_sample_and_not_corrected(
 #[test]
 fn a_component_printed_as_a_sum_is_flipped_whole() {
     let half = "\\frac{c_\\alpha}{2} \\frac{\\partial T_\\alpha}{\\partial y}";
-    let text = format!(
-        "$$\\begin{{aligned}}(n_\\tau)_\\alpha &= c_\\alpha \\frac{{\\partial T_\\alpha}}{{\\partial \\tau}} \\\\ (n_x)_\\alpha &= c_\\alpha \\frac{{\\partial T_\\alpha}}{{\\partial x}} \\\\ (n_y)_\\alpha &= -{half} - {half}\\end{{aligned}}\\tag{{307}}$$\n\n$$c_\\alpha = \\frac{{1}}{{\\sqrt{{\\left(\\frac{{\\partial T_\\alpha}}{{\\partial \\tau}}\\right)^2 + \\left(\\frac{{\\partial T_\\alpha}}{{\\partial x}}\\right)^2 + \\left(\\frac{{\\partial T_\\alpha}}{{\\partial y}}\\right)^2}}}}\\tag{{308}}$$\n"
-    );
-    let nt = Notation::default_notation();
-    let doc = document::read(&text, "n.md", false, &nt).unwrap();
-    let r = verify_program(&Program::new(doc, nt), &Samples::random(4, 8, 4), &fresh_samples(4, 8));
+    let n_y = format!("-{half} - {half}");
+    let r = verify_text(&normal_document([("n_\\tau", &c_dt("\\tau")), ("n_x", &c_dt("x")), ("n_y", &n_y)]), 4, 8);
     let e = r.equation("307").unwrap();
     assert_eq!((e.verdict, e.enters), (Verdict::Fails, Some(3)));
     let c = e.corrections.iter().find(|c| c.line == 3 && c.edits[0].contains("covariant")).expect("a flip of n_y");
@@ -226,9 +217,7 @@ fn a_component_printed_as_a_sum_is_flipped_whole() {
 fn dropping_a_first_summand_keeps_the_next_sign() {
     // (Spaced as typed: the splice must find the sign, not assume one space before it.)
     let text = "<!-- derivcheck: premise = bulk -->\n$$s = \\tau   - \\frac{s^*}{\\tau \\gamma} + 2 s \\tag{d}$$\n";
-    let nt = Notation::default_notation();
-    let doc = document::read(text, "d.md", false, &nt).unwrap();
-    let r = verify_program(&Program::new(doc, nt), &Samples::random(4, 8, 4), &fresh_samples(4, 8));
+    let r = verify_text(text, 4, 8);
     let e = r.equation("d").unwrap();
     let c = e.corrections.iter().find(|c| c.edits.iter().any(|x| x.starts_with("drop"))).expect("a drop");
     assert_eq!(c.latex.trim(), "- \\frac{s^*}{\\tau \\gamma} + 2 s");

@@ -11,6 +11,9 @@
 //!   error; the null-surface slack of the unit normal is exactly the first-order change of
 //!   the Minkowski square under perturbations within the stated uncertainty.
 
+mod common;
+
+use common::{c_dt, normal_document};
 use derivcheck::check::agreement::{AGREEMENT_ULPS, FD_ESTIMATE_TRUST};
 use derivcheck::check::lines::tolerance;
 use derivcheck::check::program::Program;
@@ -19,8 +22,8 @@ use derivcheck::check::sampling::{SceneOptions, random_points, random_scene, rng
 use derivcheck::check::verify::{EquationReport, Report, Verdict, fresh_samples, verify_program};
 use derivcheck::diff::{analytic, dual, fd};
 use derivcheck::error::NormalError;
-use derivcheck::model::FIELD_NAMES;
 use derivcheck::model::normal::{SQUARE_ROUNDING_ULPS, covariant_unit_normal};
+use derivcheck::model::{FIELD_NAMES, Scene};
 use derivcheck::read::{Notation, document};
 use std::sync::OnceLock;
 
@@ -143,6 +146,19 @@ fn quantile(mut v: Vec<f64>, p: f64) -> f64 {
     v[((v.len() - 1) as f64 * p) as usize]
 }
 
+/// `scenes` random relativistic bulk scenes (speeds to 0.95, τ0 from 0.2 to 10; seed 5)
+/// with four points each.
+fn relativistic_points(scenes: usize) -> Vec<(Scene, Vec<[f64; 3]>)> {
+    let mut r = rng(5);
+    (0..scenes)
+        .map(|_| {
+            let scene = random_scene(&mut r, SceneOptions { max_particles: 24, bulk: true, max_speed: 0.95 });
+            let points = random_points(&scene, &mut r, 4);
+            (scene, points)
+        })
+        .collect()
+}
+
 /// The analytic rounding scales, field by field and direction by direction: the actual
 /// difference from the dual path never exceeds AGREEMENT_ULPS ε times the scale (sound),
 /// and reaches at least ε/8 times it somewhere in ~600 components (not inflated: a term
@@ -150,11 +166,9 @@ fn quantile(mut v: Vec<f64>, p: f64) -> f64 {
 /// Measured (seed 5, 150 scenes): the largest differences are 0.28 to 0.63 ε·scale.
 #[test]
 fn analytic_rounding_scales_are_reached_by_the_actual_differences() {
-    let mut r = rng(5);
     let mut ratios = vec![vec![Vec::new(); 3]; 6];
-    for _ in 0..150 {
-        let scene = random_scene(&mut r, SceneOptions { max_particles: 24, bulk: true, max_speed: 0.95 });
-        for p in random_points(&scene, &mut r, 4) {
+    for (scene, points) in relativistic_points(150) {
+        for p in points {
             let (Ok(a), Ok(d)) = (analytic::gradients(&scene, p), dual::gradients(&scene, p)) else { continue };
             for f in 0..6 {
                 for k in 0..3 {
@@ -183,11 +197,9 @@ fn analytic_rounding_scales_are_reached_by_the_actual_differences() {
 /// estimate TAIL = 4/3 of it. An estimate grown threefold fails.
 #[test]
 fn richardson_estimate_is_reached_by_its_actual_error() {
-    let mut r = rng(5);
     let mut ratios = Vec::new();
-    for _ in 0..60 {
-        let scene = random_scene(&mut r, SceneOptions { max_particles: 24, bulk: true, max_speed: 0.95 });
-        for p in random_points(&scene, &mut r, 4) {
+    for (scene, points) in relativistic_points(60) {
+        for p in points {
             let (Ok(x), Ok(d)) = (fd::richardson(&scene, p), dual::gradients(&scene, p)) else { continue };
             for f in 0..6 {
                 for k in 0..3 {
@@ -243,9 +255,8 @@ fn null_surface_slack_is_the_reachable_change_of_the_square() {
 fn a_planted_error_in_the_normal_is_judged_by_the_widened_tolerance() {
     use derivcheck::check::normal::tangents;
     let text = |delta: &str| {
-        format!(
-            "$$\\begin{{aligned}}(n_\\tau)_\\alpha &= \\left(1 + {delta}\\right) c_\\alpha \\frac{{\\partial T_\\alpha}}{{\\partial \\tau}} \\\\ (n_x)_\\alpha &= c_\\alpha \\frac{{\\partial T_\\alpha}}{{\\partial x}} \\\\ (n_y)_\\alpha &= c_\\alpha \\frac{{\\partial T_\\alpha}}{{\\partial y}}\\end{{aligned}}\\tag{{307}}$$\n\n$$c_\\alpha = \\frac{{1}}{{\\sqrt{{\\left(\\frac{{\\partial T_\\alpha}}{{\\partial \\tau}}\\right)^2 + \\left(\\frac{{\\partial T_\\alpha}}{{\\partial x}}\\right)^2 + \\left(\\frac{{\\partial T_\\alpha}}{{\\partial y}}\\right)^2}}}}\\tag{{308}}$$\n"
-        )
+        let n_tau = format!("\\left(1 + {delta}\\right) {}", c_dt("\\tau"));
+        normal_document([("n_\\tau", &n_tau), ("n_x", &c_dt("x")), ("n_y", &c_dt("y"))])
     };
     let (s, _) = samples();
     // The predicted residual per unit δ, in tolerances, at the worst sample.
@@ -289,11 +300,9 @@ fn samples_without_a_normal_are_left_out() {
 /// estimate grown or shrunk a hundredfold is seen.
 #[test]
 fn fixed_stencil_estimates_are_right_in_order_of_magnitude() {
-    let mut r = rng(5);
     let (mut central, mut five) = (Vec::new(), Vec::new());
-    for _ in 0..40 {
-        let scene = random_scene(&mut r, SceneOptions { max_particles: 24, bulk: true, max_speed: 0.95 });
-        for p in random_points(&scene, &mut r, 4) {
+    for (scene, points) in relativistic_points(40) {
+        for p in points {
             let Ok(d) = dual::gradients(&scene, p) else { continue };
             for (out, est) in [(&mut central, fd::central(&scene, p)), (&mut five, fd::five_point(&scene, p))] {
                 let Ok(x) = est else { continue };

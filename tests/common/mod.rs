@@ -85,3 +85,31 @@ pub fn point(scene: &Scene, (idx, spot, dir, dtau): (prop::sample::Index, Spot, 
 pub fn conformal(kappa: f64) -> Eos {
     Eos::Conformal(Conformal { kappa })
 }
+
+/// A Markdown text's report over `scenes` random scenes of each kind (4 points each) from
+/// `seed`, read through the project's notation.
+pub fn verify_text(text: &str, seed: u64, scenes: usize) -> derivcheck::check::verify::Report {
+    use derivcheck::check::{program::Program, samples::Samples, verify};
+    let nt = derivcheck::read::Notation::default_notation();
+    let doc = derivcheck::read::document::read(text, "t.md", false, &nt).unwrap();
+    verify::verify_program(
+        &Program::new(doc, nt),
+        &Samples::random(seed, scenes, 4),
+        &verify::fresh_samples(seed, scenes),
+    )
+}
+
+/// A normal, Eq. 307, from three rows `(component, right side)`, and its normalization,
+/// Eq. 308 as the excerpt prints it.
+pub fn normal_document(rows: [(&str, &str); 3]) -> String {
+    let rows: Vec<String> = rows.iter().map(|(name, rhs)| format!("({name})_\\alpha &= {rhs}")).collect();
+    format!(
+        "$$\\begin{{aligned}}{}\\end{{aligned}}\\tag{{307}}$$\n\n$$c_\\alpha = \\frac{{1}}{{\\sqrt{{\\left(\\frac{{\\partial T_\\alpha}}{{\\partial \\tau}}\\right)^2 + \\left(\\frac{{\\partial T_\\alpha}}{{\\partial x}}\\right)^2 + \\left(\\frac{{\\partial T_\\alpha}}{{\\partial y}}\\right)^2}}}}\\tag{{308}}$$\n",
+        rows.join(" \\\\ ")
+    )
+}
+
+/// c_α ∂T_α/∂k, the right side of a normal's component as Eq. 307 prints it.
+pub fn c_dt(coordinate: &str) -> String {
+    format!("c_\\alpha \\frac{{\\partial T_\\alpha}}{{\\partial {coordinate}}}")
+}
