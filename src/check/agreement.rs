@@ -20,7 +20,7 @@ pub fn rounding_bound(scale: f64) -> f64 {
 
 /// How far an fd error estimate is trusted: the project's stated accuracy target for
 /// Richardson is "actual error within 10× of its own estimate" (README, measured by
-/// `tests/stability.rs`: over ~36,000 sampled components the largest ratio was 7.0, at
+/// `tests/suite/stability.rs`: over ~36,000 sampled components the largest ratio was 7.0, at
 /// points just inside the support edge, where W ∝ (2 − q)³ rounds far worse than the fd
 /// rounding model assumes; elsewhere 1.4).
 pub const FD_ESTIMATE_TRUST: f64 = 10.0;

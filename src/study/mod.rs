@@ -1,5 +1,5 @@
 //! Speed against accuracy, and where each way of differentiating breaks down: the data
-//! behind `derivcheck chart` and `tests/stability.rs`.
+//! behind `derivcheck chart` and `tests/suite/stability.rs`.
 
 pub mod chart;
 pub mod cost;

@@ -11,7 +11,7 @@
 //!   error; the null-surface slack of the unit normal is exactly the first-order change of
 //!   the Minkowski square under perturbations within the stated uncertainty.
 
-mod common;
+use crate::common;
 
 use common::{c_dt, normal_document};
 use derivcheck::check::agreement::{AGREEMENT_ULPS, FD_ESTIMATE_TRUST};

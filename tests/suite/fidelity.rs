@@ -9,7 +9,7 @@ use derivcheck::read::{Notation, document};
 use std::path::Path;
 use std::sync::OnceLock;
 
-const EXCERPT: &str = include_str!("../derivations/excerpt.md");
+const EXCERPT: &str = include_str!("../../derivations/excerpt.md");
 
 /// The `$$ … $$` displays of a text, in order.
 fn displays(text: &str) -> Vec<&str> {

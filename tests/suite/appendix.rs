@@ -187,7 +187,7 @@ fn a_document_of_tensor_identities_gets_the_right_verdicts() {
 
 #[test]
 fn changing_a1_to_four_makes_a1_fail_at_that_line_and_nothing_else() {
-    let excerpt = include_str!("../derivations/excerpt.md");
+    let excerpt = include_str!("../../derivations/excerpt.md");
     let edited = excerpt.replacen("&= 3 \\end{aligned} \\quad (A1)", "&= 4 \\end{aligned} \\quad (A1)", 1);
     assert_ne!(edited, excerpt);
     let s = Samples::random(5, 8, 4);

@@ -1,7 +1,7 @@
 //! The normal of Eqs. 307–308: as printed and covariant; unit where defined, named errors
 //! where not.
 
-mod common;
+use crate::common;
 
 use common::*;
 use derivcheck::check::normal::printed_normal;

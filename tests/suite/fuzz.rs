@@ -5,8 +5,8 @@
 //! number in any output or error message, and every run ends within a generous bound.
 //!
 //! `cargo test` runs a bounded number of cases (seconds). The long run:
-//! `FUZZ_CASES=100000 cargo test --release --test fuzz -- --ignored`.
-//! Failures proptest finds are shrunk and kept in `tests/fuzz.proptest-regressions`.
+//! `FUZZ_CASES=100000 cargo test --release --test suite -- --ignored fuzz::`.
+//! Failures proptest finds are shrunk and kept in `tests/suite/fuzz.proptest-regressions`.
 
 use derivcheck::diff::{analytic, dual, fd};
 use derivcheck::model::Scene;
@@ -211,7 +211,7 @@ fn offsets() -> impl Strategy<Value = Vec<(f64, f64, f64)>> {
     )
 }
 
-/// Shrunk failures are kept beside this file, in tests/fuzz.proptest-regressions.
+/// Shrunk failures are kept beside this file, in tests/suite/fuzz.proptest-regressions.
 fn persistence() -> Option<Box<dyn proptest::test_runner::FailurePersistence>> {
     Some(Box::new(proptest::test_runner::FileFailurePersistence::WithSource("proptest-regressions")))
 }
@@ -220,7 +220,7 @@ fn persistence() -> Option<Box<dyn proptest::test_runner::FailurePersistence>> {
 fn persistence_direct() -> Option<Box<dyn proptest::test_runner::FailurePersistence>> {
     Some(Box::new(proptest::test_runner::FileFailurePersistence::Direct(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/tests/fuzz.proptest-regressions"
+        "/tests/suite/fuzz.proptest-regressions"
     ))))
 }
 
@@ -361,7 +361,7 @@ fn mutated_documents_through_the_reader() {
     use derivcheck::eval::{Env, Sample};
     use derivcheck::read::{Notation, document};
     let nt = Notation::default_notation();
-    let base = include_str!("../derivations/excerpt.md");
+    let base = include_str!("../../derivations/excerpt.md");
     let scene = std::sync::Arc::new(derivcheck::model::gubser::Gubser::default().scene(0.2, 1.3, 1.0).unwrap());
     let sample = Sample::new(scene, [1.1, 0.1, -0.2]).unwrap();
     let tensor = TensorCtx::milne(3.0, [0.6, 0.0, 0.8], 1.7);

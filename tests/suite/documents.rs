@@ -2,7 +2,7 @@
 //! with planted errors, single equations and chains, both premises, an unbound symbol, in
 //! Markdown and in LaTeX. Their verdicts and the line where an error enters.
 
-mod common;
+use crate::common;
 
 use common::{c_dt, normal_document, verify_text};
 use derivcheck::check::program::Program;

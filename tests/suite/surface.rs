@@ -118,7 +118,7 @@ fn malformed_files_are_named_errors_with_line_and_column() {
 /// The second family: a surface made from an SPH scene (Gubser flow's particles) by
 /// derivcheck's own normals, at particle positions r_i(τ) within 1% of the isotherm over a
 /// window of τ. Its elements scatter about the isotherm as an SPH code's do.
-fn sph_surface(flip_y: bool) -> Vec<Element> {
+fn sph_surface() -> Vec<Element> {
     use derivcheck::diff::dual;
     use derivcheck::model::normal::covariant_unit_normal;
     let g = Gubser::default();
@@ -141,8 +141,7 @@ fn sph_surface(flip_y: bool) -> Vec<Element> {
             }
             let d = dual::gradients(&scene, [tau, r[0], r[1]]).unwrap();
             let Ok(n) = covariant_unit_normal(d.grads[0], [0.0; 3]) else { continue };
-            let n = if flip_y { [n.n[0], n.n[1], -n.n[2]] } else { n.n };
-            out.push(Element { tau, x: r[0], y: r[1], n, u: None });
+            out.push(Element { tau, x: r[0], y: r[1], n: n.n, u: None });
         }
     }
     out
@@ -150,11 +149,14 @@ fn sph_surface(flip_y: bool) -> Vec<Element> {
 
 #[test]
 fn a_surface_from_derivcheck_s_own_sph_normals_is_audited_right() {
-    let right = sph_surface(false);
+    let right = sph_surface();
     assert!(right.len() > 500, "{}", right.len());
     let a = audit(&right);
     assert!(a.consistent, "{:?} scatter {}", a.readings, a.scatter_deg);
-    let a = audit(&sph_surface(true));
+    // The same elements with n_y turned over, as a code that wrote Eq. 307 as printed would.
+    let flipped: Vec<Element> =
+        right.iter().map(|e| Element { n: [e.n[0], e.n[1], -e.n[2]], ..*e }).collect();
+    let a = audit(&flipped);
     assert!(!a.consistent);
     assert_eq!(a.best, "n_y flipped");
 }

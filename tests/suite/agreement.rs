@@ -1,6 +1,6 @@
 //! The three derivative paths agree on random relativistic scenes, and the check has teeth.
 
-mod common;
+use crate::common;
 
 use common::*;
 use derivcheck::check::agreement::{ThreeWays, check_point, disagreements};

@@ -1,0 +1,27 @@
+//! derivcheck's tests, one module a theme, built as one test binary: every module links the
+//! same library, and one binary compiles and links it once instead of once a file (a changed
+//! line of src costs a mutation run ~2.5 s less a mutant). `cargo test` runs them all;
+//! `cargo test --test suite tightness::` runs one module.
+
+mod common;
+
+mod agreement;
+mod appendix;
+mod bad_input;
+mod behaviour;
+mod commands;
+mod derivations;
+mod dimensions;
+mod documents;
+mod fidelity;
+mod fuzz;
+mod gubser;
+mod kernel;
+mod layout;
+mod normal;
+mod parser;
+mod snapshots;
+mod stability;
+mod surface;
+mod tightness;
+mod verdicts;
