@@ -150,3 +150,28 @@ fn the_gubser_command_has_the_promised_json_shape() {
         .unwrap();
     assert_eq!(bad.status.code(), Some(2));
 }
+
+/// An exact solution's fields replace the SPH ones in a sample: each field read through it
+/// is the closed form's value and derivatives, with no SPH rounding scale carried (the
+/// errata study compares the printed formulas on both).
+#[test]
+fn a_sample_with_the_exact_fields_reads_the_exact_fields() {
+    use derivcheck::eval::Sample;
+    let g = Gubser::default();
+    let scene = std::sync::Arc::new(g.scene(0.1, 1.3, HALF_WIDTH).unwrap());
+    let pt = checked_points(&scene)[0];
+    let sph = Sample::new(scene, pt).unwrap();
+    let exact_fields = g.fields(pt).unwrap();
+    let exact = sph.with_fields(exact_fields);
+    let mut differs = false;
+    for k in 0..6 {
+        let (s, e) = (sph.field(k), exact.field(k));
+        assert_eq!(e.v, exact_fields.values[k], "field {k}");
+        assert_eq!(e.d, exact_fields.grads[k], "field {k}");
+        assert_eq!(e.sd, e.d.map(f64::abs), "field {k}: an exact solution carries no rounding");
+        differs |= s.v != e.v;
+        assert!(s.sd.iter().zip(&s.d).any(|(sd, d)| sd > &d.abs()), "field {k}: SPH rounding is carried");
+    }
+    assert!(differs, "the SPH fields differ from the exact ones at spacing 0.1");
+    assert_eq!(exact.point, sph.point);
+}
