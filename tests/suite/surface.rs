@@ -160,3 +160,46 @@ fn a_surface_from_derivcheck_s_own_sph_normals_is_audited_right() {
     assert!(!a.consistent);
     assert_eq!(a.best, "n_y flipped");
 }
+
+/// The neighbour grid prunes, it does not decide: `nearest` returns exactly what comparing
+/// every pair returns (nearest first, ties by index) on scattered points, on a lattice full
+/// of ties, and on a dense cluster with lone elements far from it, where the grid's cells
+/// (sized for the whole box) are far smaller than the gap and the search falls back to
+/// every element.
+#[test]
+fn the_neighbour_grid_finds_exactly_the_nearest() {
+    use derivcheck::check::surface::nearest;
+    use rand::{RngExt, SeedableRng};
+    // Every pair compared, the 50 nearest of each kept (k < 50 takes a prefix).
+    let brute = |pts: &[[f64; 3]]| -> Vec<Vec<usize>> {
+        (0..pts.len())
+            .map(|i| {
+                let mut d: Vec<(f64, usize)> = (0..pts.len())
+                    .filter(|&j| j != i)
+                    .map(|j| ((0..3).map(|q| (pts[j][q] - pts[i][q]).powi(2)).sum::<f64>(), j))
+                    .collect();
+                d.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+                d.into_iter().take(50).map(|(_, j)| j).collect()
+            })
+            .collect()
+    };
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+    let scattered: Vec<[f64; 3]> =
+        (0..600).map(|_| [rng.random_range(0.0..1.0), rng.random_range(0.0..3.0), rng.random_range(-1.0..0.0)]).collect();
+    let lattice: Vec<[f64; 3]> =
+        (0..343).map(|i| [(i % 7) as f64, ((i / 7) % 7) as f64, (i / 49) as f64 * 0.5]).collect();
+    // A dense cluster and two elements alone, hundreds of cells from it: the cells are sized
+    // by the whole box (1.5 × 2e-3 × 2e-3 over 1,002 elements: ~2.5e-3), so the lone ones are
+    // found by the comparison with every element.
+    let mut clusters: Vec<[f64; 3]> =
+        (0..1000).map(|_| [0, 1, 2].map(|_| rng.random_range(-1e-3..1e-3))).collect();
+    clusters.push([1.0, 0.0, 0.0]);
+    clusters.push([-0.5, 1e-3, 0.0]);
+    for (name, pts) in [("scattered", &scattered), ("lattice", &lattice), ("clusters", &clusters)] {
+        let all = brute(pts);
+        for k in [1, 12, 50] {
+            let want: Vec<Vec<usize>> = all.iter().map(|v| v[..k].to_vec()).collect();
+            assert_eq!(nearest(pts, k), want, "{name}, k = {k}");
+        }
+    }
+}
