@@ -393,6 +393,8 @@ pub fn audit(elements: &[Element]) -> Audit {
     let tau_scale = if st > 0.0 && sx + sy > 0.0 { (sx + sy) / (2.0 * st) } else { 1.0 };
     let pts: Vec<[f64; 3]> = elements.iter().map(|e| [e.tau * tau_scale, e.x, e.y]).collect();
     let nb = nearest(&pts, NEIGHBOURS);
+    // A written normal in the scaled coordinates: n_μ t^μ is invariant, so n'_τ = n_τ / a.
+    let scaled = |n: [f64; 3]| Vector3::new(n[0] / tau_scale, n[1], n[2]);
     // The plane of each neighbourhood (with the element itself).
     let mut planes: Vec<Option<(Vector3<f64>, f64)>> = Vec::with_capacity(n);
     let mut degenerate = Vec::new();
@@ -408,8 +410,9 @@ pub fn audit(elements: &[Element]) -> Audit {
         let mut order = [0, 1, 2];
         order.sort_by(|a, b| eig.eigenvalues[*a].total_cmp(&eig.eigenvalues[*b]));
         let (l0, l1, l2) = (eig.eigenvalues[order[0]].max(0.0), eig.eigenvalues[order[1]], eig.eigenvalues[order[2]]);
-        // Two-dimensional: the middle spread is not negligible beside the largest.
-        if !(l2 > 0.0 && l1 > 1e-6 * l2) {
+        // Two-dimensional: the middle spread is not negligible beside the largest (l1 ≤ l2,
+        // so this also refuses l2 ≤ 0, all points on one spot).
+        if !(l1 > 1e-6 * l2) {
             degenerate.push(i);
             planes.push(None);
             continue;
@@ -420,8 +423,7 @@ pub fn audit(elements: &[Element]) -> Audit {
     let angle = |i: usize, signs: [f64; 3]| -> Option<f64> {
         let (p, _) = planes[i]?;
         let e = &elements[i];
-        // n_μ t^μ is invariant: in scaled coordinates n'_τ = n_τ / a.
-        let m = Vector3::new(signs[0] * e.n[0] / tau_scale, signs[1] * e.n[1], signs[2] * e.n[2]);
+        let m = scaled([0, 1, 2].map(|c| signs[c] * e.n[c]));
         let norm = m.norm();
         (norm > 0.0).then(|| (m.dot(&p).abs() / norm).min(1.0).acos().to_degrees())
     };
@@ -474,13 +476,8 @@ pub fn audit(elements: &[Element]) -> Audit {
     }
     let sign_flips = (0..n)
         .filter(|&i| {
-            let own = Vector3::new(elements[i].n[0] / tau_scale, elements[i].n[1], elements[i].n[2]);
-            let against = nb[i]
-                .iter()
-                .filter(|&&j| {
-                    own.dot(&Vector3::new(elements[j].n[0] / tau_scale, elements[j].n[1], elements[j].n[2])) < 0.0
-                })
-                .count();
+            let own = scaled(elements[i].n);
+            let against = nb[i].iter().filter(|&&j| own.dot(&scaled(elements[j].n)) < 0.0).count();
             2 * against > nb[i].len()
         })
         .count();

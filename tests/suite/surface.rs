@@ -203,3 +203,44 @@ fn the_neighbour_grid_finds_exactly_the_nearest() {
         }
     }
 }
+
+/// Every format is found by its name (the `--format` flag), and only by it.
+#[test]
+fn formats_are_found_by_name() {
+    let names = Format::names();
+    let names: Vec<&str> = names.split(", ").collect();
+    assert_eq!(names.len(), 6, "{names:?}");
+    for name in &names {
+        let f = Format::from_name(name).unwrap_or_else(|| panic!("{name}"));
+        assert_eq!(f.name(), *name);
+    }
+    assert_eq!(Format::from_name("ccake"), None);
+}
+
+/// Line endings and trailing blanks are layout, not data: the same file written with CRLF
+/// and with spaces and tabs after each line reads the same elements.
+#[test]
+fn crlf_and_trailing_blanks_read_the_same() {
+    let text = write_columns(&exact()[..50]);
+    let (_, clean) = read(&text, "clean", None).unwrap();
+    let messy: String = text.lines().map(|l| format!("{l} \t \r\n")).collect();
+    let (_, messy) = read(&messy, "messy", None).unwrap();
+    assert_eq!(messy, clean);
+    assert_eq!(clean.len(), 50);
+}
+
+/// The flow: read as written where a γ column is given (even one that disagrees with
+/// √(1 + u²), which the audit's flux sign then uses), and √(1 + (u^x)² + (u^y)²) where it is not.
+#[test]
+fn gamma_is_read_where_written_and_derived_where_not() {
+    // Thirteen elements, the fewest a tangent plane is fitted from.
+    let surface = |header: &str, row: &str| -> Vec<Element> {
+        let text = format!("# columns: {header}\n{}", format!("{row}\n").repeat(13));
+        read(&text, header, None).unwrap().1
+    };
+    let e = surface("tau x y n_tau n_x n_y ux uy", "1 0 0 1 0 0 0.75 0");
+    assert_eq!(e[0].u, Some([1.25, 0.75, 0.0]));
+    let e = surface("tau x y n_tau n_x n_y gamma ux uy", "1 0 0 1 0 0 3.5 0.75 0");
+    assert_eq!(e[0].u, Some([3.5, 0.75, 0.0]));
+    assert_eq!(surface("tau x y n_tau n_x n_y", "1 0 0 1 0 0")[0].u, None);
+}
