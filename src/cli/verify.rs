@@ -52,21 +52,21 @@ pub fn run(args: &VerifyArgs) -> Result<(), Failure> {
     }
     if let (Some(errata), Some(path)) = (errata, &args.gate) {
         let file = path.display().to_string();
-        let mut unlisted = Vec::new();
-        let mut stale = Vec::new();
+        let mut outcome = gate::GateOutcome::default();
         for r in &reports {
-            // An erratum naming no equation of any document is a typo, not a pass.
             let o = gate::judge(r, &errata);
-            unlisted.extend(o.unlisted_failures);
-            stale.extend(o.stale);
+            outcome.unlisted_failures.extend(o.unlisted_failures);
+            outcome.stale.extend(o.stale);
         }
+        // An erratum naming no equation of any document is a typo, not a pass.
         if let Some(id) = errata.iter().find(|x| reports.iter().all(|r| r.equation(x).is_none())) {
             return Err(Failure {
                 message: format!("{file}: erratum `{id}` names no equation of the document(s)"),
                 code: 2,
             });
         }
-        if !(unlisted.is_empty() && stale.is_empty()) {
+        if !outcome.passed() {
+            let (unlisted, stale) = (&outcome.unlisted_failures, &outcome.stale);
             let mut msg = format!("errata gate {file} failed:");
             if !unlisted.is_empty() {
                 msg += &format!(" fails but not listed: {};", unlisted.join(", "));

@@ -98,10 +98,20 @@ fn the_cell_list_finds_every_particle_within_the_radius() {
                 let p = [at[0] + r.random_range(-radius..radius), at[1] + r.random_range(-radius..radius)];
                 let mut found = vec![false; scene.particles.len()];
                 scene.for_each_candidate(tau, p, radius, |i| found[i] = true);
+                // And only candidates that could be there: within the radius plus the motion
+                // bound (the largest speed and acceleration) of p at τ0.
+                let largest = |f: fn(&Particle) -> [f64; 2]| {
+                    scene.particles.iter().map(|q| f(q)[0].hypot(f(q)[1])).fold(0.0, f64::max)
+                };
+                let reach = radius
+                    + largest(|q| q.velocity) * dt.abs()
+                    + 0.5 * largest(|q| q.acceleration) * dt * dt;
                 for (i, q) in scene.particles.iter().enumerate() {
                     let x = q.position_at(dt);
                     let d2 = (x[0] - p[0]).powi(2) + (x[1] - p[1]).powi(2);
                     assert!(d2 >= radius * radius || found[i], "particle {i} at {x:?} missed from {p:?} at τ = {tau}");
+                    let d0 = (q.position[0] - p[0]).hypot(q.position[1] - p[1]);
+                    assert!(!found[i] || d0 <= reach * (1.0 + 1e-12), "particle {i} at {d0} > {reach} offered");
                 }
                 checked += 1;
             }

@@ -452,3 +452,18 @@ fn a_composite_symbol_in_plain_brackets_reads_like_the_sized_one() {
             .unwrap();
     assert!(plain.same_tree(&sized), "{} against {}", plain.canonical(), sized.canonical());
 }
+
+/// A bracket's contents are never dropped: a comma inside |…| is an error, not the last
+/// item; a tuple needs parentheses. And a backslash that starts no command is an error whose
+/// span covers it and the character after it (a multi-byte one whole), for an underline.
+#[test]
+fn commas_in_bars_and_stray_backslashes_are_errors() {
+    assert_eq!(error("|s, T|"), ("expected `|` to close |…|, found `,`".to_string(), 3));
+    assert_eq!(error("2 \\left|s, T\\right|"), ("a comma inside |…|".to_string(), 3));
+    assert_eq!(error("[s, T]").0, "a tuple must be written in parentheses");
+    for (src, len) in [("s \\# T", 2), ("s \\é T", 3), ("s \\", 1)] {
+        let e = lex(src, 0).expect_err(src);
+        assert_eq!(e.message, "a backslash that starts no command this notation reads", "{src}");
+        assert_eq!((e.span.start, e.span.end), (2, 2 + len), "{src}");
+    }
+}

@@ -40,6 +40,15 @@ fn the_known_errata_are_exactly_what_fails() {
         gate::load(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("derivations/known-errata.toml")).unwrap();
     let outcome = gate::judge(r, &errata);
     assert!(outcome.passed(), "{outcome:?}");
+    // The library's verdict both ways: an erratum left off the list, and one listed that holds.
+    let without_313: Vec<String> = errata.iter().filter(|e| *e != "313").cloned().collect();
+    let outcome = gate::judge(r, &without_313);
+    assert!(!outcome.passed(), "{outcome:?}");
+    assert_eq!((outcome.unlisted_failures, outcome.stale.len()), (vec!["313".to_string()], 0));
+    let with_318: Vec<String> = errata.iter().cloned().chain(["318".to_string()]).collect();
+    let outcome = gate::judge(r, &with_318);
+    assert!(!outcome.passed(), "{outcome:?}");
+    assert_eq!((outcome.unlisted_failures.len(), outcome.stale), (0, vec!["318".to_string()]));
 }
 
 const EQUATION_IDS: [&str; 21] = [
