@@ -124,7 +124,7 @@ const RIDDERS_FIRST_STEP: f64 = 0.1;
 
 /// A sequence converging at least like h² (central differences of a C² function with a
 /// bounded third derivative) has a remaining error ≤ |last change| / (1 − shrink⁻²).
-const TAIL: f64 = 1.0 / (1.0 - 1.0 / (RIDDERS_SHRINK * RIDDERS_SHRINK));
+const TAIL: f64 = 1.0 / (1.0 - 1.0 / RIDDERS_SHRINK / RIDDERS_SHRINK);
 
 /// Central differences at a given step, with their rounding error.
 fn central_at(

@@ -231,3 +231,33 @@ fn the_three_paths_give_the_same_field_values() {
     }
     assert!(n > 40, "{n}");
 }
+
+/// Each planted fault is exactly the slip its name says, in ∂s alone: flipping the sign of
+/// s ∂γ/γ adds 2 s ∂γ/γ; dropping its 1/γ adds s ∂γ/γ − s ∂γ (to the rounding of the terms).
+#[test]
+fn the_planted_faults_are_the_slips_they_name() {
+    let scene = relativistic_scene();
+    let p = [2.8, 0.1, 0.2];
+    let (s, gamma) = (1, 5);
+    let right = gradients_with_fault(&scene, p, Fault::None).unwrap().result;
+    let (sv, g) = (right.values[s], right.values[gamma]);
+    assert!(g > 1.2, "a relativistic point: γ = {g}");
+    for (fault, slip) in [
+        (Fault::FlipGammaTermSign, 2.0 * sv / g),
+        (Fault::DropInverseGamma, sv / g - sv),
+    ] {
+        let wrong = gradients_with_fault(&scene, p, fault).unwrap().result;
+        for k in 0..3 {
+            let dg = right.grads[gamma][k];
+            let want = slip * dg;
+            let got = wrong.grads[s][k] - right.grads[s][k];
+            let scale = wrong.grads[s][k].abs() + right.grads[s][k].abs() + want.abs();
+            assert!(want.abs() > 1e-3 * scale, "{fault:?} {k}: the slip is visible");
+            assert!((got - want).abs() <= 64.0 * f64::EPSILON * scale, "{fault:?} {k}: {got:e} against {want:e}");
+        }
+        assert_eq!(wrong.values, right.values, "{fault:?}");
+        for f in [2, 3, 4, 5] {
+            assert_eq!(wrong.grads[f], right.grads[f], "{fault:?}: field {f} untouched");
+        }
+    }
+}

@@ -252,3 +252,47 @@ fn bad_documents_and_notations_are_named_errors() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("cannot read document"));
 }
+
+/// A JSON scene with a mistake gets the error the same mistake gets in TOML (the generic
+/// reading that names errors is shared; the typed fast path only reads good files).
+#[test]
+fn json_and_toml_name_the_same_mistakes_alike() {
+    let json = r#"{"tau0": 1.3, "h": 0.9, "eos": {"kind": "conformal", "kappa": 2.5},
+                   "particles": [{"x": 0.1, "y": -0.2, "vx": 0.3, "vy": 0.1, "nu": 1.0}]}"#;
+    let cases = [
+        (("kind = \"conformal\"", "kind = \"bag\""), ("\"conformal\"", "\"bag\"")),
+        (("vy = 0.1\n", "vy = 0.1\ncolor = 1\n"), ("\"vy\": 0.1", "\"vy\": 0.1, \"color\": 1")),
+        (("vy = 0.1\n", ""), (", \"vy\": 0.1", "")),
+        (("vy = 0.1", "vy = \"fast\""), ("\"vy\": 0.1", "\"vy\": \"fast\"")),
+        (("kind = \"conformal\"", "kind = 3"), ("\"conformal\"", "3")),
+        (("nu = 1.0", "nu = -1.0"), ("\"nu\": 1.0", "\"nu\": -1.0")),
+    ];
+    for ((tf, tt), (jf, jt)) in cases {
+        let t = Scene::from_toml_str(&with(tf, tt), "scene").unwrap_err().to_string();
+        let j = Scene::from_json_str(&json.replace(jf, jt), "scene").unwrap_err().to_string();
+        assert_eq!(j, t, "{tt:?}");
+    }
+}
+
+/// A parser's message keeps its location and description but never echoes the file's lines
+/// (they may hold any text).
+#[test]
+fn a_malformed_file_is_not_echoed() {
+    let e = load("tau0 = 1.3\nh = = secret_word\n").unwrap_err().to_string();
+    assert!(!e.contains("secret_word"), "{e}");
+    assert!(e.contains("line 2"), "{e}");
+}
+
+/// The columns format names each required column that its `# columns:` line leaves out.
+#[test]
+fn a_columns_file_without_a_required_column_is_named() {
+    let head = "# tau0 = 1.3\n# h = 0.9\n# eos = conformal\n# kappa = 2.5\n";
+    let read = |cols: &str, row: &str| {
+        derivcheck::model::columns::from_columns_str(&format!("{head}# columns: {cols}\n{row}\n"), "c.txt")
+    };
+    assert_eq!(read("x y vx vy nu", "0.1 -0.2 0.3 0.1 1.0").unwrap(), load(GOOD).unwrap());
+    for (cols, row, missing) in [("x y vx vy", "0.1 -0.2 0.3 0.1", "nu"), ("y vx vy nu", "-0.2 0.3 0.1 1", "x")] {
+        let e = read(cols, row).unwrap_err().to_string();
+        assert!(e.contains(&format!("the required column `{missing}` is missing")), "{e}");
+    }
+}

@@ -12,10 +12,16 @@ use num_dual::{DualNum, DualSVec64};
 
 const EPS: f64 = f64::EPSILON;
 
-/// ∂_μ(τ s u^μ) = ∂τ(τsγ) + ∂x(τsγv_x) + ∂y(τsγv_y): the entropy current is conserved.
+/// ∂_μ(τ s u^μ) = ∂τ(τsγ) + ∂x(τsγv_x) + ∂y(τsγv_y): the entropy current is conserved, for
+/// the standard q = 1 and for another q (where factors of q that are 1 at q = 1 count).
 #[test]
 fn the_closed_form_conserves_entropy() {
-    let g = Gubser::default();
+    for q in [1.0, 0.7] {
+        entropy_is_conserved(Gubser { q, ..Gubser::default() });
+    }
+}
+
+fn entropy_is_conserved(g: Gubser) {
     let mut worst = 0.0f64;
     let mut scale_seen = 0.0f64;
     for i in 0..20 {
@@ -35,9 +41,9 @@ fn the_closed_form_conserves_entropy() {
         }
     }
     // Rounding of a few dozen operations per term: 64 ε of their magnitudes, as elsewhere.
-    assert!(worst <= 64.0 * EPS, "{worst:e}");
+    assert!(worst <= 64.0 * EPS, "q = {}: {worst:e}", g.q);
     // And not a bound far above what happens: the residual is rounding, not exactly zero.
-    assert!(worst > 0.1 * EPS, "{worst:e}");
+    assert!(worst > 0.1 * EPS, "q = {}: {worst:e}", g.q);
     assert!(scale_seen > 1.0);
 }
 
