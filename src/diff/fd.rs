@@ -161,12 +161,7 @@ fn ridders(scene: &Scene, point: [f64; 3], cache: Option<&OwnDensities>) -> Resu
     let l = scales(scene, point);
     let mut grads = [[0.0; 3]; 6];
     let mut error = [[f64::INFINITY; 3]; 6];
-    let shrink2 = RIDDERS_SHRINK * RIDDERS_SHRINK;
     for k in 0..3 {
-        // table[i][j]: extrapolation of order j from steps i−j..=i, all six fields;
-        // rounding[i]: the rounding of the step-i central difference.
-        let mut table = vec![[[0.0f64; 6]; RIDDERS_DEPTH]; RIDDERS_DEPTH];
-        let mut rounding = vec![[0.0f64; 6]; RIDDERS_DEPTH];
         let mut h = exact_step(point[k], RIDDERS_FIRST_STEP * l[k]);
         // Step adaptation: where the first stencil leaves the domain (ṽ ≥ 1 nearby, the
         // support's edge, τ ≤ 0), start the tableau at the first step that fits.
@@ -178,41 +173,71 @@ fn ridders(scene: &Scene, point: [f64; 3], cache: Option<&OwnDensities>) -> Resu
             h = exact_step(point[k], h / RIDDERS_SHRINK);
             first = central_at(scene, point, k, h, cache);
         }
-        for i in 0..RIDDERS_DEPTH {
-            (table[i][0], rounding[i]) = if i == 0 { first.clone()? } else { central_at(scene, point, k, h, cache)? };
-            let mut fac = shrink2;
-            for j in 1..=i {
-                for f in 0..6 {
-                    table[i][j][f] = (table[i][j - 1][f] * fac - table[i - 1][j - 1][f]) / (fac - 1.0);
-                }
-                fac *= shrink2;
-            }
-            h = exact_step(point[k], h / RIDDERS_SHRINK);
-        }
-        for i in 2..RIDDERS_DEPTH - 1 {
-            let mut fac = shrink2;
-            let mut amplification = 1.0;
-            for j in 1..i {
-                amplification *= (fac + 1.0) / (fac - 1.0);
-                fac *= shrink2;
-                for f in 0..6 {
-                    let t = table[i][j][f];
-                    let e = [table[i][j - 1][f], table[i - 1][j - 1][f], table[i - 1][j][f], table[i + 1][j][f]]
-                        .iter()
-                        .map(|n| (t - n).abs())
-                        .fold(0.0, f64::max);
-                    let total = e * TAIL + rounding[i][f] * amplification;
-                    if total < error[f][k] {
-                        error[f][k] = total;
-                        grads[f][k] = t;
-                    }
-                }
-            }
+        let first = first?;
+        let mut steps = std::iter::successors(Some(h), |&h| Some(exact_step(point[k], h / RIDDERS_SHRINK)));
+        steps.next();
+        let (g, e) = ridders_extrapolate(first, || central_at(scene, point, k, steps.next().expect("endless"), cache))?;
+        for f in 0..6 {
+            (grads[f][k], error[f][k]) = (g[f], e[f]);
         }
     }
     let out = Estimated { result: FieldGradients { values: base, grads }, error, value_error: value_rounding(&base) };
     super::finite("fd", &out.result, Some(&out.error), point)?;
     Ok(out)
+}
+
+/// Ridders' tableau over central differences at steps shrinking by `RIDDERS_SHRINK`: `first`
+/// is the difference (and its rounding) at the first step, `next` gives those at each
+/// following step. Per component, the entry with the smallest error estimate and that
+/// estimate: its largest difference from its neighbours in the tableau times `TAIL`, plus
+/// the rounding at its step amplified by the extrapolation weights.
+pub fn ridders_extrapolate<const N: usize, E>(
+    first: ([f64; N], [f64; N]),
+    mut next: impl FnMut() -> Result<([f64; N], [f64; N]), E>,
+) -> Result<([f64; N], [f64; N]), E> {
+    let shrink2 = RIDDERS_SHRINK * RIDDERS_SHRINK;
+    // table[i][j]: extrapolation of order j from steps i−j..=i; rounding[i]: the rounding of
+    // the step-i central difference.
+    let mut table = vec![[[0.0f64; N]; RIDDERS_DEPTH]; RIDDERS_DEPTH];
+    let mut rounding = vec![[0.0f64; N]; RIDDERS_DEPTH];
+    (table[0][0], rounding[0]) = first;
+    for i in 0..RIDDERS_DEPTH {
+        if i > 0 {
+            (table[i][0], rounding[i]) = next()?;
+        }
+        let mut fac = shrink2;
+        for j in 1..=i {
+            for f in 0..N {
+                table[i][j][f] = (table[i][j - 1][f] * fac - table[i - 1][j - 1][f]) / (fac - 1.0);
+            }
+            fac *= shrink2;
+        }
+    }
+    let (mut best, mut error) = ([0.0; N], [f64::INFINITY; N]);
+    for i in 2..RIDDERS_DEPTH - 1 {
+        let mut fac = shrink2;
+        let mut amplification = 1.0;
+        for j in 1..i {
+            amplification *= (fac + 1.0) / (fac - 1.0);
+            fac *= shrink2;
+            for f in 0..N {
+                let t = table[i][j][f];
+                // Ridders' neighbours (same step, one order lower; one step larger, one order
+                // lower) and the same order one step larger and smaller. The first is implied:
+                // t − T[i−1][j−1] = fac⁽ʲ⁾ (t − T[i][j−1]) by the recurrence, so it never decides.
+                let e = [table[i - 1][j - 1][f], table[i - 1][j][f], table[i + 1][j][f]]
+                    .iter()
+                    .map(|n| (t - n).abs())
+                    .fold(0.0, f64::max);
+                let total = e * TAIL + rounding[i][f] * amplification;
+                if total < error[f] {
+                    error[f] = total;
+                    best[f] = t;
+                }
+            }
+        }
+    }
+    Ok((best, error))
 }
 
 /// The fd V curve: central (or 5-point) difference of T at an explicit step, for charts.

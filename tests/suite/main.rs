@@ -12,6 +12,7 @@ mod behaviour;
 mod commands;
 mod derivations;
 mod dimensions;
+mod extrapolation;
 mod documents;
 mod fidelity;
 mod fuzz;
