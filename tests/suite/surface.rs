@@ -244,3 +244,53 @@ fn gamma_is_read_where_written_and_derived_where_not() {
     assert_eq!(e[0].u, Some([3.5, 0.75, 0.0]));
     assert_eq!(surface("tau x y n_tau n_x n_y", "1 0 0 1 0 0")[0].u, None);
 }
+
+/// Each mistake in a surface file is named with its line and column: a word or a non-finite
+/// value in a column the audit reads, and in one it does not (nothing is skipped unread), a
+/// row too long or too short for its layout, a `#` line among CCAKE 40's elements, and a
+/// `# columns:` line naming an unknown column or leaving out a needed one.
+#[test]
+fn surface_file_mistakes_are_named_where_they_are() {
+    let row: Vec<&str> = "1 0 0 1 0 0 1 0 0 0 0 0 0 1 0 0 1 1 0.15 0 0 0 1 0.333".split(' ').collect();
+    assert_eq!(row.len(), 24);
+    // A CCAKE 24 file of 13 rows whose 5th row is `bad`; the column of token k in `bad`.
+    let file = |bad: &[&str]| -> String {
+        (0..13).map(|i| if i == 4 { bad.join(" ") } else { row.join(" ") } + "\n").collect()
+    };
+    let column = |toks: &[&str], k: usize| 1 + toks[..k].iter().map(|t| t.len() + 1).sum::<usize>();
+    let err = |text: &str| read(text, "fo", Some(Format::Ccake24)).unwrap_err().to_string();
+    let with_token = |k: usize, tok: &'static str| -> Vec<&str> {
+        let mut r = row.clone();
+        r[k] = tok;
+        r
+    };
+    for (k, tok, message) in
+        [(13, "oops", "`oops` is not a number"), (0, "nan", "the value is not finite"), (6, "x7", "`x7` is not a number")]
+    {
+        let bad = with_token(k, tok);
+        assert_eq!(err(&file(&bad)), format!("fo: line 5, column {}: {message}", column(&bad, k)));
+    }
+    let long: Vec<&str> = row.iter().copied().chain(["7"]).collect();
+    assert_eq!(err(&file(&long)), format!("fo: line 5, column {}: 25 columns where the layout has 24", column(&long, 24)));
+    let short = &row[..23];
+    let end = short.join(" ").len() + 1;
+    assert_eq!(err(&file(short)), format!("fo: line 5, column {end}: 23 columns where the layout has 24"));
+    // CCAKE 40: one `#` line before the elements, none among them.
+    let forty = format!("{} 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 1", row.join(" "));
+    let text = format!("# 0 0 0\n{}# 1 1 1\n{forty}\n", format!("{forty}\n").repeat(13));
+    assert_eq!(read(&text, "fo", None).unwrap_err().to_string(), "fo: line 15, column 1: a `#` line among the elements");
+    // Elsewhere a `#` line is a comment, before the elements or among them.
+    let text = format!("# 0 0 0\n# 1 1 1\n{}", format!("{forty}\n").repeat(14));
+    assert_eq!(read(&text, "fo", None).unwrap().1.len(), 14);
+    let text = format!("# columns: tau x y n_tau n_x n_y\n{}# a comment\n1 0 0 1 0 0\n", "1 0 0 1 0 0\n".repeat(13));
+    assert_eq!(read(&text, "fo", None).unwrap().1.len(), 14);
+    let columns = |header: &str| {
+        let text = format!("# columns: {header}\n{}", "1 0 0 1 0 0\n".repeat(13));
+        read(&text, "fo", None).unwrap_err().to_string()
+    };
+    assert_eq!(
+        columns("tau x y n_tau n_x n_y temp"),
+        "fo: line 1, column 1: unknown column `temp` (known: tau x y n_tau n_x n_y ux uy gamma, or - to skip)"
+    );
+    assert_eq!(columns("tau x y n_tau n_x -"), "fo: line 1, column 1: the `# columns:` line names no `n_y`");
+}
