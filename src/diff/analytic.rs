@@ -230,7 +230,8 @@ pub fn gradients_with(
         s.d[k] = s_star.d[k] / (tau * g) - time + gamma_term;
         s.ds[k] = s_star.ds[k] / (tau * g)
             + s_star.d[k].abs() / (tau * g) * rel_g
-            + time.abs() * (s.vs / sv)
+            // The time term sv/τ carries s's value scale: |sv/τ| (s.vs/sv) = s.vs/τ.
+            + if k == 0 { s.vs / tau } else { 0.0 }
             + s.vs * gamma.d[k].abs() / g
             + sv * gamma.ds[k] / g
             + sv * gamma.d[k].abs() * rel_g / g
