@@ -242,10 +242,7 @@ fn the_planted_faults_are_the_slips_they_name() {
     let right = gradients_with_fault(&scene, p, Fault::None).unwrap().result;
     let (sv, g) = (right.values[s], right.values[gamma]);
     assert!(g > 1.2, "a relativistic point: γ = {g}");
-    for (fault, slip) in [
-        (Fault::FlipGammaTermSign, 2.0 * sv / g),
-        (Fault::DropInverseGamma, sv / g - sv),
-    ] {
+    for (fault, slip) in [(Fault::FlipGammaTermSign, 2.0 * sv / g), (Fault::DropInverseGamma, sv / g - sv)] {
         let wrong = gradients_with_fault(&scene, p, fault).unwrap().result;
         for k in 0..3 {
             let dg = right.grads[gamma][k];

@@ -103,9 +103,7 @@ fn the_cell_list_finds_every_particle_within_the_radius() {
                 let largest = |f: fn(&Particle) -> [f64; 2]| {
                     scene.particles.iter().map(|q| f(q)[0].hypot(f(q)[1])).fold(0.0, f64::max)
                 };
-                let reach = radius
-                    + largest(|q| q.velocity) * dt.abs()
-                    + 0.5 * largest(|q| q.acceleration) * dt * dt;
+                let reach = radius + largest(|q| q.velocity) * dt.abs() + 0.5 * largest(|q| q.acceleration) * dt * dt;
                 for (i, q) in scene.particles.iter().enumerate() {
                     let x = q.position_at(dt);
                     let d2 = (x[0] - p[0]).powi(2) + (x[1] - p[1]).powi(2);

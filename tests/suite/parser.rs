@@ -473,7 +473,8 @@ fn commas_in_bars_and_stray_backslashes_are_errors() {
 #[test]
 fn a_composite_symbol_in_sized_bars_is_found() {
     let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/derivations/notation.toml")).unwrap();
-    let text = text.replacen("[particles]\n", "[particles]\n'|\\frac{s}{\\sigma}|' = { quantity = \"s_over_sigma\" }\n", 1);
+    let text =
+        text.replacen("[particles]\n", "[particles]\n'|\\frac{s}{\\sigma}|' = { quantity = \"s_over_sigma\" }\n", 1);
     let nt = Notation::parse(&text, "bars.toml").unwrap();
     let src = "\\sum_i \\nu_i \\left|\\frac{s}{\\sigma}\\right|_i W(|\\mathbf{r} - \\mathbf{r}_i|)";
     let toks = lex(src, 0).unwrap();
@@ -481,9 +482,5 @@ fn a_composite_symbol_in_sized_bars_is_found() {
     let (e, _) = parse_side(&toks, src, &nt, None, &point).unwrap_or_else(|e| panic!("{}", e.located(src)));
     let Kind::SphSum { body, .. } = &e.kind else { panic!("{}", e.canonical()) };
     let Kind::Prod(fs) = &body.kind else { panic!("{}", e.canonical()) };
-    assert!(
-        fs.iter().any(|f| matches!(f.kind, Kind::Particle(ParticleQ::SOverSigma, 0))),
-        "{}",
-        e.canonical()
-    );
+    assert!(fs.iter().any(|f| matches!(f.kind, Kind::Particle(ParticleQ::SOverSigma, 0))), "{}", e.canonical());
 }

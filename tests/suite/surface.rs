@@ -154,8 +154,7 @@ fn a_surface_from_derivcheck_s_own_sph_normals_is_audited_right() {
     let a = audit(&right);
     assert!(a.consistent, "{:?} scatter {}", a.readings, a.scatter_deg);
     // The same elements with n_y turned over, as a code that wrote Eq. 307 as printed would.
-    let flipped: Vec<Element> =
-        right.iter().map(|e| Element { n: [e.n[0], e.n[1], -e.n[2]], ..*e }).collect();
+    let flipped: Vec<Element> = right.iter().map(|e| Element { n: [e.n[0], e.n[1], -e.n[2]], ..*e }).collect();
     let a = audit(&flipped);
     assert!(!a.consistent);
     assert_eq!(a.best, "n_y flipped");
@@ -184,15 +183,15 @@ fn the_neighbour_grid_finds_exactly_the_nearest() {
             .collect()
     };
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
-    let scattered: Vec<[f64; 3]> =
-        (0..600).map(|_| [rng.random_range(0.0..1.0), rng.random_range(0.0..3.0), rng.random_range(-1.0..0.0)]).collect();
+    let scattered: Vec<[f64; 3]> = (0..600)
+        .map(|_| [rng.random_range(0.0..1.0), rng.random_range(0.0..3.0), rng.random_range(-1.0..0.0)])
+        .collect();
     let lattice: Vec<[f64; 3]> =
         (0..343).map(|i| [(i % 7) as f64, ((i / 7) % 7) as f64, (i / 49) as f64 * 0.5]).collect();
     // A dense cluster and two elements alone, hundreds of cells from it: the cells are sized
     // by the whole box (1.5 × 2e-3 × 2e-3 over 1,002 elements: ~2.5e-3), so the lone ones are
     // found by the comparison with every element.
-    let mut clusters: Vec<[f64; 3]> =
-        (0..1000).map(|_| [0, 1, 2].map(|_| rng.random_range(-1e-3..1e-3))).collect();
+    let mut clusters: Vec<[f64; 3]> = (0..1000).map(|_| [0, 1, 2].map(|_| rng.random_range(-1e-3..1e-3))).collect();
     clusters.push([1.0, 0.0, 0.0]);
     clusters.push([-0.5, 1e-3, 0.0]);
     for (name, pts) in [("scattered", &scattered), ("lattice", &lattice), ("clusters", &clusters)] {
@@ -264,21 +263,29 @@ fn surface_file_mistakes_are_named_where_they_are() {
         r[k] = tok;
         r
     };
-    for (k, tok, message) in
-        [(13, "oops", "`oops` is not a number"), (0, "nan", "the value is not finite"), (6, "x7", "`x7` is not a number")]
-    {
+    for (k, tok, message) in [
+        (13, "oops", "`oops` is not a number"),
+        (0, "nan", "the value is not finite"),
+        (6, "x7", "`x7` is not a number"),
+    ] {
         let bad = with_token(k, tok);
         assert_eq!(err(&file(&bad)), format!("fo: line 5, column {}: {message}", column(&bad, k)));
     }
     let long: Vec<&str> = row.iter().copied().chain(["7"]).collect();
-    assert_eq!(err(&file(&long)), format!("fo: line 5, column {}: 25 columns where the layout has 24", column(&long, 24)));
+    assert_eq!(
+        err(&file(&long)),
+        format!("fo: line 5, column {}: 25 columns where the layout has 24", column(&long, 24))
+    );
     let short = &row[..23];
     let end = short.join(" ").len() + 1;
     assert_eq!(err(&file(short)), format!("fo: line 5, column {end}: 23 columns where the layout has 24"));
     // CCAKE 40: one `#` line before the elements, none among them.
     let forty = format!("{} 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 1", row.join(" "));
     let text = format!("# 0 0 0\n{}# 1 1 1\n{forty}\n", format!("{forty}\n").repeat(13));
-    assert_eq!(read(&text, "fo", None).unwrap_err().to_string(), "fo: line 15, column 1: a `#` line among the elements");
+    assert_eq!(
+        read(&text, "fo", None).unwrap_err().to_string(),
+        "fo: line 15, column 1: a `#` line among the elements"
+    );
     // Elsewhere a `#` line is a comment, before the elements or among them.
     let text = format!("# 0 0 0\n# 1 1 1\n{}", format!("{forty}\n").repeat(14));
     assert_eq!(read(&text, "fo", None).unwrap().1.len(), 14);
