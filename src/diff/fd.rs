@@ -149,8 +149,8 @@ fn central_at(
 /// The fields are only C² (the third derivative of W jumps at the knots q = 1, 2, and |r|³
 /// at q = 0). While a knot lies inside the stencil the tableau can converge smoothly to a
 /// wrong limit, so an entry's estimate compares it with its neighbours on both sides in
-/// step size: Ridders' two, plus the same order at the next larger and the next smaller
-/// step. The whole tableau is built (down to ~10⁻⁶ L) before choosing, so that the rows
+/// step size: Ridders' diagonal one (one step larger, one order lower), plus the same order
+/// at the next larger and the next smaller step. The whole tableau is built (down to ~10⁻⁶ L) before choosing, so that the rows
 /// whose stencils no longer reach the knot take part.
 pub fn richardson(scene: &Scene, point: [f64; 3]) -> Result<Estimated, FieldError> {
     estimate(scene, point, Stencil::Richardson, None)
@@ -174,9 +174,10 @@ fn ridders(scene: &Scene, point: [f64; 3], cache: Option<&OwnDensities>) -> Resu
             first = central_at(scene, point, k, h, cache);
         }
         let first = first?;
-        let mut steps = std::iter::successors(Some(h), |&h| Some(exact_step(point[k], h / RIDDERS_SHRINK)));
-        steps.next();
-        let (g, e) = ridders_extrapolate(first, || central_at(scene, point, k, steps.next().expect("endless"), cache))?;
+        let (g, e) = ridders_extrapolate(first, || {
+            h = exact_step(point[k], h / RIDDERS_SHRINK);
+            central_at(scene, point, k, h, cache)
+        })?;
         for f in 0..6 {
             (grads[f][k], error[f][k]) = (g[f], e[f]);
         }
