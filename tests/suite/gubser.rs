@@ -181,3 +181,34 @@ fn a_sample_with_the_exact_fields_reads_the_exact_fields() {
     assert!(differs, "the SPH fields differ from the exact ones at spacing 0.1");
     assert_eq!(exact.point, sph.point);
 }
+
+/// The closed form's values, not only its conservation (which cannot see a constant factor):
+/// at τ = 1, r = 0 the bracket is (1 + q²)², so T = T̂0 (2q/(1 + q²))^{2/3}; elsewhere Gubser's
+/// energy density ε = ε̂0 (2q)^{8/3} / (τ^{4/3} [1 + 2q²(τ² + r²) + q⁴(τ² − r²)²]^{4/3}) gives
+/// T = T̂0 (ε/ε̂0)^{1/4}, and v_r = 2q²τr / (1 + q²τ² + q²r²). At q ≠ 1 and τ ≠ 1, where
+/// factors that are 1 at the standard setup count.
+#[test]
+fn the_closed_form_has_gubsers_values() {
+    // The two sides round differently in a dozen operations: 8–16 ε of the value, where a
+    // wrong factor or power of q or τ is a relative error of order one.
+    for q in [1.0, 0.7, 1.9] {
+        let g = Gubser { q, ..Gubser::default() };
+        let origin = g.temperature(1.0, 0.0, 0.0);
+        let expected = g.t_hat0 * (2.0 * q / (1.0 + q * q)).powf(2.0 / 3.0);
+        assert!((origin - expected).abs() <= 8.0 * EPS * expected, "q = {q}: {origin} vs {expected}");
+        for (tau, x, y) in [(0.6, 0.3, -0.4), (1.7, -1.1, 0.2), (2.4, 0.5, 1.3)] {
+            let r2: f64 = x * x + y * y;
+            let bracket = 1.0 + 2.0 * q * q * (tau * tau + r2) + q.powi(4) * (tau * tau - r2).powi(2);
+            let eps_ratio = (2.0 * q).powf(8.0 / 3.0) / (tau.powf(4.0 / 3.0) * bracket.powf(4.0 / 3.0));
+            let t_exact = g.t_hat0 * eps_ratio.powf(0.25);
+            let t = g.temperature(tau, x, y);
+            assert!((t - t_exact).abs() <= 16.0 * EPS * t_exact, "q = {q} at ({tau}, {x}, {y}): {t} vs {t_exact}");
+            let v_r = 2.0 * q * q * tau * r2.sqrt() / (1.0 + q * q * tau * tau + q * q * r2);
+            let v = g.velocity(tau, x, y);
+            let r = r2.sqrt();
+            for (c, along) in [(0, x / r), (1, y / r)] {
+                assert!((v[c] - v_r * along).abs() <= 8.0 * EPS * v_r, "q = {q}: v[{c}] = {} vs {}", v[c], v_r * along);
+            }
+        }
+    }
+}

@@ -484,3 +484,22 @@ fn a_composite_symbol_in_sized_bars_is_found() {
     let Kind::Prod(fs) = &body.kind else { panic!("{}", e.canonical()) };
     assert!(fs.iter().any(|f| matches!(f.kind, Kind::Particle(ParticleQ::SOverSigma, 0))), "{}", e.canonical());
 }
+
+/// A number's span is its digits, offset by where the display starts in its document (a
+/// sentence's full stop after it is not part of it); a malformed one is named over all of it.
+#[test]
+fn number_spans_are_their_digits_in_the_document() {
+    let base = 40;
+    let toks = lex("s + 12.5 + 3.", base).unwrap();
+    let nums: Vec<(f64, usize, usize)> = toks
+        .iter()
+        .filter_map(|t| match t.tok {
+            derivcheck::read::lex::Tok::Num(v) => Some((v, t.span.start, t.span.end)),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(nums, vec![(12.5, base + 4, base + 8), (3.0, base + 11, base + 12)]);
+    let e = lex("s + 1.2.3 T", base).expect_err("1.2.3");
+    assert_eq!(e.message, "`1.2.3` is not a number");
+    assert_eq!((e.span.start, e.span.end), (base + 4, base + 9));
+}
