@@ -8,7 +8,7 @@ use derivcheck::check::program::Program;
 use derivcheck::check::samples::Samples;
 use derivcheck::check::verify::{Report, Verdict, fresh_samples, verify_program};
 use derivcheck::eval::EvalError;
-use derivcheck::eval::tensor::{TensorCtx, TensorEnv, relative_residual};
+use derivcheck::eval::tensor::{Tensor, TensorCtx, TensorEnv, relative_residual};
 use derivcheck::read::lex::lex;
 use derivcheck::read::parse::parse_side;
 use derivcheck::read::{Expr, Kind, Notation, document};
@@ -120,6 +120,17 @@ fn free_index_mismatches_and_repeated_positions_are_named() {
     let a = eval("\\Delta^{\\mu\\nu}", &c).unwrap();
     let b = eval("\\Delta^{\\mu}_{\\nu}", &c).unwrap();
     assert!(relative_residual(&a, &b, Default::default()).is_err());
+}
+
+/// Exact sides that differ (no rounding scale at all) have the largest finite residual, not
+/// ∞: a verdict's number is printed, and nothing printed is inf. The evaluator's own tensors
+/// always carry a scale at least their magnitude, so these are built by hand, as a library
+/// user may.
+#[test]
+fn exact_sides_that_differ_have_the_largest_finite_residual() {
+    let exact = |x: f64| Tensor { idx: Vec::new(), v: vec![x], s: vec![0.0] };
+    assert_eq!(relative_residual(&exact(3.0), &exact(4.0), Default::default()), Ok(f64::MAX));
+    assert_eq!(relative_residual(&exact(3.0), &exact(3.0), Default::default()), Ok(0.0));
 }
 
 proptest! {

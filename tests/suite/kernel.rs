@@ -88,7 +88,20 @@ fn the_cell_list_finds_every_particle_within_the_radius() {
             .map(|p| Particle { velocity: [-p.velocity[0].hypot(p.velocity[1]), 0.0], ..*p })
             .collect();
         let left = Scene::new(random.tau0, random.h, random.eos, leftwards).unwrap();
-        for scene in [random, left] {
+        // And all at rest but accelerating along −x, to 0.9 at the largest |dt| (0.1 τ0 or
+        // 0.1), so that only the acceleration term of the motion bound brings them in.
+        let dt_max = 0.1 * random.tau0.min(1.0);
+        let accelerating: Vec<Particle> = random
+            .particles
+            .iter()
+            .map(|p| Particle {
+                velocity: [0.0; 2],
+                acceleration: [-r.random_range(0.0..0.9) / dt_max, 0.0],
+                ..*p
+            })
+            .collect();
+        let pushed = Scene::new(random.tau0, random.h, random.eos, accelerating).unwrap();
+        for scene in [random, left, pushed] {
             let radius = scene.kernel().support();
             for _ in 0..200 {
                 let dt = r.random_range(-0.1..0.1) * scene.tau0.min(1.0);
@@ -115,5 +128,5 @@ fn the_cell_list_finds_every_particle_within_the_radius() {
             }
         }
     }
-    assert!(checked >= 2000, "{checked}");
+    assert!(checked >= 3000, "{checked}");
 }
