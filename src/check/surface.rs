@@ -384,12 +384,13 @@ pub fn nearest(pts: &[[f64; 3]], k: usize) -> Vec<Vec<usize>> {
 
 pub fn audit(elements: &[Element]) -> Audit {
     let n = elements.len();
-    // Scale τ so that it spreads like x and y: a = (σ_x + σ_y) / (2 σ_τ).
-    let sd = |f: &dyn Fn(&Element) -> f64| {
+    // Scale τ so that it spreads like x and y: a = (σ_x + σ_y) / (2 σ_τ), each σ taken as the
+    // root of the sum of squared deviations (the common 1/√n cancels in the ratio).
+    let spread = |f: &dyn Fn(&Element) -> f64| {
         let m = elements.iter().map(f).sum::<f64>() / n as f64;
-        (elements.iter().map(|e| (f(e) - m).powi(2)).sum::<f64>() / n as f64).sqrt()
+        elements.iter().map(|e| (f(e) - m).powi(2)).sum::<f64>().sqrt()
     };
-    let (st, sx, sy) = (sd(&|e| e.tau), sd(&|e| e.x), sd(&|e| e.y));
+    let (st, sx, sy) = (spread(&|e| e.tau), spread(&|e| e.x), spread(&|e| e.y));
     let tau_scale = if st > 0.0 && sx + sy > 0.0 { (sx + sy) / (2.0 * st) } else { 1.0 };
     let pts: Vec<[f64; 3]> = elements.iter().map(|e| [e.tau * tau_scale, e.x, e.y]).collect();
     let nb = nearest(&pts, NEIGHBOURS);

@@ -301,3 +301,36 @@ fn surface_file_mistakes_are_named_where_they_are() {
     );
     assert_eq!(columns("tau x y n_tau n_x -"), "fo: line 1, column 1: the `# columns:` line names no `n_y`");
 }
+
+/// The audit's geometry does not depend on how τ's extent compares with x's and y's: the
+/// same surface stretched in τ by c (n_τ → n_τ/c, as a covariant component scales) has τ
+/// scale a/c and the same neighbourhoods, angles, flags and orientations. Angles agree to
+/// rounding: each cosine comes from the scaled coordinates through a few dozen operations
+/// (the covariance of 13 points, its eigenvector, a dot product and two norms), each an ε
+/// change of it, and acos turns a change δ of the cosine into δ / sin θ. So
+/// |Δθ| sin θ ≤ 32 ε, and (the bound not far above what happens) it reaches ε somewhere.
+#[test]
+fn stretching_tau_changes_no_angle() {
+    let base = audit(exact());
+    for c in [5.0, 1.0 / 3.0] {
+        let stretched: Vec<Element> =
+            exact().iter().map(|e| Element { tau: e.tau * c, n: [e.n[0] / c, e.n[1], e.n[2]], ..*e }).collect();
+        let a = audit(&stretched);
+        assert!((a.tau_scale * c / base.tau_scale - 1.0).abs() <= 1e-12, "c = {c}: {} vs {}", a.tau_scale, base.tau_scale);
+        let in_eps = base
+            .element_angle
+            .iter()
+            .zip(&a.element_angle)
+            .map(|(x, y)| {
+                let (x, y) = (x.expect("fitted").to_radians(), y.expect("fitted").to_radians());
+                (x - y).abs() * x.sin() / f64::EPSILON
+            })
+            .fold(0.0, f64::max);
+        assert!(in_eps <= 32.0, "c = {c}: |Δθ| sin θ = {in_eps} ε");
+        assert!(in_eps >= 1.0, "c = {c}: |Δθ| sin θ = {in_eps} ε, the bound is far above it");
+        assert_eq!(
+            (a.flagged.len(), a.degenerate.len(), a.sign_flips),
+            (base.flagged.len(), base.degenerate.len(), base.sign_flips)
+        );
+    }
+}
