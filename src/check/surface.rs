@@ -369,9 +369,10 @@ pub fn nearest(pts: &[[f64; 3]], k: usize) -> Vec<Vec<usize>> {
                 }
                 found.sort_by(by_distance);
                 // Every element within `ring` cells' distance is found: the k-th is final
-                // once it lies within that distance (or every other element is found).
+                // once it lies within that distance. (Fewer than k others in reach: the cap's
+                // fallback ends the search.)
                 let reach = ring as f64 * cell;
-                if found.len() >= k && found[k - 1].0.sqrt() <= reach || found.len() + 1 >= n {
+                if found.len() >= k && found[k - 1].0.sqrt() <= reach {
                     break;
                 }
                 ring += 1;

@@ -223,3 +223,15 @@ fn dropping_a_first_summand_keeps_the_next_sign() {
     assert_eq!(c.latex.trim(), "- \\frac{s^*}{\\tau \\gamma} + 2 s");
     assert!(c.holds_on_fresh_samples && c.reread, "{c:?}");
 }
+
+/// Only a kernel centred on the field point, W(|r − r_i|), lets a sum over i skip the
+/// particles outside the point's support: a kernel between two particles, W(|r_j − r_i|),
+/// is not zero there. Swapping the order of a double sum that carries both must hold.
+#[test]
+fn a_kernel_between_two_particles_does_not_restrict_a_sum_to_the_field_point() {
+    let text = "$$\\sum_j \\nu_j W(|\\mathbf{r} - \\mathbf{r}_j|) \\sum_i \\nu_i W(|\\mathbf{r}_j - \\mathbf{r}_i|) = \\sum_i \\nu_i \\sum_j \\nu_j W(|\\mathbf{r} - \\mathbf{r}_j|) W(|\\mathbf{r}_j - \\mathbf{r}_i|) \\tag{swap}$$\n";
+    let r = verify_text(text, 4, 8);
+    let e = r.equation("swap").unwrap();
+    let shown = derivcheck::report::text::render(&r);
+    assert_eq!(e.verdict, Verdict::Holds, "{shown}");
+}

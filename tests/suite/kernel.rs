@@ -94,11 +94,7 @@ fn the_cell_list_finds_every_particle_within_the_radius() {
         let accelerating: Vec<Particle> = random
             .particles
             .iter()
-            .map(|p| Particle {
-                velocity: [0.0; 2],
-                acceleration: [-r.random_range(0.0..0.9) / dt_max, 0.0],
-                ..*p
-            })
+            .map(|p| Particle { velocity: [0.0; 2], acceleration: [-r.random_range(0.0..0.9) / dt_max, 0.0], ..*p })
             .collect();
         let pushed = Scene::new(random.tau0, random.h, random.eos, accelerating).unwrap();
         for scene in [random, left, pushed] {

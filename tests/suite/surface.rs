@@ -316,7 +316,12 @@ fn stretching_tau_changes_no_angle() {
         let stretched: Vec<Element> =
             exact().iter().map(|e| Element { tau: e.tau * c, n: [e.n[0] / c, e.n[1], e.n[2]], ..*e }).collect();
         let a = audit(&stretched);
-        assert!((a.tau_scale * c / base.tau_scale - 1.0).abs() <= 1e-12, "c = {c}: {} vs {}", a.tau_scale, base.tau_scale);
+        assert!(
+            (a.tau_scale * c / base.tau_scale - 1.0).abs() <= 1e-12,
+            "c = {c}: {} vs {}",
+            a.tau_scale,
+            base.tau_scale
+        );
         let in_eps = base
             .element_angle
             .iter()
@@ -333,4 +338,128 @@ fn stretching_tau_changes_no_angle() {
             (base.flagged.len(), base.degenerate.len(), base.sign_flips)
         );
     }
+}
+
+/// The isotherm generator itself: every element lies on T = 1 within r ≤ 2.5, spread
+/// uniformly over the disc (half of them within r ≤ 2.5/√2: 3000 draws, so 0.5 ± 0.03 is
+/// over three standard deviations), with Gubser's flow there (u·u = 1 and u/γ = v).
+#[test]
+fn the_gubser_isotherm_is_on_the_isotherm_with_the_flow() {
+    let g = Gubser::default();
+    let mut inner = 0;
+    for e in exact() {
+        let r = e.x.hypot(e.y);
+        assert!(r <= 2.5, "r = {r}");
+        inner += usize::from(r <= 2.5 / 2f64.sqrt());
+        let t = g.temperature(e.tau, e.x, e.y);
+        assert!((t - 1.0).abs() <= 1e-12, "T = {t}");
+        let [gamma, ux, uy] = e.u.expect("flow");
+        assert!((gamma * gamma - ux * ux - uy * uy - 1.0).abs() <= 8.0 * f64::EPSILON * gamma * gamma);
+        let v = g.velocity(e.tau, e.x, e.y);
+        assert!((ux / gamma - v[0]).abs() <= 4.0 * f64::EPSILON && (uy / gamma - v[1]).abs() <= 4.0 * f64::EPSILON);
+    }
+    let fraction = inner as f64 / exact().len() as f64;
+    assert!((0.47..=0.53).contains(&fraction), "{fraction}");
+}
+
+/// Far outside is beyond the median by six times the fit's own scatter (and at least 5°):
+/// on the exact isotherm, one element's normal tilted 1.5° beyond that threshold is flagged,
+/// one tilted 1.5° short of it is not.
+#[test]
+fn the_flag_threshold_is_six_scatters_beyond_the_median() {
+    let base = audit(exact());
+    let threshold = (base.readings[0].median_deg + 6.0 * base.scatter_deg).max(5.0);
+    assert!(threshold > 8.0, "the scatter decides here: {threshold}°");
+    let one = exact().len() / 3;
+    let unplanted = base.element_angle[one].expect("fitted");
+    for (tilt, flagged) in [(threshold + 1.5, true), (threshold - 1.5, false)] {
+        let mut tilted = exact().clone();
+        // Tilt the written normal about the fitted plane's own angle, in the audit's scaled
+        // coordinates (where the angle is measured), towards the τ axis, and scale back.
+        let a = base.tau_scale;
+        let e = tilted[one];
+        let m = [e.n[0] / a, e.n[1], e.n[2]];
+        let len = (m[0] * m[0] + m[1] * m[1] + m[2] * m[2]).sqrt();
+        let m = m.map(|c| c / len);
+        // A unit vector orthogonal to m, in the plane of m and the τ axis.
+        let w = [1.0 - m[0] * m[0], -m[0] * m[1], -m[0] * m[2]];
+        let wl = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt();
+        let by = (tilt - unplanted).to_radians();
+        let r = [0, 1, 2].map(|k| by.cos() * m[k] + by.sin() * w[k] / wl);
+        tilted[one].n = [r[0] * a * len, r[1] * len, r[2] * len];
+        let got = audit(&tilted);
+        let angle = got.element_angle[one].expect("fitted");
+        assert!((angle - tilt).abs() < 1.0, "planted {tilt}°, measured {angle}°");
+        assert_eq!(got.flagged.iter().any(|(i, _)| *i == one), flagged, "tilt {tilt}°: {:?}", got.flagged);
+    }
+}
+
+/// The flux n_μ u^μ = n_τ γ + n_x u^x + n_y u^y. On the expanding cylinder r = 1 + τ/2 the
+/// outward normal is spacelike, n_μ = (−1/2, cos φ, sin φ), and a radial flow at speed v
+/// gives γ(v − 1/2): negative exactly where v < 1/2. The speeds run over [0, 0.9), so that many
+/// elements lie where a γ on the wrong side (n_τ/γ) would decide instead (v/(1 − v²) < 1/2).
+#[test]
+fn negative_flux_is_counted_by_the_minkowski_product() {
+    let mut cone = Vec::new();
+    let (rows, around) = (20, 60);
+    for i in 0..rows {
+        let tau = 1.0 + 2.0 * i as f64 / rows as f64;
+        for j in 0..around {
+            let phi = std::f64::consts::TAU * j as f64 / around as f64;
+            let r = 1.0 + 0.5 * tau;
+            let v = 0.9 * (i * around + j) as f64 / (rows * around) as f64;
+            let gamma = 1.0 / (1.0 - v * v).sqrt();
+            cone.push(Element {
+                tau,
+                x: r * phi.cos(),
+                y: r * phi.sin(),
+                n: [-0.5, phi.cos(), phi.sin()],
+                u: Some([gamma, gamma * v * phi.cos(), gamma * v * phi.sin()]),
+            });
+        }
+    }
+    let speed = |e: &Element| e.u.map(|u| u[1].hypot(u[2]) / u[0]).unwrap();
+    let expected = cone.iter().filter(|e| speed(e) < 0.5).count();
+    let misread = cone.iter().filter(|e| speed(e) / (1.0 - speed(e).powi(2)) < 0.5).count();
+    assert!(expected > misread + 50, "{expected} against {misread}");
+    let a = audit(&cone);
+    assert_eq!((a.with_flow, a.negative_flux, a.spacelike), (cone.len(), expected, cone.len()));
+}
+
+/// A flip is against *most* neighbours: stripes of alternating orientation along x on a
+/// square lattice give every element away from the edges exactly half its twelve nearest
+/// against it (the two at distance 1 along x and the four diagonals), which is not a flip.
+#[test]
+fn half_the_neighbours_against_is_not_a_flip() {
+    let side = 24;
+    let mut stripes = Vec::new();
+    for i in 0..side {
+        for j in 0..side {
+            let sign = if i % 2 == 0 { 1.0 } else { -1.0 };
+            stripes.push(Element { tau: 2.0, x: i as f64, y: j as f64, n: [sign, 0.0, 0.0], u: None });
+        }
+    }
+    let a = audit(&stripes);
+    let edge = side * side - (side - 4) * (side - 4);
+    assert!(a.sign_flips <= edge, "{} flips, {edge} elements near the edges", a.sign_flips);
+}
+
+/// Neighbourhoods on one spot (all points the same) are degenerate, not fitted; a zero
+/// normal has no angle; nothing is NaN.
+#[test]
+fn points_on_one_spot_and_zero_normals_are_not_fitted() {
+    // One spot anywhere, and one whose coordinates sum and divide exactly, so that every
+    // spread is exactly zero (a plane through nothing but a point).
+    let on_grid = Element { tau: 2.0, x: 0.5, y: -0.25, n: [1.0, 0.0, 0.0], u: None };
+    for e in [exact()[0], on_grid] {
+        let a = audit(&vec![e; 20]);
+        assert_eq!(a.degenerate.len(), 20);
+        assert!(a.element_angle.iter().all(Option::is_none));
+    }
+    let mut zero = exact().clone();
+    zero[5].n = [0.0; 3];
+    let a = audit(&zero);
+    assert_eq!(a.element_angle[5], None);
+    assert!(a.readings.iter().all(|r| r.median_deg.is_finite() && r.max_deg.is_finite()));
+    assert!(a.element_angle.iter().flatten().all(|x| x.is_finite()));
 }
