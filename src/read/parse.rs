@@ -1080,13 +1080,15 @@ fn squash(s: &str) -> String {
     s.replace("\\left", "").replace("\\right", "").chars().filter(|c| !c.is_whitespace()).collect()
 }
 
-/// The summand carries the kernel of its own particle as a factor.
+/// The summand carries the kernel of its own particle centred on the field point,
+/// W(|r − r_i|), as a factor: only then is it zero outside the point's support (a kernel
+/// between two particles, W(|r_j − r_i|), is not).
 fn kernel_weighted(e: &Expr, var: usize) -> bool {
     match &e.kind {
         Kind::Prod(fs) => fs.iter().any(|f| kernel_weighted(f, var)),
         Kind::Dot(a, b) => kernel_weighted(a, var) || kernel_weighted(b, var),
         Kind::Grad { of, .. } => kernel_weighted(of, var),
-        Kind::Kernel(arg) => mentions(arg, var),
+        Kind::Kernel(arg) => separates_point_from(arg, var),
         Kind::Frac(a, _) => kernel_weighted(a, var),
         Kind::Sum(ts) => ts.iter().all(|(_, t)| kernel_weighted(t, var)),
         Kind::SphSum { body, .. } => kernel_weighted(body, var),
@@ -1094,14 +1096,19 @@ fn kernel_weighted(e: &Expr, var: usize) -> bool {
     }
 }
 
-fn mentions(e: &Expr, var: usize) -> bool {
-    let mut found = false;
-    e.walk(&mut |n| {
-        if matches!(n.kind, Kind::Particle(_, v) if v == var) {
-            found = true;
-        }
-    });
-    found
+/// |r − r_i| or |r_i − r| (or the difference without bars) for the particle `var`.
+fn separates_point_from(arg: &Expr, var: usize) -> bool {
+    let d = match &arg.kind {
+        Kind::Abs(inner) => inner.as_ref(),
+        _ => arg,
+    };
+    let Kind::Sum(ts) = &d.kind else { return false };
+    let point = |e: &Expr| matches!(e.kind, Kind::Point);
+    let particle = |e: &Expr| matches!(e.kind, Kind::Particle(ParticleQ::Position, v) if v == var);
+    match ts.as_slice() {
+        [(na, a), (nb, b)] => na != nb && (point(a) && particle(b) || particle(a) && point(b)),
+        _ => false,
+    }
 }
 
 fn depends_on_field_point(e: &Expr) -> bool {

@@ -225,13 +225,21 @@ fn dropping_a_first_summand_keeps_the_next_sign() {
 }
 
 /// Only a kernel centred on the field point, W(|r − r_i|), lets a sum over i skip the
-/// particles outside the point's support: a kernel between two particles, W(|r_j − r_i|),
-/// is not zero there. Swapping the order of a double sum that carries both must hold.
+/// particles outside the point's support: a kernel between two particles, W(|r_j − r_i|), is
+/// not zero there. A particle's own density σ_j = Σ_i ν_i W(|r_j − r_i|) written out inside a
+/// sum over j must equal σ_j, on a scene that reaches well beyond one support (a Gubser
+/// lattice, 2,809 particles; the particles j near the point see particles i beyond it).
 #[test]
 fn a_kernel_between_two_particles_does_not_restrict_a_sum_to_the_field_point() {
-    let text = "$$\\sum_j \\nu_j W(|\\mathbf{r} - \\mathbf{r}_j|) \\sum_i \\nu_i W(|\\mathbf{r}_j - \\mathbf{r}_i|) = \\sum_i \\nu_i \\sum_j \\nu_j W(|\\mathbf{r} - \\mathbf{r}_j|) W(|\\mathbf{r}_j - \\mathbf{r}_i|) \\tag{swap}$$\n";
-    let r = verify_text(text, 4, 8);
-    let e = r.equation("swap").unwrap();
-    let shown = derivcheck::report::text::render(&r);
-    assert_eq!(e.verdict, Verdict::Holds, "{shown}");
+    use derivcheck::check::{program::Program, samples::Samples};
+    let text = "$$\\sum_j \\nu_j W(|\\mathbf{r} - \\mathbf{r}_j|) \\sum_i \\nu_i W(|\\mathbf{r}_j - \\mathbf{r}_i|) = \\sum_j \\nu_j W(|\\mathbf{r} - \\mathbf{r}_j|) \\sigma_j \\tag{own}$$\n";
+    let nt = derivcheck::read::Notation::default_notation();
+    let doc = derivcheck::read::document::read(text, "own.md", false, &nt).unwrap();
+    let scene = derivcheck::model::gubser::Gubser::default().scene(0.1, 1.3, 2.6).unwrap();
+    let points = [[1.0, 0.03, -0.02], [1.0, 0.41, 0.27]];
+    let (samples, skipped) = Samples::from_scene(scene, &points, "gubser", 1, 4);
+    assert!(skipped.is_empty(), "{skipped:?}");
+    let r = verify_program(&Program::new(doc, nt), &samples, &fresh_samples(1, 2));
+    let e = r.equation("own").unwrap();
+    assert_eq!(e.verdict, Verdict::Holds, "{}", derivcheck::report::text::render(&r));
 }

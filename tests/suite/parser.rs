@@ -503,3 +503,28 @@ fn number_spans_are_their_digits_in_the_document() {
     assert_eq!(e.message, "`1.2.3` is not a number");
     assert_eq!((e.span.start, e.span.end), (base + 4, base + 9));
 }
+
+/// A sum may skip the particles outside the field point's support only when its summand
+/// carries W(|r − r_i|) (or its gradient) of its own particle as a factor.
+#[test]
+fn a_sum_is_kernel_weighted_only_by_a_kernel_centred_on_the_field_point() {
+    let weighted = |src: &str| match read(src).kind {
+        Kind::SphSum { kernel_weighted, .. } => kernel_weighted,
+        other => panic!("{src}: {other:?}"),
+    };
+    assert!(weighted("\\sum_i \\nu_i W(|\\mathbf{r} - \\mathbf{r}_i|)"));
+    assert!(weighted("\\sum_i \\nu_i W(|\\mathbf{r}_i - \\mathbf{r}|)"));
+    assert!(weighted("\\sum_i \\nu_i \\mathbf{v}_i \\cdot \\nabla W(|\\mathbf{r} - \\mathbf{r}_i|)"));
+    assert!(!weighted("\\sum_i \\nu_i"));
+    assert!(!weighted("\\sum_i \\nu_i W(|\\mathbf{r} + \\mathbf{r}_i|)"));
+    assert!(!weighted("\\sum_i \\nu_i W(|\\mathbf{r}_i - \\mathbf{r}_i|)"));
+    // The inner sum's kernel is between two particles: not weighted; the outer one is.
+    let e = read("\\sum_j \\nu_j W(|\\mathbf{r} - \\mathbf{r}_j|) \\sum_i \\nu_i W(|\\mathbf{r}_j - \\mathbf{r}_i|)");
+    let Kind::SphSum { kernel_weighted: outer, body, .. } = &e.kind else { panic!("{}", e.canonical()) };
+    let Kind::Prod(fs) = &body.kind else { panic!("{}", e.canonical()) };
+    let inner = fs.iter().find_map(|f| match &f.kind {
+        Kind::SphSum { kernel_weighted, .. } => Some(*kernel_weighted),
+        _ => None,
+    });
+    assert_eq!((*outer, inner), (true, Some(false)), "{}", e.canonical());
+}
