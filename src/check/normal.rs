@@ -142,7 +142,8 @@ fn flipped_row(p: &Program, span: Span, e: &Expr) -> String {
     let text = p.source(span).trim();
     match &e.kind {
         Kind::Sum(ts) if ts.len() == 1 && ts[0].0 => text.trim_start_matches('-').trim_start().to_string(),
-        Kind::Sum(ts) if ts.len() > 1 => format!("-\\left({text}\\right)"),
+        // Every other sum has several terms (the parser unwraps a lone unsigned one).
+        Kind::Sum(_) => format!("-\\left({text}\\right)"),
         _ => format!("-{text}"),
     }
 }

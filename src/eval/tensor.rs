@@ -300,6 +300,18 @@ fn unflatten(mut k: usize, at: &mut [usize]) {
     }
 }
 
+/// Keeps a defined tensor for its sample; the cache is bounded (cleared past 64 entries),
+/// which decides only the time.
+fn remember(entry: (String, usize, [u64; 8], Tensor)) {
+    MEMO.with(|m| {
+        let mut m = m.borrow_mut();
+        if m.len() > 64 {
+            m.clear();
+        }
+        m.push(entry);
+    });
+}
+
 pub struct TensorEnv<'a> {
     pub ctx: &'a TensorCtx,
     pub nt: &'a Notation,
@@ -433,13 +445,7 @@ impl TensorEnv<'_> {
                     Some(t) => t,
                     None => {
                         let t = self.eval_inner(&def.rhs, depth + 1)?;
-                        MEMO.with(|m| {
-                            let mut m = m.borrow_mut();
-                            if m.len() > 64 {
-                                m.clear();
-                            }
-                            m.push((symbol.to_string(), indices.len(), key(c), t.clone()));
-                        });
+                        remember((symbol.to_string(), indices.len(), key(c), t.clone()));
                         t
                     }
                 };

@@ -104,7 +104,7 @@ impl Gubser {
     pub fn fields(&self, point: [f64; 3]) -> Option<crate::diff::FieldGradients> {
         let [tau, x, y] = [0, 1, 2].map(|k| DualSVec64::<3>::from_re(point[k]).derivative(k));
         let t = self.temperature(tau, x, y);
-        let s = t * t * t * self.kappa;
+        let s = self.entropy(tau, x, y);
         let v = self.velocity(tau, x, y);
         let v2 = v[0] * v[0] + v[1] * v[1];
         if v2.re == 0.0 {

@@ -122,6 +122,19 @@ fn free_index_mismatches_and_repeated_positions_are_named() {
     assert!(relative_residual(&a, &b, Default::default()).is_err());
 }
 
+/// A power of a scalar is a scalar (a full contraction squared); a power of a tensor with
+/// free indices is a shape error (write the contraction).
+#[test]
+fn powers_are_of_scalars_only() {
+    let c = TensorCtx::milne(3.0, [0.6, 0.0, 0.8], 2.5);
+    let sq = eval("(u_\\mu u^\\mu)^2", &c).unwrap();
+    assert!(sq.idx.is_empty() && (sq.v[0] - 1.0).abs() <= 64.0 * f64::EPSILON * sq.s[0], "{:?}", sq.v);
+    match eval("(u^\\mu)^2", &c) {
+        Err(EvalError::Shape { message, .. }) => assert!(message.contains("a power of a tensor"), "{message}"),
+        other => panic!("{other:?}"),
+    }
+}
+
 /// Exact sides that differ (no rounding scale at all) have the largest finite residual, not
 /// ∞: a verdict's number is printed, and nothing printed is inf. The evaluator's own tensors
 /// always carry a scale at least their magnitude, so these are built by hand, as a library

@@ -296,3 +296,21 @@ fn a_columns_file_without_a_required_column_is_named() {
         assert!(e.contains(&format!("the required column `{missing}` is missing")), "{e}");
     }
 }
+
+/// A columns row too short is named at the column after its end, one too long at its extra
+/// value, a word at the word (columns count from 1).
+#[test]
+fn a_columns_row_of_the_wrong_length_is_named_where_it_goes_wrong() {
+    let head = "# tau0 = 1.3\n# h = 0.9\n# eos = conformal\n# kappa = 2.5\n# columns: x y vx vy nu\n";
+    let read = |row: &str| {
+        derivcheck::model::columns::from_columns_str(&format!("{head}0.1 -0.2 0.3 0.1 1.0\n{row}\n"), "c.txt")
+            .unwrap_err()
+            .to_string()
+    };
+    let short = read("0.1 -0.2 0.3 0.1");
+    assert!(short.contains("line 7, column 17") && short.contains("4 of the 5 columns named"), "{short}");
+    let long = read("0.1 -0.2 0.3 0.1 1.0 7");
+    assert!(long.contains("line 7, column 22") && long.contains("more than the 5 columns named"), "{long}");
+    let word = read("0.1 -0.2 fast 0.1 1.0");
+    assert!(word.contains("line 7, column 10") && word.contains("`fast` is not a number (column `vx`)"), "{word}");
+}

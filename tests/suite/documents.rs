@@ -243,3 +243,21 @@ fn a_kernel_between_two_particles_does_not_restrict_a_sum_to_the_field_point() {
     let e = r.equation("own").unwrap();
     assert_eq!(e.verdict, Verdict::Holds, "{}", derivcheck::report::text::render(&r));
 }
+
+/// A display's number is a trailing `\quad (N)` only: a parenthesized number that ends the
+/// mathematics without `\quad` is mathematics, and a `\quad (word)` with no digit is not a
+/// number either. And `\left…\right` is a bracket for splitting a display at `=`, whatever
+/// its delimiters (`|` closes nothing else).
+#[test]
+fn only_a_quad_and_a_number_number_a_display() {
+    let text = "$$s = s + (0)$$\n\n$$s = s \\quad (2a)$$\n\n$$\\left(s\\right) = s$$\n\n$$\\left|s\\right| = s$$\n";
+    let r = verify_text(text, 4, 2);
+    let ids: Vec<&str> = r.equations.iter().map(|e| e.id.as_str()).collect();
+    assert_eq!(ids, ["display-1", "2a", "display-3", "display-4"]);
+    for e in &r.equations {
+        assert_eq!(e.verdict, Verdict::Holds, "{}: {}", e.id, derivcheck::report::text::render(&r));
+    }
+    let nt = derivcheck::read::Notation::default_notation();
+    let d = derivcheck::read::document::read("$$s = s \\quad (ab)$$\n", "t.md", false, &nt).unwrap();
+    assert_eq!(d.equations[0].id, "display-1");
+}

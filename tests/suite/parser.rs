@@ -528,3 +528,18 @@ fn a_sum_is_kernel_weighted_only_by_a_kernel_centred_on_the_field_point() {
     });
     assert_eq!((*outer, inner), (true, Some(false)), "{}", e.canonical());
 }
+
+/// `\label{…}` and `\tag{…}` are skipped whole, the text after them read on; a character
+/// outside the subset is named over its own bytes, where the display starts in its document.
+#[test]
+fn labels_are_skipped_and_foreign_characters_spanned() {
+    let base = 30;
+    let kinds =
+        |src: &str| lex(src, base).unwrap().into_iter().map(|t| (t.tok, t.span.start - base)).collect::<Vec<_>>();
+    use derivcheck::read::lex::Tok;
+    assert_eq!(kinds("s \\label{eq:sx} + T"), vec![(Tok::Letter('s'), 0), (Tok::Plus, 16), (Tok::Letter('T'), 18)]);
+    assert_eq!(kinds("s \\tag{3} = T"), vec![(Tok::Letter('s'), 0), (Tok::Eq, 10), (Tok::Letter('T'), 12)]);
+    let e = lex("s + é", base).expect_err("é");
+    assert!(e.message.contains("the character `é`"), "{}", e.message);
+    assert_eq!((e.span.start, e.span.end), (base + 4, base + 6));
+}
