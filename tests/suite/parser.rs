@@ -515,6 +515,17 @@ fn a_sum_is_kernel_weighted_only_by_a_kernel_centred_on_the_field_point() {
     assert!(weighted("\\sum_i \\nu_i W(|\\mathbf{r} - \\mathbf{r}_i|)"));
     assert!(weighted("\\sum_i \\nu_i W(|\\mathbf{r}_i - \\mathbf{r}|)"));
     assert!(weighted("\\sum_i \\nu_i \\mathbf{v}_i \\cdot \\nabla W(|\\mathbf{r} - \\mathbf{r}_i|)"));
+    // A kernel factor weights the summand through a fraction's numerator, every term of a
+    // bracketed sum, and an inner sum's summand (only the cost depends on it: the skipped
+    // particles add exactly zero).
+    assert!(weighted("\\sum_i \\frac{\\nu_i W(|\\mathbf{r} - \\mathbf{r}_i|)}{\\sigma_i}"));
+    assert!(weighted(
+        "\\sum_i \\nu_i \\left(W(|\\mathbf{r} - \\mathbf{r}_i|) + \\sigma_i W(|\\mathbf{r} - \\mathbf{r}_i|)\\right)"
+    ));
+    assert!(!weighted("\\sum_i \\nu_i \\left(W(|\\mathbf{r} - \\mathbf{r}_i|) + \\sigma_i\\right)"));
+    assert!(weighted(
+        "\\sum_i \\nu_i \\sum_j \\nu_j W(|\\mathbf{r} - \\mathbf{r}_i|) W(|\\mathbf{r} - \\mathbf{r}_j|)"
+    ));
     assert!(!weighted("\\sum_i \\nu_i"));
     assert!(!weighted("\\sum_i \\nu_i W(|\\mathbf{r} + \\mathbf{r}_i|)"));
     assert!(!weighted("\\sum_i \\nu_i W(|\\mathbf{r}_i - \\mathbf{r}_i|)"));
