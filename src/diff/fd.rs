@@ -150,8 +150,9 @@ fn central_at(
 /// at q = 0). While a knot lies inside the stencil the tableau can converge smoothly to a
 /// wrong limit, so an entry's estimate compares it with its neighbours on both sides in
 /// step size: Ridders' diagonal one (one step larger, one order lower), plus the same order
-/// at the next larger and the next smaller step. The whole tableau is built (down to ~10⁻⁶ L) before choosing, so that the rows
-/// whose stencils no longer reach the knot take part.
+/// at the next larger and the next smaller step. The whole tableau is built (down to
+/// ~10⁻⁶ L) before choosing, so that the rows whose stencils no longer reach the knot take
+/// part.
 pub fn richardson(scene: &Scene, point: [f64; 3]) -> Result<Estimated, FieldError> {
     estimate(scene, point, Stencil::Richardson, None)
 }
@@ -223,9 +224,9 @@ pub fn ridders_extrapolate<const N: usize, E>(
             fac *= shrink2;
             for f in 0..N {
                 let t = table[i][j][f];
-                // Ridders' neighbours (same step, one order lower; one step larger, one order
-                // lower) and the same order one step larger and smaller. The first is implied:
-                // t − T[i−1][j−1] = fac⁽ʲ⁾ (t − T[i][j−1]) by the recurrence, so it never decides.
+                // Ridders' diagonal neighbour (one step larger, one order lower) and the same
+                // order one step larger and smaller. The same-step lower order is left out: by
+                // the recurrence t − T[i−1][j−1] = fac⁽ʲ⁾ (t − T[i][j−1]), so it never decides.
                 let e = [table[i - 1][j - 1][f], table[i - 1][j][f], table[i + 1][j][f]]
                     .iter()
                     .map(|n| (t - n).abs())

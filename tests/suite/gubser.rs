@@ -212,3 +212,21 @@ fn the_closed_form_has_gubsers_values() {
         }
     }
 }
+
+/// The six fields of the exact solution as the scene model defines them: s = κT³,
+/// s* = σ* = τγs (ideal fluid), ṽ = |v|, γ = 1/sqrt(1 − v²), at a point off the axis and τ ≠ 1.
+#[test]
+fn the_exact_fields_are_the_scene_models() {
+    let g = Gubser { q: 0.7, ..Gubser::default() };
+    let (tau, x, y) = (1.6, 0.5, -0.8);
+    let f = g.fields([tau, x, y]).expect("off the axis");
+    let t = g.temperature(tau, x, y);
+    let v = g.velocity(tau, x, y);
+    let speed = v[0].hypot(v[1]);
+    let gamma = 1.0 / (1.0 - speed * speed).sqrt();
+    let s = g.kappa * t * t * t;
+    let expected = [t, s, tau * gamma * s, tau * gamma * s, speed, gamma];
+    for (k, (got, want)) in f.values.iter().zip(expected).enumerate() {
+        assert!((got - want).abs() <= 8.0 * EPS * want.abs(), "{}: {got} vs {want}", derivcheck::model::FIELD_NAMES[k]);
+    }
+}

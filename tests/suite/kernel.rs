@@ -125,4 +125,14 @@ fn the_cell_list_finds_every_particle_within_the_radius() {
         }
     }
     assert!(checked >= 3000, "{checked}");
+    // And a point beyond the grid on any side, by more than the radius and the motion bound,
+    // has no candidates at all.
+    let scene = random_scene(&mut rng(24), SceneOptions { max_particles: 400, bulk: false, max_speed: 0.95 });
+    assert!(scene.particles.len() > derivcheck::model::neighbours::PLAIN_SUM_LIMIT);
+    let far = 100.0 * (1.0 + scene.h);
+    for p in [[far, 0.0], [-far, 0.0], [0.0, far], [0.0, -far]] {
+        let mut any = false;
+        scene.for_each_candidate(scene.tau0 + 0.01, p, scene.kernel().support(), |_| any = true);
+        assert!(!any, "candidates offered at {p:?}");
+    }
 }
