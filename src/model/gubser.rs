@@ -46,7 +46,10 @@ impl Gubser {
 
     /// The entropy density s = κT³ of the conformal EOS.
     pub fn entropy<D: DualF64>(&self, tau: D, x: D, y: D) -> D {
-        let t = self.temperature(tau, x, y);
+        self.entropy_at(self.temperature(tau, x, y))
+    }
+
+    fn entropy_at<D: DualF64>(&self, t: D) -> D {
         t * t * t * self.kappa
     }
 
@@ -104,7 +107,7 @@ impl Gubser {
     pub fn fields(&self, point: [f64; 3]) -> Option<crate::diff::FieldGradients> {
         let [tau, x, y] = [0, 1, 2].map(|k| DualSVec64::<3>::from_re(point[k]).derivative(k));
         let t = self.temperature(tau, x, y);
-        let s = self.entropy(tau, x, y);
+        let s = self.entropy_at(t);
         let v = self.velocity(tau, x, y);
         let v2 = v[0] * v[0] + v[1] * v[1];
         if v2.re == 0.0 {
