@@ -202,6 +202,10 @@ fn errors_name_the_symbol_and_its_column() {
     assert!(m.contains("bound by no sum"), "{m}");
     let (m, _) = error("\\sigma");
     assert!(m.contains("outside any sum"), "{m}");
+    // An unsubscripted v is the summed particle's only inside a sum (Eq. 319's |v|).
+    let (m, c) = error("\\vec{v}");
+    assert!(m.contains("outside any sum names no particle"), "{m}");
+    assert_eq!(c, 1);
     let (m, _) = error("\\sum_i \\nu_k W(|\\mathbf{r} - \\mathbf{r}_i|) \\sigma_{\\alpha}");
     assert!(m.contains("field point"), "{m}");
     let (m, _) = error("\\sqrt[3]{s}");
@@ -235,6 +239,23 @@ fn a_nested_sum_reusing_its_index_is_an_error_when_the_notation_says_so() {
     let e = parse_side(&toks, src, &strict, None, &[]).unwrap_err();
     assert!(e.message.contains("re-uses the index `i`"), "{}", e.message);
     assert_eq!(line_col(src, e.span.start).1, 19);
+}
+
+/// Inside a sum an unsubscripted particle symbol is the summed particle's only where the
+/// notation says so (`unsubscripted_in_sum`); elsewhere it names no particle.
+#[test]
+fn an_unsubscripted_particle_symbol_in_a_sum_is_the_summed_one_only_when_declared() {
+    let src = "\\sum_i \\nu_i W(|\\mathbf{r} - \\mathbf{r}_i|) |\\vec{v}|";
+    let toks = lex(src, 0).unwrap();
+    let (e, _) = parse_side(&toks, src, nt(), None, &[]).unwrap();
+    let mut summed_velocity = false;
+    e.walk(&mut |x| summed_velocity |= matches!(x.kind, Kind::Particle(ParticleQ::Velocity, _)));
+    assert!(summed_velocity, "{}", e.canonical());
+    let mut strict = Notation::default_notation();
+    strict.particles.get_mut("\\vec{v}").unwrap().unsubscripted_in_sum = false;
+    let err = parse_side(&toks, src, &strict, None, &[]).unwrap_err();
+    assert!(err.message.contains("outside any sum names no particle"), "{}", err.message);
+    assert_eq!(line_col(src, err.span.start).1, 46);
 }
 
 /// Every printed step of the excerpt: its canonical form reads back to the same tree.
