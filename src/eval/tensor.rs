@@ -398,6 +398,14 @@ impl TensorEnv<'_> {
                 Tensor::scalar(v)
             }
             Kind::Underbrace(a, _) => self.eval_inner(a, depth)?,
+            // The scalar reader's `\cdot` is the 2-vector dot product; among indexed factors
+            // the indices decide every contraction, so the notation leaves it unread.
+            Kind::Dot(..) => {
+                return Err(ill_formed(
+                    e.span,
+                    "`\\cdot` in a tensor expression: write the factors side by side (their indices decide the contraction)".into(),
+                ));
+            }
             _ => return Err(ill_formed(e.span, "an SPH quantity in a tensor expression".into())),
         })
     }

@@ -61,6 +61,13 @@ fn a_symbol_with_the_wrong_number_of_indices_is_an_error_naming_it() {
     let toks = lex(src, 0).unwrap();
     let e = parse_side(&toks, src, nt(), None, &[]).unwrap_err();
     assert!(e.message.contains("has 3 indices") && e.message.contains("[2, 4]"), "{}", e.message);
+    // A star or a prime is a letter to the lexer (s*, T'), never an index.
+    for src in ["u^{*}", "u_'"] {
+        let toks = lex(src, 0).unwrap();
+        let e = parse_side(&toks, src, nt(), None, &[]).unwrap_err();
+        assert!(e.message.contains("is not an index"), "{src}: {}", e.message);
+        assert_eq!(e.span.start, src.len() - 1 - usize::from(src.ends_with('}')), "{src}");
+    }
     let src = "u^{\\mu=}";
     let toks = lex(src, 0).unwrap();
     assert!(parse_side(&toks, src, nt(), None, &[]).unwrap_err().message.contains("not an index"));
@@ -131,6 +138,22 @@ fn powers_are_of_scalars_only() {
     assert!(sq.idx.is_empty() && (sq.v[0] - 1.0).abs() <= 64.0 * f64::EPSILON * sq.s[0], "{:?}", sq.v);
     match eval("(u^\\mu)^2", &c) {
         Err(EvalError::Shape { message, .. }) => assert!(message.contains("a power of a tensor"), "{message}"),
+        other => panic!("{other:?}"),
+    }
+}
+
+/// A component past f64's range is an evaluation error naming the metric, never an ∞.
+#[test]
+fn a_component_that_overflows_is_an_error() {
+    let c = TensorCtx::milne(3.0, [0.6, 0.0, 0.8], 2.5);
+    match eval("(10^{200})^{2} u_\\mu u^\\mu", &c) {
+        Err(EvalError::Undefined { message }) => assert!(message.contains("overflows in the"), "{message}"),
+        other => panic!("{other:?}"),
+    }
+    assert!(eval("(10^{100})^{2} u_\\mu u^\\mu", &c).is_ok());
+    // `\cdot` is read (the scalar reader's dot product) but not evaluated among tensors.
+    match eval("2 \\cdot u_\\mu u^\\mu", &c) {
+        Err(EvalError::Unsupported { message, .. }) => assert!(message.contains("side by side"), "{message}"),
         other => panic!("{other:?}"),
     }
 }

@@ -283,6 +283,13 @@ fn a_malformed_file_is_not_echoed() {
     assert!(e.contains("line 2"), "{e}");
 }
 
+/// The parser's description stays; only the echoed source lines go, `|` in them or not.
+#[test]
+fn a_malformed_file_keeps_the_parsers_description() {
+    let e = load("\"a|b\" = 1\n\"a|b\" = 2\n").unwrap_err().to_string();
+    assert!(e.contains("duplicate key"), "{e}");
+}
+
 /// The columns format names each required column that its `# columns:` line leaves out.
 #[test]
 fn a_columns_file_without_a_required_column_is_named() {

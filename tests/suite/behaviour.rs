@@ -55,6 +55,23 @@ fn the_ideal_case_test_looks_at_every_particle() {
     assert!(!is_ideal(&scene(rate)));
 }
 
+/// Two scenes are equal when τ0, h, the equation of state and every particle are (the shrunk
+/// and round-tripped scenes are compared so); any one of them differing makes them differ.
+#[test]
+fn scenes_differ_when_any_of_their_parts_does() {
+    use derivcheck::model::{Conformal, Eos};
+    let ps = vec![Particle::new([0.0, 0.0], [0.1, 0.0], 1.0), Particle::new([0.5, 0.0], [0.0, 0.2], 1.0)];
+    let scene = |tau0: f64, h: f64, kappa: f64, ps: Vec<Particle>| {
+        Scene::new(tau0, h, Eos::Conformal(Conformal { kappa }), ps).unwrap()
+    };
+    let base = scene(1.3, 0.9, 2.5, ps.clone());
+    assert_eq!(base, scene(1.3, 0.9, 2.5, ps.clone()));
+    assert_ne!(base, scene(1.4, 0.9, 2.5, ps.clone()));
+    assert_ne!(base, scene(1.3, 0.8, 2.5, ps.clone()));
+    assert_ne!(base, scene(1.3, 0.9, 2.4, ps.clone()));
+    assert_ne!(base, scene(1.3, 0.9, 2.5, ps[..1].to_vec()));
+}
+
 #[test]
 fn shrinking_gives_a_smaller_scene_that_still_fails() {
     let mut r = rng(4);

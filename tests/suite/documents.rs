@@ -261,3 +261,36 @@ fn only_a_quad_and_a_number_number_a_display() {
     let d = derivcheck::read::document::read("$$s = s \\quad (ab)$$\n", "t.md", false, &nt).unwrap();
     assert_eq!(d.equations[0].id, "display-1");
 }
+
+/// A normal that is right (n_μ = c ∂_μT) on a scene of one particle and wrong on two: its n_x
+/// carries the factor Σ_i ν_i, which is 1 for one particle of weight 1 and 2 for two. On two
+/// particles it fails under both readings; dropping either particle gives a scene where the
+/// covariant reading holds, so the failure does not shrink: the reported scene keeps both.
+#[test]
+fn a_failing_normal_shrinks_only_to_scenes_where_both_readings_still_fail() {
+    use derivcheck::model::{Conformal, Eos, Particle, Scene};
+    let point = [1.3, 0.1, -0.2];
+    let a = Particle::new([0.1, 0.3], [0.0, 0.3], 1.0);
+    let b = Particle::new([0.5, -0.5], [0.2, -0.1], 1.0);
+    let scene = |ps: Vec<Particle>| Scene::new(1.3, 0.9, Eos::Conformal(Conformal { kappa: 2.5 }), ps).unwrap();
+    let n_x = format!("{} \\sum_i \\nu_i", c_dt("x"));
+    let text = normal_document([("n_\\tau", &c_dt("\\tau")), ("n_x", &n_x), ("n_y", &c_dt("y"))]);
+    let nt = Notation::default_notation();
+    let p = Program::new(document::read(&text, "t.md", false, &nt).unwrap(), nt);
+    let on = |s: Scene| {
+        let (samples, skipped) = Samples::from_scene(s, &[point], "s.toml", 4, 8);
+        assert!(skipped.is_empty(), "{skipped:?}");
+        verify_program(&p, &samples, &fresh_samples(4, 8))
+    };
+    let r = on(scene(vec![a.clone(), b.clone()]));
+    let e = r.equation("307").unwrap();
+    assert_eq!(e.verdict, Verdict::Fails);
+    let w = e.worst.as_ref().expect("a worst sample");
+    assert_eq!((w.particles, w.shrunk_particles), (2, 2), "{}", w.shrunk_toml);
+    // Either particle alone: the printed normal is c ∂_μT there, no failure to shrink to.
+    for one in [a, b] {
+        let r = on(scene(vec![one]));
+        let e = r.equation("307").unwrap();
+        assert!(e.worst.is_none(), "{:?}", e.worst);
+    }
+}

@@ -83,6 +83,13 @@ fn bars_are_absolute_value_or_norm() {
     assert!(matches!(&read("|s - \\gamma|").kind, Kind::Abs(_)));
 }
 
+/// `\\quad` and `\\qquad` are space: between any two tokens they change nothing.
+#[test]
+fn quads_inside_an_expression_are_space() {
+    assert_eq!(canon("s \\quad + \\qquad 2 \\quad \\gamma"), canon("s + 2 \\gamma"));
+    assert_eq!(canon("\\frac{\\quad s}{\\tau \\qquad}"), canon("\\frac{s}{\\tau}"));
+}
+
 #[test]
 fn cdot_binds_its_neighbours_tighter_than_juxtaposition() {
     let e = read("\\sum_i \\nu_i \\vec{v}_i \\cdot \\nabla W(|\\mathbf{r} - \\mathbf{r}_i|)");
