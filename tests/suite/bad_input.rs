@@ -320,4 +320,6 @@ fn a_columns_row_of_the_wrong_length_is_named_where_it_goes_wrong() {
     assert!(long.contains("line 7, column 22") && long.contains("more than the 5 columns named"), "{long}");
     let word = read("0.1 -0.2 fast 0.1 1.0");
     assert!(word.contains("line 7, column 10") && word.contains("`fast` is not a number (column `vx`)"), "{word}");
+    let inf = read("0.1 -0.2 0.3 inf 1.0");
+    assert!(inf.contains("line 7, column 14") && inf.contains("column `vy` is not finite"), "{inf}");
 }

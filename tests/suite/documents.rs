@@ -294,3 +294,34 @@ fn a_failing_normal_shrinks_only_to_scenes_where_both_readings_still_fail() {
         assert!(e.worst.is_none(), "{:?}", e.worst);
     }
 }
+
+/// A correction that raises a power past 9 or lowers it below 0 writes the exponent braced, as LaTeX
+/// needs (`\\gamma^10` would be γ¹ followed by 0).
+#[test]
+fn a_raised_power_is_written_braced_when_it_needs_braces() {
+    for (printed, want) in
+        [("\\gamma^{10} = \\gamma^{9}", "\\gamma^{10}"), ("\\frac{1}{\\gamma} = \\gamma^{0}", "\\gamma^{-1}")]
+    {
+        let r = verify_text(&format!("$${printed} \\tag{{p}}$$\n"), 4, 8);
+        let e = r.equation("p").unwrap();
+        assert_eq!((e.verdict, e.enters), (Verdict::Fails, Some(1)), "{printed}");
+        let c = e.corrections.iter().find(|c| c.line == 1).unwrap_or_else(|| panic!("{printed}: {:?}", e.corrections));
+        assert_eq!(c.latex, want, "{printed}");
+        assert!(c.holds_on_fresh_samples, "{printed}");
+    }
+}
+
+/// An enumeration label is dropped only before a claim: a row that is only `1.` is a row
+/// with no `=`, an error, not nothing.
+#[test]
+fn a_lone_enumeration_label_is_not_a_claim() {
+    let nt = Notation::default_notation();
+    let text = "$$\\begin{aligned} s &= \\frac{s^*}{\\tau \\gamma} \\\\ 1. \\end{aligned} \\tag{e}$$\n";
+    let d = document::read(text, "t.md", false, &nt).unwrap();
+    let e = d.equations[0].error.as_ref().expect("an error");
+    assert!(e.message.contains("a row with no `=`"), "{}", e.message);
+    assert_eq!(&text[e.span.start..e.span.end], "1");
+    let text = "$$\\begin{aligned} 1. \\quad s &= \\frac{s^*}{\\tau \\gamma} \\end{aligned} \\tag{e}$$\n";
+    let d = document::read(text, "t.md", false, &nt).unwrap();
+    assert!(d.equations[0].error.is_none() && d.equations[0].claims.len() == 1, "{:?}", d.equations[0]);
+}
