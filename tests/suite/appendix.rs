@@ -245,3 +245,23 @@ fn changing_a1_to_four_makes_a1_fail_at_that_line_and_nothing_else() {
     assert_eq!((a1.verdict, a1.enters), (Verdict::Fails, Some(4)));
     assert_eq!(r.equation("A2").unwrap().verdict, Verdict::Holds);
 }
+
+/// The γ profile's bins are [lo, hi): a 4-velocity at an edge is counted once, in the bin the
+/// edge opens (the samples given by hand at γ = 1, 3, 10, 30 and just below 100).
+#[test]
+fn the_gamma_profile_counts_a_sample_at_a_bin_edge_once() {
+    let d = document::read(
+        "<!-- derivcheck: premise = tensor -->\n$$\\Delta^\\mu_\\mu = 3 \\tag{T}$$\n",
+        "t.md",
+        false,
+        nt(),
+    )
+    .unwrap();
+    let dir = [0.6, 0.0, 0.8];
+    let mut s = Samples::random(5, 1, 1);
+    s.projector = [1.0, 3.0, 10.0, 30.0, 99.0].iter().map(|&g| TensorCtx::minkowski(g, dir)).collect();
+    let r = verify_program(&Program::new(d, nt().clone()), &s, &fresh_samples(5, 1));
+    let bins: Vec<(f64, f64, usize)> =
+        r.equation("T").unwrap().gamma_profile.iter().map(|b| (b.lo, b.hi, b.samples)).collect();
+    assert_eq!(bins, [(1.0, 3.0, 1), (3.0, 10.0, 1), (10.0, 30.0, 1), (30.0, 100.0, 2)]);
+}

@@ -194,7 +194,13 @@ fn the_neighbour_grid_finds_exactly_the_nearest() {
     let mut clusters: Vec<[f64; 3]> = (0..1000).map(|_| [0, 1, 2].map(|_| rng.random_range(-1e-3..1e-3))).collect();
     clusters.push([1.0, 0.0, 0.0]);
     clusters.push([-0.5, 1e-3, 0.0]);
-    for (name, pts) in [("scattered", &scattered), ("lattice", &lattice), ("clusters", &clusters)] {
+    // The clusters in a unit 1,024 times smaller (a power of two: the same distances, scaled
+    // exactly): cells of ~2.6, larger than 1, where a key taken as length × cell instead of
+    // length / cell would cover less than the search assumes.
+    let wide: Vec<[f64; 3]> = clusters.iter().map(|p| p.map(|c| 1024.0 * c)).collect();
+    for (name, pts) in
+        [("scattered", &scattered), ("lattice", &lattice), ("clusters", &clusters), ("clusters × 1024", &wide)]
+    {
         let all = brute(pts);
         for k in [1, 12, 50] {
             let want: Vec<Vec<usize>> = all.iter().map(|v| v[..k].to_vec()).collect();
