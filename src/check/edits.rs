@@ -390,7 +390,11 @@ pub fn splice(line: &Expr, side: Span, text: &str, edits: &[Edit]) -> String {
             out.replace_range(a..b, &s.with);
         }
     }
-    out
+    // The first summand dropped and the next one's `-` flipped leave a leading `+`.
+    match out.trim_start().strip_prefix('+') {
+        Some(rest) => rest.trim_start().to_string(),
+        None => out,
+    }
 }
 
 /// Where the sign of summand `s` is printed: Some(offset of '+'/'-') or None (no sign).

@@ -338,3 +338,14 @@ fn a_lone_enumeration_label_is_not_a_claim() {
     let d = document::read(text, "t.md", false, &nt).unwrap();
     assert!(d.equations[0].error.is_none() && d.equations[0].claims.len() == 1, "{:?}", d.equations[0]);
 }
+
+/// Dropping the first summand and flipping the sign of the next (a pair of edits) writes the
+/// next summand alone, without the `+` its flipped sign became.
+#[test]
+fn a_correction_does_not_start_with_a_plus() {
+    let r = verify_text("$$s = \\gamma - \\frac{s^*}{\\tau \\gamma} \\tag{d}$$\n", 4, 8);
+    let e = r.equation("d").unwrap();
+    let c = e.corrections.iter().find(|c| c.line == 1).unwrap_or_else(|| panic!("{:?}", e.corrections));
+    assert_eq!(c.latex, "\\frac{s^*}{\\tau \\gamma}");
+    assert!(c.holds_on_fresh_samples && c.reread, "{c:?}");
+}
