@@ -320,6 +320,30 @@ fn a_columns_row_of_the_wrong_length_is_named_where_it_goes_wrong() {
     assert!(long.contains("line 7, column 22") && long.contains("more than the 5 columns named"), "{long}");
     let word = read("0.1 -0.2 fast 0.1 1.0");
     assert!(word.contains("line 7, column 10") && word.contains("`fast` is not a number (column `vx`)"), "{word}");
+    // A header line's column counts the spaces after `#`.
+    let e = derivcheck::model::columns::from_columns_str(
+        "# tau0 = 1.3\n# h = 0.9\n# eos = conformal\n# kappa = 2.5\n#   columns: x y vx vy nu mass\n",
+        "c.txt",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("line 5, column 5") && e.contains("unknown column `mass`"), "{e}");
     let inf = read("0.1 -0.2 0.3 inf 1.0");
     assert!(inf.contains("line 7, column 14") && inf.contains("column `vy` is not finite"), "{inf}");
+}
+
+/// A notation file may only declare what derivcheck knows: each unknown entry is named.
+#[test]
+fn a_notation_declaring_the_unknown_is_named() {
+    use derivcheck::read::Notation;
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/derivations/notation.toml")).unwrap();
+    assert!(Notation::parse(&text, "n.toml").is_ok());
+    for (from, to, expect) in [
+        ("\"T/s\" = \"eos\"", "\"T/s\" = \"table\"", "only \"T/s\" = \"eos\" is known"),
+        ("\"T/s\" = \"eos\"", "\"T/v\" = \"eos\"", "only \"T/s\" = \"eos\" is known"),
+    ] {
+        assert!(text.contains(from), "{from}");
+        let e = Notation::parse(&text.replacen(from, to, 1), "n.toml").unwrap_err().to_string();
+        assert!(e.contains(expect) && e.contains("n.toml"), "{to}: {e}");
+    }
 }
