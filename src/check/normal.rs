@@ -190,7 +190,9 @@ pub fn check_normal(
         if !(cv || ct) {
             continue;
         }
-        if cv && repairs_printed.is_none() {
+        // At most one flip makes the covariant reading hold (two that did would flip
+        // components that vanish, and the printed normal would hold already).
+        if cv {
             repairs_printed = Some(k);
         }
         let (fc, fct) = readings(&fresh_ns, p, &comps, signs);

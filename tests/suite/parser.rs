@@ -496,6 +496,29 @@ fn commas_in_bars_and_stray_backslashes_are_errors() {
     }
 }
 
+/// An accent takes one letter, Latin or Greek: a notation that declares `\\hat{\\sigma}`
+/// reads it; an accent over a command that is no letter is an error at that command.
+#[test]
+fn an_accent_takes_a_latin_or_greek_letter() {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/derivations/notation.toml")).unwrap();
+    let text = text.replacen("[fields]\n", "[fields]\n'\\hat{\\sigma}' = { field = \"sigma_star\" }\n", 1);
+    let nt = Notation::parse(&text, "hat.toml").unwrap();
+    let src = "\\hat{\\sigma} + \\tilde{v}";
+    let toks = lex(src, 0).unwrap();
+    let (e, _) = parse_side(&toks, src, &nt, None, &[]).unwrap_or_else(|e| panic!("{}", e.located(src)));
+    assert_eq!(
+        e.canonical(),
+        parse_side(&lex("\\sigma^* + \\tilde{v}", 0).unwrap(), "\\sigma^* + \\tilde{v}", &nt, None, &[])
+            .unwrap()
+            .0
+            .canonical()
+    );
+    let src = "\\hat{\\partial}";
+    let e = parse_side(&lex(src, 0).unwrap(), src, &nt, None, &[]).unwrap_err();
+    assert!(e.message.contains("takes one letter here"), "{}", e.message);
+    assert_eq!(e.span.start, 5);
+}
+
 /// A composite symbol is found by its text whatever its brackets, sized bars too: a notation
 /// that declares |s/σ|_i reads `\left|\frac{s}{\sigma}\right|_i` as that particle quantity.
 #[test]

@@ -450,6 +450,23 @@ fn half_the_neighbours_against_is_not_a_flip() {
     assert!(a.sign_flips <= edge, "{} flips, {edge} elements near the edges", a.sign_flips);
 }
 
+/// A surface at one τ (the first time step a code writes) has no τ spread to scale by: τ is
+/// left unscaled (a = 1), and the plane τ = const is fitted with the normal (1, 0, 0) exactly;
+/// the same for elements at one (x, y) and many τ, which have no x, y spread.
+#[test]
+fn a_surface_at_one_time_is_audited_unscaled() {
+    let flat: Vec<Element> = (0..100)
+        .map(|i| Element { tau: 2.0, x: (i % 10) as f64, y: (i / 10) as f64, n: [1.0, 0.0, 0.0], u: None })
+        .collect();
+    let a = audit(&flat);
+    assert_eq!(a.tau_scale, 1.0);
+    assert!(a.degenerate.is_empty() && a.sign_flips == 0 && a.flagged.is_empty(), "{a:?}");
+    assert!(a.element_angle.iter().all(|x| *x == Some(0.0)), "{:?}", a.element_angle);
+    let line: Vec<Element> =
+        (0..20).map(|i| Element { tau: 1.0 + i as f64, x: 0.5, y: 0.5, n: [0.0, 1.0, 0.0], u: None }).collect();
+    assert_eq!(audit(&line).tau_scale, 1.0);
+}
+
 /// Neighbourhoods on one spot (all points the same) are degenerate, not fitted; a zero
 /// normal has no angle; nothing is NaN.
 #[test]
