@@ -39,6 +39,31 @@ fn the_fd_v_curve_has_the_shape_the_chart_shows() {
     assert!((3.3..4.7).contains(&s), "five-point right arm slope {s}");
 }
 
+/// The fixed stencils' step is ε^(1/3) (central) or ε^(1/5) (five-point) times the
+/// coordinate's scale, min(τ, h) for τ and h for x and y, rounded so that x + step is exact
+/// (which moves it by at most ε(|x| + step)); smoothing lengths far from 1 tell the scale's
+/// factor from its inverse.
+#[test]
+fn the_fixed_stencils_step_is_the_scale_times_a_root_of_epsilon() {
+    use derivcheck::diff::fd::chosen_step;
+    for (h, tau) in [(8.0, 3.0), (0.125, 3.0), (8.0, 20.0)] {
+        let ps = vec![Particle::new([0.0, 0.0], [0.1, 0.0], 1.0)];
+        let scene =
+            Scene::new(1.3, h, derivcheck::model::Eos::Conformal(derivcheck::model::Conformal { kappa: 2.5 }), ps)
+                .unwrap();
+        let point = [tau, 0.3 * h, -0.2 * h];
+        for k in 0..3 {
+            let scale = if k == 0 { f64::min(tau, h) } else { h };
+            for (five, root) in [(false, 3.0), (true, 5.0)] {
+                let want = f64::EPSILON.powf(1.0 / root) * scale;
+                let got = chosen_step(&scene, point, k, five);
+                let bound = f64::EPSILON * (point[k].abs() + want);
+                assert!((got - want).abs() <= bound, "h = {h}, τ = {tau}, k = {k}, five = {five}: {got:e} vs {want:e}");
+            }
+        }
+    }
+}
+
 #[test]
 fn the_ideal_case_test_looks_at_every_particle() {
     let ps = vec![Particle::new([0.0, 0.0], [0.1, 0.0], 1.0), Particle::new([0.5, 0.0], [0.0, 0.2], 1.0)];

@@ -349,3 +349,12 @@ fn a_correction_does_not_start_with_a_plus() {
     assert_eq!(c.latex, "\\frac{s^*}{\\tau \\gamma}");
     assert!(c.holds_on_fresh_samples && c.reread, "{c:?}");
 }
+
+/// A document's equations are found by their number; an unknown number finds none.
+#[test]
+fn a_documents_equation_is_found_by_its_number() {
+    let nt = Notation::default_notation();
+    let d = document::read("$$s = \\gamma \\tag{a}$$\n\n$$s = \\tau \\tag{b}$$\n", "t.md", false, &nt).unwrap();
+    assert_eq!(d.equation("b").map(|e| e.latex.as_str()), Some("s = \\tau \\tag{b}"));
+    assert!(d.equation("c").is_none());
+}
