@@ -2,7 +2,7 @@
 
 use super::FieldGradients;
 use crate::error::FieldError;
-use crate::model::{OwnDensities, Scene, fields_with, own_density};
+use crate::model::{OwnDensities, Scene, fields_with};
 use nalgebra::{U1, U3};
 use num_dual::DualSVec64;
 
@@ -31,41 +31,4 @@ pub fn gradients_with(
     }
     super::finite("dual", &out, None, point)?;
     Ok(out)
-}
-
-/// Per-particle quantities at τ by the dual path: σ_i, dσ_i/dτ, |v_i|, d|v_i|/dτ.
-/// The catalogue feeds these into the printed formulas, so that a check isolates the
-/// printed algebra from the ingredients.
-#[derive(Clone, Copy, Debug)]
-pub struct ParticleAt {
-    pub r: [f64; 2],
-    pub v: [f64; 2],
-    pub sigma: f64,
-    pub dsigma_dtau: f64,
-    pub speed: f64,
-    pub dspeed_dtau: f64,
-    pub s_over_sigma: f64,
-    pub s_over_sigma_rate: f64,
-    pub nu: f64,
-}
-
-pub fn particle_at(scene: &Scene, i: usize, tau: f64) -> Result<ParticleAt, FieldError> {
-    use num_dual::Dual64;
-    let p = &scene.particles[i];
-    let t = Dual64::from_re(tau).derivative();
-    let dt = t - scene.tau0;
-    let sigma = own_density(scene, i, t);
-    let speed = p.speed_at(dt, i).map_err(|e| e.at_time_offset(scene.tau0))?;
-    let r = p.position_at(tau - scene.tau0);
-    Ok(ParticleAt {
-        r,
-        v: p.velocity_at(tau - scene.tau0),
-        sigma: sigma.re,
-        dsigma_dtau: sigma.eps,
-        speed: speed.re,
-        dspeed_dtau: speed.eps,
-        s_over_sigma: p.s_over_sigma_at(tau - scene.tau0),
-        s_over_sigma_rate: p.s_over_sigma_rate,
-        nu: p.nu,
-    })
 }

@@ -94,7 +94,7 @@ pub fn from_columns_str(text: &str, file: &str) -> Result<Scene, SceneError> {
         // Tokens and their columns by one scan of the bytes (no substring searches).
         let bytes = raw.as_bytes();
         let mut at = 0;
-        while at < bytes.len() {
+        loop {
             while at < bytes.len() && bytes[at].is_ascii_whitespace() {
                 at += 1;
             }
