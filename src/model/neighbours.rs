@@ -73,6 +73,11 @@ impl CellList {
         }
     }
 
+    /// The number of cells (at most ~4 a particle, whatever the scene's extent).
+    pub fn cell_count(&self) -> usize {
+        self.nx * self.ny
+    }
+
     /// Particle indices grouped by cell, cells row by row: an order in which consecutive
     /// particles are neighbours, so their neighbourhoods share the cache.
     pub fn order(&self) -> impl Iterator<Item = usize> + '_ {

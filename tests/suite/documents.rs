@@ -358,3 +358,24 @@ fn a_documents_equation_is_found_by_its_number() {
     assert_eq!(d.equation("b").map(|e| e.latex.as_str()), Some("s = \\tau \\tag{b}"));
     assert!(d.equation("c").is_none());
 }
+
+/// Dropping the first summand of a sum inside brackets (signed or not) takes the `+` after
+/// it too: the bracket keeps the rest as the physicist would write it.
+#[test]
+fn dropping_the_first_summand_in_brackets_takes_its_plus() {
+    for first in ["\\gamma", "- \\gamma"] {
+        let r = verify_text(
+            &format!("$$s = \\frac{{s^*}}{{\\tau}} \\left({first} + \\frac{{1}}{{\\gamma}}\\right) \\tag{{b}}$$\n"),
+            4,
+            8,
+        );
+        let e = r.equation("b").unwrap();
+        let c = e
+            .corrections
+            .iter()
+            .find(|c| c.edits.join(" ").contains("drop"))
+            .unwrap_or_else(|| panic!("{first}: {:?}", e.corrections));
+        assert_eq!(c.latex, "\\frac{s^*}{\\tau} \\left(\\frac{1}{\\gamma}\\right)", "{first}");
+        assert!(c.holds_on_fresh_samples && c.reread, "{c:?}");
+    }
+}

@@ -136,3 +136,21 @@ fn the_cell_list_finds_every_particle_within_the_radius() {
         assert!(!any, "candidates offered at {p:?}");
     }
 }
+
+/// The cell list of a sparse, wide scene stays small: its cells grow (by doubling) until
+/// there are at most 4n + 16 of them, so two particles 10⁴ smoothing lengths apart, or a
+/// line of them, do not get a grid the size of their bounding box.
+#[test]
+fn a_wide_sparse_scene_gets_a_small_grid() {
+    use derivcheck::model::neighbours::CellList;
+    for positions in
+        [vec![[0.0, 0.0], [1e4, 0.0]], vec![[0.0, 0.0], [3e3, 7e3]], (0..50).map(|i| [0.0, 100.0 * i as f64]).collect()]
+    {
+        let n = positions.len();
+        let still = vec![[0.0; 2]; n];
+        let grid = CellList::build(&positions, &still, &still, 1.0);
+        assert!(grid.cell_count() <= 4 * n + 16, "{n} particles: {} cells", grid.cell_count());
+        // And not coarser than one doubling past the cap needs.
+        assert!(grid.cell_count() * 4 > 4 * n + 16 || grid.cell_count() == 1, "{} cells", grid.cell_count());
+    }
+}
