@@ -265,3 +265,24 @@ fn the_gamma_profile_counts_a_sample_at_a_bin_edge_once() {
         r.equation("T").unwrap().gamma_profile.iter().map(|b| (b.lo, b.hi, b.samples)).collect();
     assert_eq!(bins, [(1.0, 3.0, 1), (3.0, 10.0, 1), (10.0, 30.0, 1), (30.0, 100.0, 2)]);
 }
+
+/// Defined tensors are remembered per symbol: a notation defining a second rank-2 tensor in
+/// terms of Δ gets each one's own components, whichever is evaluated first.
+#[test]
+fn two_defined_tensors_of_one_rank_are_told_apart() {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/derivations/notation.toml")).unwrap();
+    let text = format!(
+        "{text}\n[tensors.'h']\nkind = \"defined\"\ndefinitions = ['h^{{\\mu\\nu}} = 2 \\Delta^{{\\mu\\nu}}']\n"
+    );
+    let nt = Notation::parse(&text, "h.toml").unwrap();
+    let read = |src: &str| parse_side(&lex(src, 0).unwrap(), src, &nt, None, &[]).unwrap().0;
+    for c in [TensorCtx::milne(3.0, [0.6, 0.0, 0.8], 2.5), TensorCtx::minkowski(7.0, [0.0, 1.0, 0.0])] {
+        let env = TensorEnv { ctx: &c, nt: &nt };
+        let h = env.eval(&read("h^{\\mu\\nu}")).unwrap();
+        let delta = env.eval(&read("\\Delta^{\\mu\\nu}")).unwrap();
+        for k in 0..16 {
+            assert_eq!(h.v[k], 2.0 * delta.v[k], "{}: component {k}", c.metric);
+        }
+        assert!(h.v.iter().any(|x| *x != 0.0));
+    }
+}

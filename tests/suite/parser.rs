@@ -221,6 +221,12 @@ fn errors_name_the_symbol_and_its_column() {
     assert!(m.contains("ellipsis"), "{m}");
     let (m, _) = error("\\frac{\\partial s}{\\partial \\gamma}");
     assert!(m.contains("derivative with respect to"), "{m}");
+    // ∂T/∂s is the one derivative along the equation of state: T by another field, or
+    // another field by s, is not.
+    for src in ["\\frac{\\partial T}{\\partial \\gamma}", "\\frac{\\partial \\gamma}{\\partial s}"] {
+        let (m, _) = error(src);
+        assert!(m.contains("derivative with respect to"), "{src}: {m}");
+    }
     let (m, _) = error("s ;");
     assert!(m.contains("outside the LaTeX subset"), "{m}");
     // A star or a prime where a term belongs (found by the document fuzzer: it panicked).
