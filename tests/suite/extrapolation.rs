@@ -68,3 +68,16 @@ fn a_spoiled_larger_step_is_seen_by_the_larger_step() {
     assert_eq!(best, 1.0);
     assert_eq!(error, 8.0 * R * A1);
 }
+
+/// h² and h⁴ together (d_i = 4^-i + 16^-i, exact in binary for every step used): order 1
+/// leaves −4 · 16^-i, order 2 removes it exactly (its factor is 16 = 4²), so the first entry
+/// whose neighbours all agree is (4, 3), chosen with its rounding alone, amplified by three
+/// extrapolations: 16R · (5/3)(17/15)(65/63). A tableau whose order-2 factor were not 4²
+/// would reach exact agreement only at a higher order and a smaller step.
+#[test]
+fn a_second_order_term_is_removed_by_the_second_extrapolation() {
+    let (best, error) = extrapolate(|i| 0.25f64.powi(i as i32) + 0.0625f64.powi(i as i32), |i| R * 2f64.powi(i as i32));
+    assert_eq!(best, 0.0);
+    let want = 16.0 * R * A1 * (17.0 / 15.0) * (65.0 / 63.0);
+    assert!(close(error, want), "{error:e} against {want:e}");
+}
