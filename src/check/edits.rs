@@ -428,8 +428,15 @@ fn splices_for(line: &Expr, side: Span, text: &str, ed: &Edit) -> Vec<Splice> {
         Edit::Drop(s) => {
             let t = summand(line, s);
             match sign_at(line, text, side, s) {
-                // Every summand after the first has its sign printed before it.
-                Some(k) if s.term > 0 => vec![Splice { start: k, end: t.span.end, with: String::new() }],
+                // Every summand after the first has its sign printed before it; the space
+                // before the sign goes with it.
+                Some(k) if s.term > 0 => {
+                    vec![Splice {
+                        start: text[..k].trim_end().len().max(side.start),
+                        end: t.span.end,
+                        with: String::new(),
+                    }]
+                }
                 _ => {
                     // The first summand: remove up to the next summand, and a '+' before it.
                     let p = s.sum.as_ref().expect("a dropped summand is in a sum");

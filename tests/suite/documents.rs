@@ -379,3 +379,17 @@ fn dropping_the_first_summand_in_brackets_takes_its_plus() {
         assert!(c.holds_on_fresh_samples && c.reread, "{c:?}");
     }
 }
+
+/// A sum in a numerator is an edit site: a stray summand there is dropped in the fraction.
+#[test]
+fn a_summand_in_a_numerator_is_dropped_in_place() {
+    let r = verify_text("$$s = \\frac{s^* + \\tau}{\\tau \\gamma} \\tag{n}$$\n", 4, 8);
+    let e = r.equation("n").unwrap();
+    let c = e
+        .corrections
+        .iter()
+        .find(|c| c.edits.join(" ").contains("drop"))
+        .unwrap_or_else(|| panic!("{:?}", e.corrections));
+    assert_eq!(c.latex, "\\frac{s^*}{\\tau \\gamma}");
+    assert!(c.holds_on_fresh_samples && c.reread, "{c:?}");
+}

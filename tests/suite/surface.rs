@@ -465,6 +465,18 @@ fn a_surface_at_one_time_is_audited_unscaled() {
     let line: Vec<Element> =
         (0..20).map(|i| Element { tau: 1.0 + i as f64, x: 0.5, y: 0.5, n: [0.0, 1.0, 0.0], u: None }).collect();
     assert_eq!(audit(&line).tau_scale, 1.0);
+    // A surface in τ and x alone (y = 0 throughout, as a 1+1-dimensional code writes it):
+    // x's spread alone sets the scale, a = σ_x / (2 σ_τ).
+    let strip: Vec<Element> = (0..40)
+        .map(|i| Element { tau: 1.0 + 0.1 * (i / 8) as f64, x: (i % 8) as f64, y: 0.0, n: [1.0, 0.0, 0.0], u: None })
+        .collect();
+    let spread = |f: &dyn Fn(&Element) -> f64| {
+        let m = strip.iter().map(f).sum::<f64>() / strip.len() as f64;
+        strip.iter().map(|e| (f(e) - m).powi(2)).sum::<f64>().sqrt()
+    };
+    let want = spread(&|e| e.x) / (2.0 * spread(&|e| e.tau));
+    assert!(want > 1.0);
+    assert_eq!(audit(&strip).tau_scale, want);
 }
 
 /// Neighbourhoods on one spot (all points the same) are degenerate, not fitted; a zero
