@@ -429,13 +429,9 @@ fn splices_for(line: &Expr, side: Span, text: &str, ed: &Edit) -> Vec<Splice> {
             let t = summand(line, s);
             match sign_at(line, text, side, s) {
                 // Every summand after the first has its sign printed before it; the space
-                // before the sign goes with it.
+                // before the sign (after the previous summand) goes with it.
                 Some(k) if s.term > 0 => {
-                    vec![Splice {
-                        start: text[..k].trim_end().len().max(side.start),
-                        end: t.span.end,
-                        with: String::new(),
-                    }]
+                    vec![Splice { start: text[..k].trim_end().len(), end: t.span.end, with: String::new() }]
                 }
                 _ => {
                     // The first summand: remove up to the next summand, and a '+' before it.

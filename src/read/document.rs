@@ -385,7 +385,8 @@ fn claims(toks: Vec<Token>) -> Result<(Vec<Token>, Vec<Claim>), ReadError> {
             } else {
                 current = candidate;
             }
-            from = q + 1;
+            // The `\quad` at q goes when the clause is read (below), with every other.
+            from = q;
         }
         current.extend(row[from..].iter().cloned());
         clauses.push(current);
