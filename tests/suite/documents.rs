@@ -393,3 +393,26 @@ fn a_summand_in_a_numerator_is_dropped_in_place() {
     assert_eq!(c.latex, "\\frac{s^*}{\\tau \\gamma}");
     assert!(c.holds_on_fresh_samples && c.reread, "{c:?}");
 }
+
+/// Under the ideal premise a bare Σ_i ν_i W counts as σ*, so beside s it rests on the premise
+/// (s* = σ* there) and a bulk scene cannot check it; Σ_i ν_i ν_i, a sum of weights times
+/// something that is no kernel, is not σ* and is checked on the bulk scene.
+#[test]
+fn only_a_bare_sum_of_weights_times_the_kernel_counts_as_sigma_star() {
+    use derivcheck::model::Scene;
+    let text = "<!-- derivcheck: premise = ideal -->\n\
+        $$s \\sum_i \\nu_i \\nu_i = s \\sum_i \\nu_i^2 \\tag{w1}$$\n\n\
+        $$s \\sum_i \\nu_i W(|\\mathbf{r} - \\mathbf{r}_i|) = s \\sigma^* \\tag{w2}$$\n";
+    let nt = Notation::default_notation();
+    let p = Program::new(document::read(text, "t.md", false, &nt).unwrap(), nt);
+    let bulk = Scene::from_toml_str(
+        "tau0 = 1.7\nh = 0.9\n[eos]\nkind = \"conformal\"\nkappa = 2.5\n[[particles]]\nx = 0.0\ny = 0.0\nvx = 0.4\nvy = 0.1\nnu = 1.0\ns_over_sigma = 1.3\ns_over_sigma_rate = 0.2\n[[particles]]\nx = 0.6\ny = 0.2\nvx = -0.2\nvy = 0.5\nnu = 1.2\ns_over_sigma = 0.8\ns_over_sigma_rate = -0.1\n",
+        "bulk.toml",
+    )
+    .unwrap();
+    let (samples, _) = Samples::from_scene(bulk, &[[1.8, 0.2, 0.1]], "bulk.toml", 4, 8);
+    assert!(samples.ideal.is_empty() && samples.bulk.len() == 1);
+    let r = verify_program(&p, &samples, &fresh_samples(4, 8));
+    assert_eq!(verdict(&r, "w1"), (Verdict::Holds, None));
+    assert_eq!(verdict(&r, "w2").0, Verdict::NotCheckable);
+}

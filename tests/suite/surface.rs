@@ -430,6 +430,11 @@ fn negative_flux_is_counted_by_the_minkowski_product() {
     assert!(expected > misread + 50, "{expected} against {misread}");
     let a = audit(&cone);
     assert_eq!((a.with_flow, a.negative_flux, a.spacelike), (cone.len(), expected, cone.len()));
+    // A static cylinder (n_τ = 0) around fluid at rest: the flux is exactly 0, which is not
+    // negative.
+    let at_rest: Vec<Element> =
+        cone.iter().map(|e| Element { n: [0.0, e.n[1], e.n[2]], u: Some([1.0, 0.0, 0.0]), ..*e }).collect();
+    assert_eq!(audit(&at_rest).negative_flux, 0);
 }
 
 /// A flip is against *most* neighbours: stripes of alternating orientation along x on a
