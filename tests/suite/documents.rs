@@ -416,3 +416,16 @@ fn only_a_bare_sum_of_weights_times_the_kernel_counts_as_sigma_star() {
     assert_eq!(verdict(&r, "w1"), (Verdict::Holds, None));
     assert_eq!(verdict(&r, "w2").0, Verdict::NotCheckable);
 }
+
+/// A premise the notation marks as not read leaves its equations unread: no chain is
+/// compiled for them, whatever they print (the report and `read` give the reason only).
+#[test]
+fn an_equation_under_a_premise_not_read_is_not_compiled() {
+    let mut nt = Notation::default_notation();
+    nt.premises.get_mut("bulk").unwrap().not_read = Some("not read here".into());
+    let text = "<!-- derivcheck: premise = bulk -->\n$$s = \\frac{s^*}{\\tau \\gamma} \\tag{q}$$\n";
+    let p = Program::new(document::read(text, "t.md", false, &nt).unwrap(), nt);
+    let c = &p.equations[0];
+    assert_eq!(c.not_read.as_deref(), Some("not read here"));
+    assert!(c.chains.is_empty(), "{:?}", c.chains.len());
+}
