@@ -372,7 +372,8 @@ fn claims(toks: Vec<Token>) -> Result<(Vec<Token>, Vec<Claim>), ReadError> {
         let mut from = 0;
         for &q in &quads {
             let left: Vec<Token> = row[from..q].to_vec();
-            let right = &row[q + 1..];
+            // What follows the `\quad`, from it (a `\quad` holds no `=`).
+            let right = &row[q..];
             let has_eq = |t: &[Token]| !top_level(t, |x| *x == Tok::Eq).is_empty();
             let mut candidate = current.clone();
             candidate.extend(left.iter().cloned());
