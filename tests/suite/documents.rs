@@ -137,32 +137,28 @@ fn read_shows_the_reading() {
 /// factor as printed.
 #[test]
 fn particle_factors_and_starred_spellings_in_corrections() {
-    let text = "<!-- derivcheck: premise = bulk -->\n$$\\tilde{v} = \\sum_i \\nu_i |\\vec{v}_i| W(|\\mathbf{r} - \\mathbf{r}_i|) \\tag{m1}$$\n";
-    let nt = Notation::default_notation();
-    let doc = document::read(text, "m.md", false, &nt).unwrap();
-    let r = verify_program(&Program::new(doc, nt), &Samples::random(6, 12, 4), &fresh_samples(6, 12));
-    let e = r.equation("m1").unwrap();
-    assert_eq!((e.verdict, e.enters), (Verdict::Fails, Some(1)));
-    let c = e
-        .corrections
-        .iter()
-        .find(|c| c.edits.join(" ").contains("divide"))
-        .unwrap_or_else(|| panic!("{:?}", e.corrections));
-    assert!(c.edits.join(" ").contains("\\sigma_i") && c.holds_on_fresh_samples && c.reread, "{c:?}");
-    assert!(c.latex.contains("\\frac{1}{\\sigma_i}"), "{}", c.latex);
-    // The same sum as a factor of a product: the particle factor still joins its body.
-    let text = "<!-- derivcheck: premise = bulk -->\n$$\\gamma \\tilde{v} = \\gamma \\sum_i \\nu_i |\\vec{v}_i| W(|\\mathbf{r} - \\mathbf{r}_i|) \\tag{m2}$$\n";
-    let nt = Notation::default_notation();
-    let doc = document::read(text, "m.md", false, &nt).unwrap();
-    let r = verify_program(&Program::new(doc, nt), &Samples::random(6, 12, 4), &fresh_samples(6, 12));
-    let e = r.equation("m2").unwrap();
-    assert_eq!((e.verdict, e.enters), (Verdict::Fails, Some(1)));
-    let c = e
-        .corrections
-        .iter()
-        .find(|c| c.edits.join(" ").contains("\\sigma_i"))
-        .unwrap_or_else(|| panic!("{:?}", e.corrections));
-    assert!(c.holds_on_fresh_samples && c.latex.contains("\\frac{1}{\\sigma_i}"), "{c:?}");
+    // The sum alone (m1), and as a factor of a product (m2): the particle factor joins its body.
+    for (id, text) in [
+        ("m1", "$$\\tilde{v} = \\sum_i \\nu_i |\\vec{v}_i| W(|\\mathbf{r} - \\mathbf{r}_i|) \\tag{m1}$$"),
+        (
+            "m2",
+            "$$\\gamma \\tilde{v} = \\gamma \\sum_i \\nu_i |\\vec{v}_i| W(|\\mathbf{r} - \\mathbf{r}_i|) \\tag{m2}$$",
+        ),
+    ] {
+        let text = format!("<!-- derivcheck: premise = bulk -->\n{text}\n");
+        let nt = Notation::default_notation();
+        let doc = document::read(&text, "m.md", false, &nt).unwrap();
+        let r = verify_program(&Program::new(doc, nt), &Samples::random(6, 12, 4), &fresh_samples(6, 12));
+        let e = r.equation(id).unwrap();
+        assert_eq!((e.verdict, e.enters), (Verdict::Fails, Some(1)), "{id}");
+        let c = e
+            .corrections
+            .iter()
+            .find(|c| c.edits.join(" ").contains("divide"))
+            .unwrap_or_else(|| panic!("{id}: {:?}", e.corrections));
+        assert!(c.edits.join(" ").contains("\\sigma_i") && c.holds_on_fresh_samples && c.reread, "{id}: {c:?}");
+        assert!(c.latex.contains("\\frac{1}{\\sigma_i}"), "{id}: {}", c.latex);
+    }
     // A notation that lets the diagnosis use s* spells it as the line prints it.
     let mut nt = Notation::default_notation();
     nt.diagnosis.factors.push("s_star".into());
