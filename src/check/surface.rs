@@ -336,7 +336,7 @@ fn past_ring_cap(ring: i64, n: usize) -> bool {
 pub fn nearest(pts: &[[f64; 3]], k: usize) -> Vec<Vec<usize>> {
     let n = pts.len();
     let (lo, cell) = grid_cell(pts);
-    let key = |p: &[f64; 3]| [0, 1, 2].map(|c| ((p[c] - lo[c]) / cell).floor() as i64);
+    let key = |p: &[f64; 3]| grid_key(p, &lo, cell);
     let mut grid: HashMap<[i64; 3], Vec<usize>> = HashMap::new();
     for (i, p) in pts.iter().enumerate() {
         grid.entry(key(p)).or_default().push(i);
@@ -585,4 +585,11 @@ pub fn write_vusphydro(elements: &[Element], format: Format) -> String {
         ));
     }
     s
+}
+
+/// The grid cell of `p`: counted from the lowest corner, so that the keys stay small. Any
+/// origin gives the same k nearest (a ring's reach is measured from the element itself, not
+/// from its cell's corner), so, like the cell size, the origin decides only the cost.
+fn grid_key(p: &[f64; 3], lo: &[f64; 3], cell: f64) -> [i64; 3] {
+    [0, 1, 2].map(|c| ((p[c] - lo[c]) / cell).floor() as i64)
 }

@@ -168,6 +168,33 @@ fn malformed_file() {
     assert!(matches!(Scene::from_json_str("{\"tau0\": ", "x.json"), Err(SceneError::Malformed { .. })));
 }
 
+/// A scene file's format comes from its name: `.txt` and `.dat` (in any case) are columns,
+/// `.json` or a text that starts with `{` is JSON, anything else TOML; each reading of one
+/// scene gives the same scene, and a columns text under a TOML name is a TOML error.
+#[test]
+fn a_scene_file_is_read_by_its_name() {
+    let columns =
+        "# tau0 = 1.3\n# h = 0.9\n# eos = conformal\n# kappa = 2.5\n# columns: x y vx vy nu\n0.1 -0.2 0.3 0.1 1.0\n";
+    let want = derivcheck::model::columns::from_columns_str(columns, "c.txt").unwrap();
+    let dir = std::env::temp_dir().join(format!("derivcheck-scene-names-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let at = |name: &str, text: &str| {
+        let p = dir.join(name);
+        std::fs::write(&p, text).unwrap();
+        Scene::load(&p)
+    };
+    for name in ["c.txt", "c.dat", "c.DAT", "c.Txt"] {
+        assert_eq!(at(name, columns).unwrap(), want, "{name}");
+    }
+    assert!(matches!(at("c.toml", columns), Err(SceneError::Malformed { .. })));
+    let json = serde_json::to_string(&toml::from_str::<toml::Value>(&want.to_toml()).unwrap()).unwrap();
+    for name in ["c.json", "c.JSON", "c.scene"] {
+        assert_eq!(at(name, &json).unwrap(), want, "{name}");
+    }
+    assert_eq!(at("c.toml", &want.to_toml()).unwrap(), want);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 #[test]
 fn missing_file() {
     let p = std::env::temp_dir().join("derivcheck-no-such-scene.toml");

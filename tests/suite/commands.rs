@@ -59,6 +59,7 @@ fn normals_by_every_method_agree_and_have_the_promised_shape() {
     let scene = uniform_scene(&mut rng(5), 150, 0.8);
     for m in [Method::Analytic, Method::Dual, Method::FdCentral, Method::FdFivePoint, Method::FdRichardson] {
         let rows = normals_at_particles(&scene, m, |_| {});
+        assert_eq!(rows.len(), scene.particles.len(), "{}", m.name());
         for (row, p) in rows.iter().zip(&scene.particles) {
             let point = [scene.tau0, p.position[0], p.position[1]];
             assert_eq!(row.as_ref().unwrap().grad, m.gradients(&scene, point).unwrap().grad_T(), "{}", m.name());

@@ -320,6 +320,23 @@ fn a_raised_power_is_written_braced_when_it_needs_braces() {
     }
 }
 
+/// Multiplying a fraction by a factor its numerator does not hold takes it out of the
+/// denominator: the denominator's power goes down by one.
+#[test]
+fn multiplying_a_fraction_lowers_the_power_in_its_denominator() {
+    for (printed, want) in [
+        ("\\frac{\\tau}{\\gamma} = \\frac{\\tau}{\\gamma^2}", "\\frac{\\tau}{\\gamma}"),
+        ("\\frac{\\tau}{s \\gamma^2} = \\frac{\\tau}{s \\gamma^3}", "\\frac{\\tau}{s \\gamma^2}"),
+    ] {
+        let r = verify_text(&format!("$${printed} \\tag{{p}}$$\n"), 4, 8);
+        let e = r.equation("p").unwrap();
+        assert_eq!((e.verdict, e.enters), (Verdict::Fails, Some(1)), "{printed}");
+        let c =
+            e.corrections.iter().find(|c| c.latex == want).unwrap_or_else(|| panic!("{printed}: {:?}", e.corrections));
+        assert!(c.line == 1 && c.holds_on_fresh_samples, "{printed}: {c:?}");
+    }
+}
+
 /// An enumeration label is dropped only before a claim: a row that is only `1.` is a row
 /// with no `=`, an error, not nothing.
 #[test]

@@ -214,10 +214,14 @@ fn the_neighbour_grid_finds_exactly_the_nearest() {
 fn formats_are_found_by_name() {
     let names = Format::names();
     let names: Vec<&str> = names.split(", ").collect();
-    assert_eq!(names.len(), 6, "{names:?}");
+    // The names the README gives for `--format`, each its own format.
+    assert_eq!(names, ["ccake-24", "ccake-40", "vusphydro-ideal", "vusphydro-bulk", "vusphydro-shear-bulk", "columns"]);
+    let mut found = Vec::new();
     for name in &names {
         let f = Format::from_name(name).unwrap_or_else(|| panic!("{name}"));
         assert_eq!(f.name(), *name);
+        assert!(!found.contains(&f), "{name}");
+        found.push(f);
     }
     assert_eq!(Format::from_name("ccake"), None);
 }
@@ -371,6 +375,20 @@ fn the_gubser_isotherm_is_on_the_isotherm_with_the_flow() {
 /// Far outside is beyond the median by six times the fit's own scatter (and at least 5°):
 /// on the exact isotherm, one element's normal tilted 1.5° beyond that threshold is flagged,
 /// one tilted 1.5° short of it is not.
+/// The written normal of `e` turned by `deg` degrees towards the τ axis, in the audit's scaled
+/// coordinates (τ × `tau_scale`, where its angles are measured), and scaled back.
+fn tilted_towards_tau(e: &Element, tau_scale: f64, deg: f64) -> [f64; 3] {
+    let m = [e.n[0] / tau_scale, e.n[1], e.n[2]];
+    let len = (m[0] * m[0] + m[1] * m[1] + m[2] * m[2]).sqrt();
+    let m = m.map(|c| c / len);
+    // A unit vector orthogonal to m, in the plane of m and the τ axis.
+    let w = [1.0 - m[0] * m[0], -m[0] * m[1], -m[0] * m[2]];
+    let wl = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt();
+    let by = deg.to_radians();
+    let r = [0, 1, 2].map(|k| by.cos() * m[k] + by.sin() * w[k] / wl);
+    [r[0] * tau_scale * len, r[1] * len, r[2] * len]
+}
+
 #[test]
 fn the_flag_threshold_is_six_scatters_beyond_the_median() {
     let base = audit(exact());
@@ -380,19 +398,8 @@ fn the_flag_threshold_is_six_scatters_beyond_the_median() {
     let unplanted = base.element_angle[one].expect("fitted");
     for (tilt, flagged) in [(threshold + 1.5, true), (threshold - 1.5, false)] {
         let mut tilted = exact().clone();
-        // Tilt the written normal about the fitted plane's own angle, in the audit's scaled
-        // coordinates (where the angle is measured), towards the τ axis, and scale back.
-        let a = base.tau_scale;
-        let e = tilted[one];
-        let m = [e.n[0] / a, e.n[1], e.n[2]];
-        let len = (m[0] * m[0] + m[1] * m[1] + m[2] * m[2]).sqrt();
-        let m = m.map(|c| c / len);
-        // A unit vector orthogonal to m, in the plane of m and the τ axis.
-        let w = [1.0 - m[0] * m[0], -m[0] * m[1], -m[0] * m[2]];
-        let wl = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt();
-        let by = (tilt - unplanted).to_radians();
-        let r = [0, 1, 2].map(|k| by.cos() * m[k] + by.sin() * w[k] / wl);
-        tilted[one].n = [r[0] * a * len, r[1] * len, r[2] * len];
+        // Tilted about the fitted plane's own angle.
+        tilted[one].n = tilted_towards_tau(&tilted[one], base.tau_scale, tilt - unplanted);
         let got = audit(&tilted);
         let angle = got.element_angle[one].expect("fitted");
         assert!((angle - tilt).abs() < 1.0, "planted {tilt}°, measured {angle}°");
@@ -502,4 +509,61 @@ fn points_on_one_spot_and_zero_normals_are_not_fitted() {
     assert_eq!(a.element_angle[5], None);
     assert!(a.readings.iter().all(|r| r.median_deg.is_finite() && r.max_deg.is_finite()));
     assert!(a.element_angle.iter().flatten().all(|x| x.is_finite()));
+}
+
+/// Every written normal a little off, the same way: consistent while the median angle is
+/// within three of the fit's own scatters, not beyond (the positions, and so the planes and
+/// the scatter, do not move). The tilt is found by bisection so that the median lands 10%
+/// below and 10% above that bound; no element is far enough out to be flagged.
+#[test]
+fn a_systematic_tilt_is_consistent_only_within_three_scatters() {
+    let base = audit(exact());
+    let bound = 3.0 * base.scatter_deg;
+    assert!(
+        base.readings[0].median_deg < 0.5 * bound && base.scatter_deg > 0.5,
+        "{:?} {}",
+        base.readings[0],
+        base.scatter_deg
+    );
+    let tilted = |deg: f64| audit(&with(|e| Element { n: tilted_towards_tau(e, base.tau_scale, deg), ..*e }));
+    for (target, consistent) in [(0.9 * bound, true), (1.1 * bound, false)] {
+        let (mut lo, mut hi) = (0.0, 2.0 * bound);
+        let mut got = tilted(hi);
+        for _ in 0..30 {
+            let mid = 0.5 * (lo + hi);
+            got = tilted(mid);
+            if got.readings[0].median_deg < target {
+                lo = mid
+            } else {
+                hi = mid
+            }
+            if (got.readings[0].median_deg - target).abs() < 0.02 * bound {
+                break;
+            }
+        }
+        let median = got.readings[0].median_deg;
+        assert!((median - target).abs() < 0.02 * bound, "median {median}° for {target}°");
+        assert_eq!(got.scatter_deg, base.scatter_deg);
+        assert!(got.flagged.is_empty() && got.best == "as written", "{:?} {}", got.flagged.len(), got.best);
+        assert_eq!(got.consistent, consistent, "median {median}°, three scatters {bound}°");
+    }
+}
+
+/// A few elements far out do not make a surface inconsistent, more than 1% of them do: 25 and
+/// 35 of the 3,000 tilted by 60° (every one flagged, nothing else moves).
+#[test]
+fn up_to_one_percent_flagged_is_consistent() {
+    let base = audit(exact());
+    let n = exact().len();
+    assert!(base.consistent && base.flagged.is_empty() && n == 3000);
+    for (k, consistent) in [(25, true), (35, false)] {
+        let mut planted = exact().clone();
+        for i in (0..k).map(|j| j * (n / k)) {
+            planted[i].n = tilted_towards_tau(&planted[i], base.tau_scale, 60.0);
+        }
+        let got = audit(&planted);
+        assert_eq!(got.flagged.len(), k, "{:?}", got.flagged);
+        assert_eq!(got.best, "as written");
+        assert_eq!(got.consistent, consistent, "{k} of {n} flagged");
+    }
 }
