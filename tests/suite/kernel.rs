@@ -153,4 +153,10 @@ fn a_wide_sparse_scene_gets_a_small_grid() {
         // And not coarser than one doubling past the cap needs.
         assert!(grid.cell_count() * 4 > 4 * n + 16 || grid.cell_count() == 1, "{} cells", grid.cell_count());
     }
+    // The cap itself is allowed: two particles spanning 4 × 6 unit cells keep them (24 =
+    // 4·2 + 16); spanning 4 × 7 they get cells of 2, 2 × 4 of them.
+    let still = [[0.0; 2]; 2];
+    for (far, cells) in [([3.5, 5.5], 24), ([3.5, 6.5], 8)] {
+        assert_eq!(CellList::build(&[[0.0, 0.0], far], &still, &still, 1.0).cell_count(), cells, "{far:?}");
+    }
 }

@@ -474,6 +474,8 @@ fn a_surface_at_one_time_is_audited_unscaled() {
     assert_eq!(a.tau_scale, 1.0);
     assert!(a.degenerate.is_empty() && a.sign_flips == 0 && a.flagged.is_empty(), "{a:?}");
     assert!(a.element_angle.iter().all(|x| *x == Some(0.0)), "{:?}", a.element_angle);
+    // Its normal (1, 0, 0) is timelike and Minkowski-unit everywhere.
+    assert_eq!((a.timelike, a.spacelike, a.minkowski_unit), (100, 0, 100));
     let line: Vec<Element> =
         (0..20).map(|i| Element { tau: 1.0 + i as f64, x: 0.5, y: 0.5, n: [0.0, 1.0, 0.0], u: None }).collect();
     assert_eq!(audit(&line).tau_scale, 1.0);
@@ -507,6 +509,8 @@ fn points_on_one_spot_and_zero_normals_are_not_fitted() {
     zero[5].n = [0.0; 3];
     let a = audit(&zero);
     assert_eq!(a.element_angle[5], None);
+    // A zero normal points against nothing (its products with its neighbours' are 0, not < 0).
+    assert_eq!(a.sign_flips, 0);
     assert!(a.readings.iter().all(|r| r.median_deg.is_finite() && r.max_deg.is_finite()));
     assert!(a.element_angle.iter().flatten().all(|x| x.is_finite()));
 }
