@@ -287,7 +287,7 @@ pub fn var_name(var: usize) -> String {
     NAMES.get(var).map_or_else(|| format!("n{var}"), |n| n.to_string())
 }
 
-/// Numbers print exactly (shortest round-trip form).
+/// Numbers print exactly (shortest round-trip form; Display never writes an exponent), and −0 as 0.
 pub fn format_num(x: f64) -> String {
-    if x.fract() == 0.0 && x.abs() < 1e15 { format!("{}", x as i64) } else { format!("{x}") }
+    if x == 0.0 { "0".into() } else { format!("{x}") }
 }

@@ -611,3 +611,16 @@ fn labels_are_skipped_and_foreign_characters_spanned() {
     assert!(e.message.contains("the character `é`"), "{}", e.message);
     assert_eq!((e.span.start, e.span.end), (base + 4, base + 6));
 }
+
+/// Numbers are written back exactly as a reader of LaTeX wants them: integers without a
+/// decimal point, fractions in their shortest round-trip form, large values without an
+/// exponent, and −0 as 0.
+#[test]
+fn numbers_are_written_back_exactly() {
+    use derivcheck::read::expr::format_num;
+    for (x, want) in
+        [(3.0, "3"), (-3.0, "-3"), (0.5, "0.5"), (0.1, "0.1"), (1e20, "100000000000000000000"), (-0.0, "0"), (0.0, "0")]
+    {
+        assert_eq!(format_num(x), want, "{x:?}");
+    }
+}
