@@ -413,9 +413,9 @@ fn splices_for(line: &Expr, side: Span, text: &str, ed: &Edit) -> Vec<Splice> {
             match sign_at(line, text, side, s) {
                 Some(k) if text.as_bytes()[k] == b'+' => vec![Splice { start: k, end: k + 1, with: "-".into() }],
                 Some(k) => {
-                    let first = s.term == 0 && s.sum.as_ref().is_none_or(|p| node(line, p).span.start >= k);
+                    let first = s.term == 0 && s.sum.as_ref().is_none_or(|p| node(line, p).span.start <= k);
                     if first {
-                        // A leading minus goes away.
+                        // A leading minus (a sign within the sum's span, after a bracket, say) goes away.
                         let end = k + 1 + text[k + 1..].len() - text[k + 1..].trim_start().len();
                         vec![Splice { start: k, end, with: String::new() }]
                     } else {

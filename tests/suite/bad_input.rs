@@ -2,6 +2,7 @@
 //! (message names the file, particle and key; exit code 2; no panic, no NaN).
 
 use derivcheck::cli::parse_point;
+use derivcheck::diff::Method;
 use derivcheck::error::{FieldError, SceneError};
 use derivcheck::model::{Scene, fields};
 use std::path::PathBuf;
@@ -250,6 +251,32 @@ fn vtilde_reaching_one() {
     let (code, _, err) = run(&["eval", "--scene", write("vt.toml", &t).to_str().unwrap(), "--at", "1.3,0,0"]);
     assert_eq!(code, 2);
     assert!(err.contains("vtilde"), "{err}");
+}
+
+/// Scales each within the accepted range whose product is not: ν = s/σ = 1e-150 and h = 1e15
+/// (W ≈ 1e-31) make s* = Σ ν (s/σ) W round to 0 while σ* does not. Every path names s not
+/// positive, at the particle and beside it, and the binary says so; none goes on to T = 0
+/// or a NaN.
+#[test]
+fn an_entropy_that_underflows_to_zero_is_named() {
+    let t = with("nu = 1.0", "nu = 1e-150\ns_over_sigma = 1e-150").replacen("h = 0.9", "h = 1e15", 1);
+    let s = load(&t).unwrap();
+    for at in [[1.3, 0.1, -0.2], [1.3, 3e14, 0.0]] {
+        let r = s.particles[0].position;
+        assert!(s.particles[0].nu * s.kernel().w([at[1] - r[0], at[2] - r[1]]) > 0.0);
+        assert!(matches!(fields(&s, at[0], at[1], at[2]), Err(FieldError::EntropyNotPositive { .. })));
+        for m in [Method::Analytic, Method::Dual, Method::FdRichardson, Method::FdCentral, Method::FdFivePoint] {
+            // Finite differences name it as the domain error of a point they evaluate.
+            let e = match m.gradients(&s, at) {
+                Err(FieldError::FdDomain(e)) => *e,
+                other => other.unwrap_err(),
+            };
+            assert!(matches!(e, FieldError::EntropyNotPositive { s, .. } if s == 0.0), "{}: {e:?}", m.name());
+        }
+    }
+    let (code, _, err) = run(&["eval", "--scene", write("s0.toml", &t).to_str().unwrap(), "--at", "1.3,0.1,-0.2"]);
+    assert_eq!(code, 2);
+    assert!(!err.contains("NaN") && err.contains("s = 0 <= 0") && err.contains("T(s) is undefined"), "{err}");
 }
 
 /// Documents and notation files: each bad one is a named error with exit code 2.

@@ -22,17 +22,30 @@ fn temp(name: &str) -> std::path::PathBuf {
 }
 
 /// Above 64 particles the sums run over a cell list built at τ0; at another τ it searches
-/// with a margin for the motion since. It must find exactly what a plain sum finds.
+/// with a margin for the motion since. It must find exactly what a plain sum finds, wherever
+/// the scene lies (centred on 0, or with its lowest corner at a small positive offset or far out).
 #[test]
 fn the_cell_list_finds_every_neighbour_at_any_tau() {
-    let mut scene = uniform_scene(&mut rng(4), 400, 0.9);
-    let ps: Vec<Particle> = scene
-        .particles
-        .iter()
-        .enumerate()
-        .map(|(i, p)| Particle { acceleration: [0.2 * ((i % 7) as f64 - 3.0) / 3.0, 0.1], ..*p })
-        .collect();
-    scene = scene.with_particles(ps);
+    let centred = uniform_scene(&mut rng(4), 400, 0.9);
+    let lowest = |c: usize| centred.particles.iter().map(|p| p.position[c]).fold(f64::INFINITY, f64::min);
+    let corner = [lowest(0), lowest(1)];
+    for to in [None, Some([0.25, 0.5]), Some([40.0, 60.0])] {
+        let shift = to.map_or([0.0; 2], |t: [f64; 2]| [t[0] - corner[0], t[1] - corner[1]]);
+        let ps: Vec<Particle> = centred
+            .particles
+            .iter()
+            .enumerate()
+            .map(|(i, p)| Particle {
+                position: [p.position[0] + shift[0], p.position[1] + shift[1]],
+                acceleration: [0.2 * ((i % 7) as f64 - 3.0) / 3.0, 0.1],
+                ..*p
+            })
+            .collect();
+        the_cell_list_finds_every_neighbour_in(centred.with_particles(ps));
+    }
+}
+
+fn the_cell_list_finds_every_neighbour_in(scene: Scene) {
     let k = *scene.kernel();
     for (dt, p) in [(0.0, 3usize), (0.05, 17), (-0.05, 123), (0.1, 399)] {
         let tau = scene.tau0 + dt;

@@ -337,6 +337,27 @@ fn multiplying_a_fraction_lowers_the_power_in_its_denominator() {
     }
 }
 
+/// Flipping the sign of a leading minus drops the minus wherever the sum stands: at the start
+/// of a side, in a numerator, in brackets (it wrote `\left(+1 - \gamma\right)` there).
+#[test]
+fn a_flipped_leading_minus_goes_away() {
+    for (printed, want) in [
+        ("1 - \\gamma = -1 - \\gamma", "1 - \\gamma"),
+        ("\\frac{1 - \\gamma}{\\tau} = \\frac{-1 - \\gamma}{\\tau}", "\\frac{1 - \\gamma}{\\tau}"),
+        ("\\tau \\left(1 - \\gamma\\right) = \\tau \\left(-1 - \\gamma\\right)", "\\tau \\left(1 - \\gamma\\right)"),
+        (
+            "\\tau \\left( 1 - \\gamma\\right) = \\tau \\left( - 1 - \\gamma\\right)",
+            "\\tau \\left( 1 - \\gamma\\right)",
+        ),
+    ] {
+        let r = verify_text(&format!("$${printed} \\tag{{p}}$$\n"), 4, 8);
+        let e = r.equation("p").unwrap();
+        assert_eq!((e.verdict, e.enters), (Verdict::Fails, Some(1)), "{printed}");
+        let c = e.corrections.iter().find(|c| c.line == 1).unwrap_or_else(|| panic!("{printed}: {:?}", e.corrections));
+        assert_eq!(c.latex, want, "{printed}");
+    }
+}
+
 /// An enumeration label is dropped only before a claim: a row that is only `1.` is a row
 /// with no `=`, an error, not nothing.
 #[test]

@@ -491,6 +491,9 @@ fn a_surface_at_one_time_is_audited_unscaled() {
     let want = spread(&|e| e.x) / (2.0 * spread(&|e| e.tau));
     assert!(want > 1.0);
     assert_eq!(audit(&strip).tau_scale, want);
+    // The same strip in τ and y: y's spread alone sets it, the same value.
+    let strip: Vec<Element> = strip.iter().map(|e| Element { x: 0.0, y: e.x, n: [1.0, 0.0, 0.0], ..*e }).collect();
+    assert_eq!(audit(&strip).tau_scale, want);
 }
 
 /// Neighbourhoods on one spot (all points the same) are degenerate, not fitted; a zero
