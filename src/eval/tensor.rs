@@ -302,7 +302,7 @@ fn unflatten(mut k: usize, at: &mut [usize]) {
 
 /// Keeps a defined tensor for its sample; the cache is bounded (cleared past 64 entries),
 /// which decides only the time.
-fn remember(entry: (String, usize, [u64; 8], Tensor)) {
+fn remember(entry: ((u64, String), usize, [u64; 8], Tensor)) {
     MEMO.with(|m| {
         let mut m = m.borrow_mut();
         if m.len() > 64 {
@@ -320,7 +320,7 @@ pub struct TensorEnv<'a> {
 thread_local! {
     /// Defined tensors at their definitions' index positions, per sample (keyed by the
     /// sample's u and metric, which fix them), so that Δ is built once per sample.
-    static MEMO: std::cell::RefCell<Vec<(String, usize, [u64; 8], Tensor)>> = const { std::cell::RefCell::new(Vec::new()) };
+    static MEMO: std::cell::RefCell<Vec<((u64, String), usize, [u64; 8], Tensor)>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
 fn key(c: &TensorCtx) -> [u64; 8] {
@@ -441,19 +441,24 @@ impl TensorEnv<'_> {
                     ill_formed(span, format!("`{symbol}` with {} indices is not defined", indices.len()))
                 })?;
                 if depth > 8 {
-                    return Err(ill_formed(span, format!("`{symbol}` is defined in a circle")));
+                    return Err(ill_formed(
+                        span,
+                        format!("`{symbol}` is defined in a circle (or more than 9 definitions deep)"),
+                    ));
                 }
                 let memo = MEMO.with(|m| {
                     m.borrow()
                         .iter()
-                        .find(|(s, r, k, _)| s == symbol && *r == indices.len() && *k == key(c))
+                        .find(|(s, r, k, _)| {
+                            *s == (self.nt.tensor_defs_id, symbol.to_string()) && *r == indices.len() && *k == key(c)
+                        })
                         .map(|e| e.3.clone())
                 });
                 let value = match memo {
                     Some(t) => t,
                     None => {
                         let t = self.eval_inner(&def.rhs, depth + 1)?;
-                        remember((symbol.to_string(), indices.len(), key(c), t.clone()));
+                        remember(((self.nt.tensor_defs_id, symbol.to_string()), indices.len(), key(c), t.clone()));
                         t
                     }
                 };

@@ -42,6 +42,10 @@ pub struct Notation {
     /// The tensors' definitions, read from `tensors.*.definitions` when the file is loaded.
     #[serde(skip)]
     pub tensor_defs: Vec<TensorDef>,
+    /// A number of its own for each notation read (its clones share it): the cache of
+    /// defined tensors' values is keyed by it, so one notation's never serves another's.
+    #[serde(skip)]
+    pub tensor_defs_id: u64,
 }
 
 #[derive(Clone, Debug, Deserialize)]
@@ -117,6 +121,8 @@ impl Notation {
             }
         }
         self.tensor_defs = defs;
+        static READ: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+        self.tensor_defs_id = READ.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         Ok(())
     }
 }

@@ -286,3 +286,41 @@ fn two_defined_tensors_of_one_rank_are_told_apart() {
         assert!(h.v.iter().any(|x| *x != 0.0));
     }
 }
+
+/// Defined tensors may use each other nine definitions deep (the last here is Δ's own): a
+/// chain A = 2B, B = 2C, …, ending in 2Δ, evaluates to 2ⁿ Δ with eight links before Δ; a ninth
+/// is refused by name, as is a definition that uses itself. Each chain is its own notation
+/// with the same names: the cache of defined tensors keeps them apart (it served the first
+/// notation's A to the second before it was keyed by the notation).
+#[test]
+fn defined_tensors_nest_nine_deep_and_a_circle_is_named() {
+    let base = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/derivations/notation.toml")).unwrap();
+    let names = ["A", "B", "C", "D", "E", "F", "G", "H", "J"];
+    let chain = |links: usize, last: &str| -> Notation {
+        let mut text = base.clone();
+        for k in 0..links {
+            let next = if k + 1 < links { names[k + 1] } else { last };
+            text += &format!(
+                "\n[tensors.'{}']\nkind = \"defined\"\ndefinitions = ['{}^{{\\mu\\nu}} = 2 {next}^{{\\mu\\nu}}']\n",
+                names[k], names[k]
+            );
+        }
+        Notation::parse(&text, "chain.toml").unwrap()
+    };
+    let c = TensorCtx::milne(3.0, [0.6, 0.0, 0.8], 2.5);
+    let eval = |nt: &Notation, src: &str| {
+        let e = parse_side(&lex(src, 0).unwrap(), src, nt, None, &[]).unwrap().0;
+        TensorEnv { ctx: &c, nt }.eval(&e)
+    };
+    let nt = chain(8, "\\Delta");
+    let (a, delta) = (eval(&nt, "A^{\\mu\\nu}").unwrap(), eval(&nt, "\\Delta^{\\mu\\nu}").unwrap());
+    assert!((0..16).all(|k| a.v[k] == 256.0 * delta.v[k]) && delta.v.iter().any(|x| *x != 0.0));
+    let message = |e: EvalError| match e {
+        EvalError::Unsupported { message, .. } => message,
+        other => panic!("{other:?}"),
+    };
+    let why = message(eval(&chain(9, "\\Delta"), "A^{\\mu\\nu}").unwrap_err());
+    assert!(why.contains("`\\Delta` is defined in a circle (or more than 9 definitions deep)"), "{why}");
+    let why = message(eval(&chain(2, "A"), "A^{\\mu\\nu}").unwrap_err());
+    assert!(why.contains("is defined in a circle"), "{why}");
+}

@@ -213,6 +213,12 @@ fn errors_name_the_symbol_and_its_column() {
     let (m, c) = error("\\vec{v}");
     assert!(m.contains("outside any sum names no particle"), "{m}");
     assert_eq!(c, 1);
+    // ∇ at the end of a side, or before a dot (a divergence is not a gradient).
+    for src in ["s + \\nabla", "s + \\nabla \\cdot s", "s + \\nabla_\\mu \\cdot s"] {
+        let (m, c) = error(src);
+        assert!(m.contains("`\\nabla` with nothing to act on"), "{src}: {m}");
+        assert_eq!(c, 5, "{src}");
+    }
     let (m, _) = error("\\sum_i \\nu_k W(|\\mathbf{r} - \\mathbf{r}_i|) \\sigma_{\\alpha}");
     assert!(m.contains("field point"), "{m}");
     let (m, _) = error("\\sqrt[3]{s}");
