@@ -358,6 +358,36 @@ fn a_flipped_leading_minus_goes_away() {
     }
 }
 
+/// A row of two claims side by side (`A = B, \\quad C = D`) is two claims, the comma before
+/// the `\\quad` dropped; a `\\quad` with no `=` on one side of it is only space.
+#[test]
+fn a_quad_between_two_equalities_separates_two_claims() {
+    let nt = Notation::default_notation();
+    let sides = |text: &str| -> Vec<Vec<String>> {
+        let d = document::read(text, "t.md", false, &nt).unwrap();
+        let e = &d.equations[0];
+        assert!(e.error.is_none(), "{:?}", e.error);
+        e.claims
+            .iter()
+            .map(|c| {
+                std::iter::once(&c.lhs)
+                    .chain(c.steps.iter().map(|s| &s.side))
+                    .map(|s| text[s.span.start..s.span.end].trim().to_string())
+                    .collect()
+            })
+            .collect()
+    };
+    assert_eq!(
+        sides("$$s = \\frac{s^*}{\\tau \\gamma}, \\quad T = s \\tag{c}$$\n"),
+        [vec!["s", "\\frac{s^*}{\\tau \\gamma}"], vec!["T", "s"]]
+    );
+    assert_eq!(
+        sides("$$s = \\frac{s^*}{\\tau} \\quad \\gamma \\tag{c}$$\n"),
+        [vec!["s", "\\frac{s^*}{\\tau} \\quad \\gamma"]]
+    );
+    assert_eq!(sides("$$s \\quad = \\quad s^* \\tag{c}$$\n"), [vec!["s", "s^*"]]);
+}
+
 /// An enumeration label is dropped only before a claim: a row that is only `1.` is a row
 /// with no `=`, an error, not nothing.
 #[test]
