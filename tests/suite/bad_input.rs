@@ -223,6 +223,30 @@ fn malformed_point() {
     }
 }
 
+/// The error of a path; finite differences name it as the domain error of a point they evaluate.
+fn domain_error<T: std::fmt::Debug>(r: Result<T, FieldError>) -> FieldError {
+    match r {
+        Err(FieldError::FdDomain(e)) => *e,
+        other => other.unwrap_err(),
+    }
+}
+
+/// The library refuses a non-finite point too, whichever coordinate it is, on every path
+/// (the binary refuses it earlier, as a malformed point).
+#[test]
+fn a_point_with_one_coordinate_not_finite_is_refused() {
+    let s = load(GOOD).unwrap();
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        for at in [[bad, 0.1, -0.2], [1.3, bad, -0.2], [1.3, 0.1, bad]] {
+            assert!(matches!(fields(&s, at[0], at[1], at[2]), Err(FieldError::PointNotFinite)), "{at:?}");
+            for m in [Method::Analytic, Method::Dual, Method::FdRichardson, Method::FdCentral, Method::FdFivePoint] {
+                let e = domain_error(m.gradients(&s, at));
+                assert!(matches!(e, FieldError::PointNotFinite), "{} {at:?}: {e:?}", m.name());
+            }
+        }
+    }
+}
+
 #[test]
 fn point_outside_every_kernel() {
     let s = load(GOOD).unwrap();
@@ -266,11 +290,7 @@ fn an_entropy_that_underflows_to_zero_is_named() {
         assert!(s.particles[0].nu * s.kernel().w([at[1] - r[0], at[2] - r[1]]) > 0.0);
         assert!(matches!(fields(&s, at[0], at[1], at[2]), Err(FieldError::EntropyNotPositive { .. })));
         for m in [Method::Analytic, Method::Dual, Method::FdRichardson, Method::FdCentral, Method::FdFivePoint] {
-            // Finite differences name it as the domain error of a point they evaluate.
-            let e = match m.gradients(&s, at) {
-                Err(FieldError::FdDomain(e)) => *e,
-                other => other.unwrap_err(),
-            };
+            let e = domain_error(m.gradients(&s, at));
             assert!(matches!(e, FieldError::EntropyNotPositive { s, .. } if s == 0.0), "{}: {e:?}", m.name());
         }
     }
