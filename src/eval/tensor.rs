@@ -513,7 +513,7 @@ pub fn relative_residual(a: &Tensor, b: &Tensor, span: Span) -> Result<f64, Eval
 /// The largest absolute difference over components.
 pub fn absolute_residual(a: &Tensor, b: &Tensor, span: Span) -> Result<f64, EvalError> {
     let d = if a.rank() == 0 && a.v[0] == 0.0 {
-        b.scaled(-1.0)
+        b.clone() // −b: only |components| are kept below
     } else if b.rank() == 0 && b.v[0] == 0.0 {
         a.clone()
     } else {

@@ -247,6 +247,38 @@ fn a_point_with_one_coordinate_not_finite_is_refused() {
     }
 }
 
+/// Every number of a particle is at most 1e150 in magnitude (beyond it, products of two
+/// overflow): 1e150 itself is accepted, ±1e151 is out of range, named by particle and key,
+/// before any other check of it (a speed of 1e151 is not called superluminal).
+#[test]
+fn a_particle_number_beyond_1e150_is_out_of_range() {
+    for key in ["x", "y", "vx", "vy", "ax", "ay", "nu", "s_over_sigma", "s_over_sigma_rate"] {
+        for value in ["1e151", "-1e151"] {
+            let t = format!(
+                "{}{key} = {value}\n",
+                GOOD.lines()
+                    .filter(|l| !l.starts_with(&format!("{key} =")))
+                    .map(|l| format!("{l}\n"))
+                    .collect::<String>()
+            );
+            match load(&t) {
+                Err(SceneError::OutOfRange { at, range, .. }) => {
+                    assert_eq!((at.particle, at.key.as_deref()), (Some(0), Some(key)), "{key} = {value}");
+                    assert!(range.contains("at most 1e150"), "{key}: {range}");
+                }
+                other => panic!("{key} = {value}: {other:?}"),
+            }
+        }
+    }
+    for key in ["x", "nu", "ax", "s_over_sigma_rate"] {
+        let t = format!(
+            "{}{key} = 1e150\n",
+            GOOD.lines().filter(|l| !l.starts_with(&format!("{key} ="))).map(|l| format!("{l}\n")).collect::<String>()
+        );
+        assert!(load(&t).is_ok(), "{key} = 1e150");
+    }
+}
+
 #[test]
 fn point_outside_every_kernel() {
     let s = load(GOOD).unwrap();
