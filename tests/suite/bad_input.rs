@@ -211,6 +211,12 @@ fn missing_key_and_wrong_type() {
     assert!(matches!(load(&t), Err(SceneError::MissingKey { at }) if at.key.as_deref() == Some("vy")));
     let t = with("vy = 0.1", "vy = \"fast\"");
     assert!(matches!(load(&t), Err(SceneError::WrongType { .. })));
+    // Named at its key, past integers (TOML's `1` is a number too), in TOML and in JSON.
+    let t = t.replacen("tau0 = 1.3", "tau0 = 2", 1).replacen("x = 0.1", "x = 1", 1);
+    let wrong_at_vy = |r: Result<Scene, SceneError>| matches!(r, Err(SceneError::WrongType { at, .. }) if at.key.as_deref() == Some("vy") && at.particle == Some(0));
+    assert!(wrong_at_vy(load(&t)), "{:?}", load(&t));
+    let json = serde_json::to_string(&toml::from_str::<toml::Value>(&t).unwrap()).unwrap();
+    assert!(json.contains("\"x\":1,") && wrong_at_vy(Scene::from_json_str(&json, "s.json")), "{json}");
 }
 
 #[test]
