@@ -172,6 +172,25 @@ fn particle_factors_and_starred_spellings_in_corrections() {
     assert!(described.iter().any(|d| d.ends_with("by s_\\alpha^*")), "{described:?}");
 }
 
+/// The diagnosis may multiply or divide by a listed factor a line does not print (Eq. 317
+/// lacks a 1/τ it never prints), but not in a tensor identity: there only what is printed.
+#[test]
+fn unprinted_factors_are_offered_only_outside_tensor_identities() {
+    let nt = Notation::default_notation();
+    let described = |src: &str| -> Vec<String> {
+        let toks = derivcheck::read::lex::lex(src, 0).unwrap();
+        let (line, _) = derivcheck::read::parse::parse_side(&toks, src, &nt, None, &[]).unwrap();
+        derivcheck::check::edits::candidates(&line, src, &nt)
+            .iter()
+            .map(|e| derivcheck::check::edits::describe(&line, src, e))
+            .collect()
+    };
+    let scalar = described("s + \\gamma");
+    assert!(["\\tau", "\\gamma"].iter().all(|f| scalar.iter().any(|d| d.ends_with(&format!("by {f}")))), "{scalar:?}");
+    let tensor = described("\\Delta^{\\mu}_{\\mu} + u^\\mu u_\\mu");
+    assert!(!tensor.is_empty() && tensor.iter().all(|d| !d.contains(" by ")), "{tensor:?}");
+}
+
 /// A normal's components are matched to the names the notation declares, in order: printed
 /// in another order they are not checkable, and the reason names the component.
 #[test]
