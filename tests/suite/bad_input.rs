@@ -211,6 +211,14 @@ fn missing_key_and_wrong_type() {
     assert!(matches!(load(&t), Err(SceneError::MissingKey { at }) if at.key.as_deref() == Some("vy")));
     let t = with("vy = 0.1", "vy = \"fast\"");
     assert!(matches!(load(&t), Err(SceneError::WrongType { .. })));
+    // A non-finite value is named as such when the generic reading names the error (the
+    // typed one failed on the string after it).
+    let t2 = t.replacen("x = 0.1", "x = nan", 1);
+    assert!(
+        matches!(load(&t2), Err(SceneError::NonFinite { at }) if at.key.as_deref() == Some("x")),
+        "{:?}",
+        load(&t2)
+    );
     // Named at its key, past integers (TOML's `1` is a number too), in TOML and in JSON.
     let t = t.replacen("tau0 = 1.3", "tau0 = 2", 1).replacen("x = 0.1", "x = 1", 1);
     let wrong_at_vy = |r: Result<Scene, SceneError>| matches!(r, Err(SceneError::WrongType { at, .. }) if at.key.as_deref() == Some("vy") && at.particle == Some(0));
@@ -253,35 +261,41 @@ fn a_point_with_one_coordinate_not_finite_is_refused() {
     }
 }
 
+/// GOOD with its particle's `key` set to `value` (added where GOOD leaves it out).
+fn with_particle_key(key: &str, value: &str) -> String {
+    let kept: String = GOOD.lines().filter(|l| !l.starts_with(&format!("{key} ="))).map(|l| format!("{l}\n")).collect();
+    format!("{kept}{key} = {value}\n")
+}
+
 /// Every number of a particle is at most 1e150 in magnitude (beyond it, products of two
 /// overflow): 1e150 itself is accepted, ±1e151 is out of range, named by particle and key,
-/// before any other check of it (a speed of 1e151 is not called superluminal).
+/// before any other check of it (a speed of 1e151 is not called superluminal). The positive
+/// scales ν and s/σ are at least 1e-150 (1e-150 itself accepted).
 #[test]
 fn a_particle_number_beyond_1e150_is_out_of_range() {
-    for key in ["x", "y", "vx", "vy", "ax", "ay", "nu", "s_over_sigma", "s_over_sigma_rate"] {
-        for value in ["1e151", "-1e151"] {
-            let t = format!(
-                "{}{key} = {value}\n",
-                GOOD.lines()
-                    .filter(|l| !l.starts_with(&format!("{key} =")))
-                    .map(|l| format!("{l}\n"))
-                    .collect::<String>()
-            );
-            match load(&t) {
-                Err(SceneError::OutOfRange { at, range, .. }) => {
-                    assert_eq!((at.particle, at.key.as_deref()), (Some(0), Some(key)), "{key} = {value}");
-                    assert!(range.contains("at most 1e150"), "{key}: {range}");
-                }
-                other => panic!("{key} = {value}: {other:?}"),
+    let keys = ["x", "y", "vx", "vy", "ax", "ay", "nu", "s_over_sigma", "s_over_sigma_rate"];
+    let cases = keys
+        .iter()
+        .flat_map(|k| [(*k, "1e151", "at most 1e150"), (*k, "-1e151", "at most 1e150")])
+        .chain(["nu", "s_over_sigma"].map(|k| (k, "1e-151", "[1e-150, 1e150]")));
+    for (key, value, range_says) in cases {
+        match load(&with_particle_key(key, value)) {
+            Err(SceneError::OutOfRange { at, range, .. }) => {
+                assert_eq!((at.particle, at.key.as_deref()), (Some(0), Some(key)), "{key} = {value}");
+                assert!(range.contains(range_says), "{key} = {value}: {range}");
             }
+            other => panic!("{key} = {value}: {other:?}"),
         }
     }
-    for key in ["x", "nu", "ax", "s_over_sigma_rate"] {
-        let t = format!(
-            "{}{key} = 1e150\n",
-            GOOD.lines().filter(|l| !l.starts_with(&format!("{key} ="))).map(|l| format!("{l}\n")).collect::<String>()
-        );
-        assert!(load(&t).is_ok(), "{key} = 1e150");
+    for (key, value) in [
+        ("x", "1e150"),
+        ("nu", "1e150"),
+        ("ax", "1e150"),
+        ("s_over_sigma_rate", "1e150"),
+        ("nu", "1e-150"),
+        ("s_over_sigma", "1e-150"),
+    ] {
+        assert!(load(&with_particle_key(key, value)).is_ok(), "{key} = {value}");
     }
 }
 

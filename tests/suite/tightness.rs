@@ -64,7 +64,7 @@ type Calibration = (&'static str, &'static str, &'static str, fn(f64) -> f64);
 /// part ∂f of a·b has s(∂a)|b| + |∂a|s_b + s_a|∂b| + |a|s(∂b), of f(a) |f'|s(∂a) +
 /// |f''∂a| s_a + |f'∂a|. Tensors (eval::tensor): a component's scale is the sum of the
 /// products of the factors' scales contracted into it, a sum adds them.
-const CALIBRATIONS: [Calibration; 9] = [
+const CALIBRATIONS: [Calibration; 10] = [
     // s = D s*/(τγ): τγ has 2|τγ|, its reciprocal 2/|τγ| + 1/|τγ|, the quotient 4|s|,
     // D·(...) 4D|s| + D|s|; the left side |s|. Residual δ|s| / (|s| + 5D|s|).
     ("bulk", "s", "D \\frac{s^*}{\\tau \\gamma}", |d| d / (6.0 + 5.0 * d)),
@@ -90,6 +90,9 @@ const CALIBRATIONS: [Calibration; 9] = [
     ("bulk", "\\frac{\\partial}{\\partial \\tau} \\tau^{3/2}", "\\frac{3}{2} \\sqrt{\\tau} D", |d| {
         1.5 * d / (10.5 + 8.25 * d)
     }),
+    // An integer power past 2, where f'' = p(p − 1)x^{p−2} is not 2: ∂τ τ³ has |6τ|·|τ| +
+    // |3τ²| = 9τ²; 3τ² has 3τ² + 3·3τ² = 12τ², D·(...) 15Dτ². δ·3τ² / (24τ² + ...).
+    ("bulk", "\\frac{\\partial}{\\partial \\tau} \\tau^3", "3 \\tau^2 D", |d| 3.0 * d / (24.0 + 15.0 * d)),
 ];
 
 fn planted(premise: &str, lhs: &str, rhs: &str, delta_text: &str, id: &str) -> String {
