@@ -23,10 +23,6 @@ impl FieldGradients {
     }
 }
 
-pub fn field_index(name: &str) -> usize {
-    FIELD_NAMES.iter().position(|n| *n == name).unwrap_or_else(|| panic!("no field {name}"))
-}
-
 /// Every value, derivative and error bound finite, or the first that is not, named: the
 /// field, the component, the method, the point, and whether it overflowed or lost all its
 /// digits (a NaN from inf − inf or 0/0).

@@ -485,7 +485,8 @@ fn only_a_bare_sum_of_weights_times_the_kernel_counts_as_sigma_star() {
     use derivcheck::model::Scene;
     let text = "<!-- derivcheck: premise = ideal -->\n\
         $$s \\sum_i \\nu_i \\nu_i = s \\sum_i \\nu_i^2 \\tag{w1}$$\n\n\
-        $$s \\sum_i \\nu_i W(|\\mathbf{r} - \\mathbf{r}_i|) = s \\sigma^* \\tag{w2}$$\n";
+        $$s \\sum_i \\nu_i W(|\\mathbf{r} - \\mathbf{r}_i|) = s \\sigma^* \\tag{w2}$$\n\n\
+        $$s \\sum_i \\nu_i W(|\\mathbf{r} - \\mathbf{r}_i|) = \\sum_i \\nu_i W(|\\mathbf{r} - \\mathbf{r}_i|) s \\tag{w3}$$\n";
     let nt = Notation::default_notation();
     let p = Program::new(document::read(text, "t.md", false, &nt).unwrap(), nt);
     let bulk = Scene::from_toml_str(
@@ -498,6 +499,8 @@ fn only_a_bare_sum_of_weights_times_the_kernel_counts_as_sigma_star() {
     let r = verify_program(&p, &samples, &fresh_samples(4, 8));
     assert_eq!(verdict(&r, "w1"), (Verdict::Holds, None));
     assert_eq!(verdict(&r, "w2").0, Verdict::NotCheckable);
+    // The sum alone, without σ* printed, rests on the premise as well.
+    assert_eq!(verdict(&r, "w3").0, Verdict::NotCheckable);
 }
 
 /// A premise the notation marks as not read leaves its equations unread: no chain is

@@ -173,6 +173,12 @@ fn composite_symbols_with_time_argument_and_premise() {
     // The ideal premise fixes (s/σ)_i ≡ 1, even outside a sum.
     let e = read_with("\\frac{\\sigma^*}{\\gamma} \\left(\\frac{s}{\\sigma} \\right)_i", Some("ideal")).unwrap();
     assert!(e.canonical().contains("\\left(1\\right)"), "{}", e.canonical());
+    // Only the time argument `(t)` itself: another letter, or more inside, is an error there.
+    for arg in ["(\\tau)", "(t + 1)", "(s)"] {
+        let (m, c) = error(&format!("\\sum_i \\left(\\frac{{s}}{{\\sigma}} \\right)_i{arg}"));
+        assert!(m.contains("only the time argument `(t)`"), "{arg}: {m}");
+        assert_eq!(c, 40, "{arg}");
+    }
 }
 
 #[test]
