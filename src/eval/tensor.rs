@@ -318,8 +318,9 @@ pub struct TensorEnv<'a> {
 }
 
 thread_local! {
-    /// Defined tensors at their definitions' index positions, per sample (keyed by the
-    /// sample's u and metric, which fix them), so that Δ is built once per sample.
+    /// Defined tensors at their definitions' index positions, per notation and sample (keyed
+    /// by the notation's number and the sample's u and metric, which fix them), so that Δ is
+    /// built once per sample.
     static MEMO: std::cell::RefCell<Vec<((u64, String), usize, [u64; 8], Tensor)>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
@@ -450,7 +451,7 @@ impl TensorEnv<'_> {
                     m.borrow()
                         .iter()
                         .find(|(s, r, k, _)| {
-                            *s == (self.nt.tensor_defs_id, symbol.to_string()) && *r == indices.len() && *k == key(c)
+                            s.0 == self.nt.tensor_defs_id && s.1 == symbol && *r == indices.len() && *k == key(c)
                         })
                         .map(|e| e.3.clone())
                 });
