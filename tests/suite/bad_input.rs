@@ -177,23 +177,16 @@ fn a_scene_file_is_read_by_its_name() {
     let columns =
         "# tau0 = 1.3\n# h = 0.9\n# eos = conformal\n# kappa = 2.5\n# columns: x y vx vy nu\n0.1 -0.2 0.3 0.1 1.0\n";
     let want = derivcheck::model::columns::from_columns_str(columns, "c.txt").unwrap();
-    let dir = std::env::temp_dir().join(format!("derivcheck-scene-names-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let at = |name: &str, text: &str| {
-        let p = dir.join(name);
-        std::fs::write(&p, text).unwrap();
-        Scene::load(&p)
-    };
+    let at = |name: &str, text: &str| Scene::load(&write(name, text));
     for name in ["c.txt", "c.dat", "c.DAT", "c.Txt"] {
         assert_eq!(at(name, columns).unwrap(), want, "{name}");
     }
     assert!(matches!(at("c.toml", columns), Err(SceneError::Malformed { .. })));
-    let json = serde_json::to_string(&toml::from_str::<toml::Value>(&want.to_toml()).unwrap()).unwrap();
+    let json = as_json(&want.to_toml());
     for name in ["c.json", "c.JSON", "c.scene"] {
         assert_eq!(at(name, &json).unwrap(), want, "{name}");
     }
     assert_eq!(at("c.toml", &want.to_toml()).unwrap(), want);
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
@@ -223,7 +216,7 @@ fn missing_key_and_wrong_type() {
     let t = t.replacen("tau0 = 1.3", "tau0 = 2", 1).replacen("x = 0.1", "x = 1", 1);
     let wrong_at_vy = |r: Result<Scene, SceneError>| matches!(r, Err(SceneError::WrongType { at, .. }) if at.key.as_deref() == Some("vy") && at.particle == Some(0));
     assert!(wrong_at_vy(load(&t)), "{:?}", load(&t));
-    let json = serde_json::to_string(&toml::from_str::<toml::Value>(&t).unwrap()).unwrap();
+    let json = as_json(&t);
     assert!(json.contains("\"x\":1,") && wrong_at_vy(Scene::from_json_str(&json, "s.json")), "{json}");
 }
 
@@ -235,6 +228,16 @@ fn malformed_point() {
         assert_eq!(code, 2, "{bad}: {err}");
         assert!(err.contains("malformed point"), "{err}");
     }
+}
+
+/// Every way to differentiate (the `--method` values).
+fn every_method() -> &'static [Method] {
+    <Method as clap::ValueEnum>::value_variants()
+}
+
+/// A TOML scene's text as JSON.
+fn as_json(toml_text: &str) -> String {
+    serde_json::to_string(&toml::from_str::<toml::Value>(toml_text).unwrap()).unwrap()
 }
 
 /// The error of a path; finite differences name it as the domain error of a point they evaluate.
@@ -253,7 +256,7 @@ fn a_point_with_one_coordinate_not_finite_is_refused() {
     for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
         for at in [[bad, 0.1, -0.2], [1.3, bad, -0.2], [1.3, 0.1, bad]] {
             assert!(matches!(fields(&s, at[0], at[1], at[2]), Err(FieldError::PointNotFinite)), "{at:?}");
-            for m in [Method::Analytic, Method::Dual, Method::FdRichardson, Method::FdCentral, Method::FdFivePoint] {
+            for &m in every_method() {
                 let e = domain_error(m.gradients(&s, at));
                 assert!(matches!(e, FieldError::PointNotFinite), "{} {at:?}: {e:?}", m.name());
             }
@@ -341,7 +344,7 @@ fn an_entropy_that_underflows_to_zero_is_named() {
         let r = s.particles[0].position;
         assert!(s.particles[0].nu * s.kernel().w([at[1] - r[0], at[2] - r[1]]) > 0.0);
         assert!(matches!(fields(&s, at[0], at[1], at[2]), Err(FieldError::EntropyNotPositive { .. })));
-        for m in [Method::Analytic, Method::Dual, Method::FdRichardson, Method::FdCentral, Method::FdFivePoint] {
+        for &m in every_method() {
             let e = domain_error(m.gradients(&s, at));
             assert!(matches!(e, FieldError::EntropyNotPositive { s, .. } if s == 0.0), "{}: {e:?}", m.name());
         }
