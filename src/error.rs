@@ -116,9 +116,9 @@ pub enum NormalError {
     #[error("|dT| = 0 to rounding: the isotherm has no normal here")]
     GradientVanishes,
     #[error(
-        "the isotherm is null here: (d_tau T)^2 - |grad T|^2 = {minkowski_square:e} is zero to rounding, no unit normal"
+        "the isotherm is null here: (d_tau T)^2 - |grad T|^2 is {relative_square:e} of |dT|^2, zero to rounding: no unit normal"
     )]
-    NullSurface { minkowski_square: f64 },
+    NullSurface { relative_square: f64 },
     #[error(transparent)]
     Field(#[from] FieldError),
 }

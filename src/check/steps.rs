@@ -99,7 +99,7 @@ pub fn line_report(l: &Step, o: &Outcome, consistent: Option<bool>) -> LineRepor
     LineReport {
         index: l.index,
         latex: l.latex.clone(),
-        side_claim: l.side_claim || l.previous.is_none() && !l.first_of_equation,
+        side_claim: l.side_claim,
         holds: holds.unwrap_or(false),
         checkable: holds.is_some(),
         max_rel_residual: residual,

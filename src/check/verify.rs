@@ -80,8 +80,8 @@ pub struct LineReport {
     /// 1-based, over all the equation's claims.
     pub index: usize,
     pub latex: String,
-    /// Checked against its own left side only (the first step of a later chain, or a side
-    /// claim), not against the line before.
+    /// A side claim (`\underbrace`) or a normal's row: checked on its own, not as a step of a
+    /// chain, so the chain search offers it no edit (the report says so where it fails).
     pub side_claim: bool,
     pub holds: bool,
     /// False: read or evaluated as not checkable (`note` says why).

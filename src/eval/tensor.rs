@@ -126,11 +126,11 @@ impl Tensor {
         Tensor { idx: order.to_vec(), v, s }
     }
 
-    fn scaled(&self, k: f64) -> Tensor {
+    fn negated(&self) -> Tensor {
         Tensor {
             idx: self.idx.clone(),
-            v: self.v.iter().map(|x| x * k).collect(),
-            s: self.s.iter().map(|x| x * k.abs()).collect(),
+            v: self.v.iter().map(|x| -x).collect(),
+            s: self.s.clone(), // a sign change rounds nothing
         }
     }
 
@@ -355,7 +355,7 @@ impl TensorEnv<'_> {
                     acc = Some(match acc {
                         None => {
                             if *neg {
-                                v.scaled(-1.0)
+                                v.negated()
                             } else {
                                 v
                             }

@@ -20,9 +20,20 @@ pub struct UnitNormal {
 /// (0 for exact input). The normal is undefined where |∂T| or the Minkowski square is zero
 /// within that uncertainty.
 pub fn covariant_unit_normal(grad: [f64; 3], grad_uncertainty: [f64; 3]) -> Result<UnitNormal, NormalError> {
+    // n is unchanged by scaling ∂T, so it is formed from ∂T/2^k with 2^k near its largest
+    // component (exact in binary, bit for bit the same n): no finite gradient's squares
+    // overflow or underflow (a scene's units may put |∂T| anywhere in f64's range).
+    let largest = grad.iter().fold(0.0_f64, |m, g| m.max(g.abs()));
+    if !(largest > 0.0) || !grad.iter().all(|g| g.is_finite()) {
+        return Err(NormalError::GradientVanishes);
+    }
+    let k = largest.log2().floor() as i32;
+    // In two factors: 2^-k alone is not an f64 for a subnormal gradient (k < -1022).
+    let (f1, f2) = (2f64.powi(-(k / 2)), 2f64.powi(-(k - k / 2)));
+    let (grad, grad_uncertainty) = (grad.map(|g| g * f1 * f2), grad_uncertainty.map(|u| u * f1 * f2));
     let euclid2: f64 = grad.iter().map(|g| g * g).sum();
     let unc2: f64 = grad_uncertainty.iter().map(|u| u * u).sum();
-    if euclid2 <= unc2 || euclid2 == 0.0 || !euclid2.is_normal() {
+    if !(euclid2 > unc2) {
         return Err(NormalError::GradientVanishes);
     }
     let minkowski2 = grad[0] * grad[0] - grad[1] * grad[1] - grad[2] * grad[2];
@@ -30,7 +41,7 @@ pub fn covariant_unit_normal(grad: [f64; 3], grad_uncertainty: [f64; 3]) -> Resu
     let slack = 2.0 * grad.iter().zip(grad_uncertainty).map(|(g, u)| g.abs() * u).sum::<f64>()
         + SQUARE_ROUNDING_ULPS * f64::EPSILON * euclid2;
     if minkowski2.abs() <= slack {
-        return Err(NormalError::NullSurface { minkowski_square: minkowski2 });
+        return Err(NormalError::NullSurface { relative_square: minkowski2 / euclid2 });
     }
     let c = 1.0 / minkowski2.abs().sqrt();
     Ok(UnitNormal { n: grad.map(|g| c * g), timelike: minkowski2 > 0.0 })

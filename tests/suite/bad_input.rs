@@ -444,11 +444,11 @@ fn a_columns_row_of_the_wrong_length_is_named_where_it_goes_wrong() {
             .to_string()
     };
     let short = read("0.1 -0.2 0.3 0.1");
-    assert!(short.contains("line 7, column 17") && short.contains("4 of the 5 columns named"), "{short}");
+    assert!(short.contains("line 7, column 17:") && short.contains("4 of the 5 columns named"), "{short}");
     let long = read("0.1 -0.2 0.3 0.1 1.0 7");
-    assert!(long.contains("line 7, column 22") && long.contains("more than the 5 columns named"), "{long}");
+    assert!(long.contains("line 7, column 22:") && long.contains("more than the 5 columns named"), "{long}");
     let word = read("0.1 -0.2 fast 0.1 1.0");
-    assert!(word.contains("line 7, column 10") && word.contains("`fast` is not a number (column `vx`)"), "{word}");
+    assert!(word.contains("line 7, column 10:") && word.contains("`fast` is not a number (column `vx`)"), "{word}");
     // A header line's column counts the spaces after `#`.
     let e = derivcheck::model::columns::from_columns_str(
         "# tau0 = 1.3\n# h = 0.9\n# eos = conformal\n# kappa = 2.5\n#   columns: x y vx vy nu mass\n",
@@ -456,9 +456,9 @@ fn a_columns_row_of_the_wrong_length_is_named_where_it_goes_wrong() {
     )
     .unwrap_err()
     .to_string();
-    assert!(e.contains("line 5, column 5") && e.contains("unknown column `mass`"), "{e}");
+    assert!(e.contains("line 5, column 5:") && e.contains("unknown column `mass`"), "{e}");
     let inf = read("0.1 -0.2 0.3 inf 1.0");
-    assert!(inf.contains("line 7, column 14") && inf.contains("column `vy` is not finite"), "{inf}");
+    assert!(inf.contains("line 7, column 14:") && inf.contains("column `vy` is not finite"), "{inf}");
 }
 
 /// A notation file may only declare what derivcheck knows: each unknown entry is named.

@@ -137,6 +137,13 @@ fn the_sampling_ranges_are_the_promised_ones() {
         assert!(p.velocity[0].hypot(p.velocity[1]) < 0.9);
         assert!((0.5..1.5).contains(&p.nu));
     }
+    // Directions are uniform: each quadrant of velocity directions holds about a quarter
+    // (500 draws: a quarter ± 4.5 standard deviations is 62 to 188).
+    let mut quadrants = [0; 4];
+    for p in &u.particles {
+        quadrants[usize::from(p.velocity[0] < 0.0) + 2 * usize::from(p.velocity[1] < 0.0)] += 1;
+    }
+    assert!(quadrants.iter().all(|q| (62..=188).contains(q)), "{quadrants:?}");
 }
 
 mod evaluation {
@@ -255,6 +262,9 @@ mod num_rules {
         assert_eq!(x.powf(1.0).unwrap(), x);
         let c = x.powf(0.0).unwrap();
         assert_eq!((c.v, c.d), (1.0, [0.0; 3]));
+        // x⁰ = 1 at x = 0 too (only a negative power of 0 is undefined).
+        let zero = n(0.0, [1.0, 0.0, 0.0], 0.0, [0.0; 3]);
+        assert_eq!(zero.powf(0.0).map(|c| (c.v, c.d)), Some((1.0, [0.0; 3])));
         let inv = x.powf(-1.0).unwrap();
         assert_eq!((inv.v, inv.d), (0.5, [-0.25, 0.0, 0.5]));
     }

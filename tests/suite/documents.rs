@@ -129,7 +129,7 @@ fn read_shows_the_reading() {
     // Text: a document with an unbound symbol names it with its line and column.
     let (code, out) = run(&["read", "tests/documents/steps.md"]);
     assert_eq!(code, Some(0));
-    assert!(out.contains("unbound symbol `\\Xi`") && out.contains("line 31, column 98"), "{out}");
+    assert!(out.contains("unbound symbol `\\Xi`") && out.contains("line 31, column 98:"), "{out}");
     assert!(out.contains("rule unsubscripted-in-sum") || out.contains("rule point-unsubscripted"), "{out}");
 }
 
@@ -191,6 +191,20 @@ fn unprinted_factors_are_offered_only_outside_tensor_identities() {
     assert!(!tensor.is_empty() && tensor.iter().all(|d| !d.contains(" by ")), "{tensor:?}");
 }
 
+/// Stripping bars is offered where they turn a particle's velocity into its speed (|v⃗_i| for
+/// v⃗_i, the slip the excerpt's ṽ invites), and nowhere else: the bars of W's distance or of
+/// a scalar are no such slip.
+#[test]
+fn bars_are_stripped_only_from_a_velocity() {
+    use derivcheck::check::edits::{Edit, candidates};
+    let nt = Notation::default_notation();
+    let src = "\\sum_i \\nu_i \\frac{|\\mathbf{v}_i|}{\\sigma_i} W(|\\mathbf{r} - \\mathbf{r}_i|) + \\left| s - \\gamma \\right|";
+    let toks = derivcheck::read::lex::lex(src, 0).unwrap();
+    let (line, _) = derivcheck::read::parse::parse_side(&toks, src, &nt, None, &[]).unwrap();
+    let strips = candidates(&line, src, &nt).into_iter().filter(|e| matches!(e, Edit::StripAbs(_))).count();
+    assert_eq!(strips, 1);
+}
+
 /// A normal's components are matched to the names the notation declares, in order: printed
 /// in another order they are not checkable, and the reason names the component.
 #[test]
@@ -223,6 +237,22 @@ fn a_failing_side_claim_is_reported_with_its_own_worst_sample_and_not_corrected(
     assert!(w.rel_residual > 0.1, "{}", w.rel_residual);
     let shown = derivcheck::report::text::render(&r);
     assert!(shown.contains("reported, not corrected"), "{shown}");
+}
+
+/// The first step of a later chain (after `\quad`) is a step, not a side claim: it is
+/// searched for a correction, and where none is found the report says that, not that a side
+/// claim is never corrected.
+#[test]
+fn a_failing_later_chain_is_searched_and_reported_as_a_step() {
+    let text = "$$s = \\frac{s^*}{\\tau \\gamma}, \\quad T = \\sigma^* \\gamma^3 \\tag{q}$$\n";
+    let r = verify_text(text, 4, 8);
+    let e = r.equation("q").unwrap();
+    assert_eq!((e.verdict, e.enters), (Verdict::Fails, Some(2)));
+    assert!(e.corrections.is_empty(), "{:?}", e.corrections);
+    assert!(e.lines.iter().all(|l| !l.side_claim), "{:?}", e.lines);
+    let shown = derivcheck::report::text::render(&r);
+    assert!(shown.contains("no single edit or pair of edits"), "{shown}");
+    assert!(!shown.contains("reported, not corrected"), "{shown}");
 }
 
 /// A normal's component printed as a sum of terms with the wrong sign: the correction negates

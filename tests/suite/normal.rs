@@ -53,6 +53,40 @@ fn a_null_surface_has_no_unit_normal() {
     // The printed form normalizes with the Euclidean norm and is defined there.
 }
 
+/// The normal does not depend on the gradient's size, so a scene's units cannot break it:
+/// gradients whose squares overflow or underflow f64 give the normal of the same direction
+/// (a gradient of 10⁻¹⁷⁰ has no square in f64; exactly 0 and non-finite have no normal).
+#[test]
+fn the_normal_is_the_same_at_any_size_of_gradient() {
+    for dir in [[3.0, 1.0, 2.0], [0.5, 1.0, -0.25], [1.0, 0.6, 0.7]] {
+        let unit = covariant_unit_normal(dir, [0.0; 3]).unwrap();
+        for size in [1e-320, 1e-170, 1e170, 1e300] {
+            let n = covariant_unit_normal(dir.map(|c| c * size), [0.0; 3]).unwrap();
+            assert_eq!(n.timelike, unit.timelike);
+            // Each scaled component is one rounding off (the subnormal ones several ulps
+            // of 1e-320, i.e. relative 1e-4): 4ε, or 1e-3 at 1e-320.
+            let tol = if size < 1e-300 { 1e-3 } else { 4.0 * EPS };
+            for k in 0..3 {
+                assert!((n.n[k] - unit.n[k]).abs() <= tol * unit.n[k].abs(), "{dir:?} × {size}: {:?}", n.n);
+            }
+        }
+        // The uncertainty scales with it: as uncertain as the gradient, no normal.
+        let huge = dir.map(|c| c * 1e300);
+        assert_eq!(covariant_unit_normal(huge, huge), Err(NormalError::GradientVanishes));
+    }
+    for bad in [[f64::NAN, 1.0, 0.0], [f64::INFINITY, 1.0, 0.0], [0.0, -0.0, 0.0]] {
+        assert_eq!(covariant_unit_normal(bad, [0.0; 3]), Err(NormalError::GradientVanishes), "{bad:?}");
+    }
+    // Null at 10³⁰⁰: its square is reported relative to |dT|², finite.
+    match covariant_unit_normal([1e300, 0.6e300, 0.8e300], [0.0; 3]) {
+        Err(e @ NormalError::NullSurface { relative_square }) => {
+            assert!(relative_square.abs() <= 8.0 * EPS, "{relative_square}");
+            assert!(!e.to_string().contains("inf") && !e.to_string().contains("NaN"), "{e}");
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
 #[test]
 fn timelike_and_spacelike_normals() {
     let n = covariant_unit_normal([2.0, 0.3, 0.4], [0.0; 3]).unwrap();

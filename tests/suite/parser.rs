@@ -186,6 +186,14 @@ fn underbrace_is_a_value_with_a_side_claim() {
     assert!(matches!(read("\\underbrace{s \\gamma}_{=4}").kind, Kind::Underbrace(..)));
 }
 
+/// An unbraced exponent is the one token after `^`, as in LaTeX: a letter or a command.
+#[test]
+fn an_unbraced_exponent_is_one_letter_or_command() {
+    assert_eq!(canon("\\tau^\\gamma s"), canon("\\tau^{\\gamma} s"));
+    assert_eq!(canon("\\gamma^s T"), canon("\\gamma^{s} T"));
+    assert_ne!(canon("\\gamma^s T"), canon("\\gamma^{s T}"));
+}
+
 #[test]
 fn errors_name_the_symbol_and_its_column() {
     let (m, c) = error("s + \\Xi");

@@ -352,7 +352,8 @@ fn stretching_tau_changes_no_angle() {
 
 /// The isotherm generator itself: every element lies on T = 1 within r ≤ 2.5, spread
 /// uniformly over the disc (half of them within r ≤ 2.5/√2: 3000 draws, so 0.5 ± 0.03 is
-/// over three standard deviations), with Gubser's flow there (u·u = 1 and u/γ = v).
+/// over three standard deviations), with Gubser's flow there (u·u = 1 and u/γ = v) and the
+/// normal oriented with it (u·n > 0).
 #[test]
 fn the_gubser_isotherm_is_on_the_isotherm_with_the_flow() {
     let g = Gubser::default();
@@ -367,9 +368,21 @@ fn the_gubser_isotherm_is_on_the_isotherm_with_the_flow() {
         assert!((gamma * gamma - ux * ux - uy * uy - 1.0).abs() <= 8.0 * f64::EPSILON * gamma * gamma);
         let v = g.velocity(e.tau, e.x, e.y);
         assert!((ux / gamma - v[0]).abs() <= 4.0 * f64::EPSILON && (uy / gamma - v[1]).abs() <= 4.0 * f64::EPSILON);
+        // n_μ ∝ −∂_μT: T falls along the flow (u^μ∂_μT < 0), so u^μ n_μ > 0, the fluid
+        // leaves through the surface (the Cooper–Frye orientation).
+        let [n_tau, n_x, n_y] = e.n;
+        assert!(gamma * n_tau + ux * n_x + uy * n_y > 0.0, "u·n ≤ 0 at {:?}", (e.tau, e.x, e.y));
     }
     let fraction = inner as f64 / exact().len() as f64;
     assert!((0.47..=0.53).contains(&fraction), "{fraction}");
+    // Drawn over a disc wider than the isotherm's reach at τ in [1, 8], it keeps only the
+    // points where T crosses 1 there: every element still on T = 1.
+    let wide = gubser_isotherm(&g, 1.0, 6.0, 300, 3);
+    assert!(wide.iter().any(|e| e.x.hypot(e.y) > 2.5));
+    for e in &wide {
+        let t = g.temperature(e.tau, e.x, e.y);
+        assert!((t - 1.0).abs() <= 1e-12, "T = {t} at r = {}", e.x.hypot(e.y));
+    }
 }
 
 /// Far outside is beyond the median by six times the fit's own scatter (and at least 5°):

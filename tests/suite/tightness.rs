@@ -322,3 +322,81 @@ fn fixed_stencil_estimates_are_right_in_order_of_magnitude() {
         assert!((1e-2..=1e2).contains(&median), "{name}: median actual/estimate {median:e}");
     }
 }
+
+/// `a + b` exactly, as a pair (rounded sum, its error): Knuth's TwoSum.
+fn two_sum(a: f64, b: f64) -> (f64, f64) {
+    let s = a + b;
+    let bb = s - a;
+    (s, (a - (s - bb)) + (b - bb))
+}
+
+/// `x0 + v0 Δ + a Δ²/2` in double-double arithmetic (error ~1e-32 relative), rounded once.
+fn exact_motion(x0: f64, v0: f64, a: f64, dt: f64) -> f64 {
+    let prod = |x: f64, y: f64| {
+        let p = x * y;
+        (p, x.mul_add(y, -p))
+    };
+    let (h1, l1) = prod(v0, dt);
+    let (h2, l2) = prod(0.5 * a, dt);
+    let (h2, l2) = {
+        let (p, e) = prod(h2, dt);
+        (p, e + l2 * dt)
+    };
+    let (s, e) = two_sum(x0, h1);
+    let (s, e2) = two_sum(s, h2);
+    s + (e + e2 + l1 + l2)
+}
+
+/// A trajectory anchored far back: each particle reached its place near the origin at
+/// τ = 30001 from τ0 = 1, starting ~3,000 away and moving further off before its acceleration
+/// brought it back (x0 and v0Δ of one sign, aΔ²/2 of the other), so that its position at τ is
+/// a cancellation of numbers ~10⁴ times its size. The exact same state anchored at τ0 = τ
+/// (positions and velocities from double-double arithmetic) has exactly the same fields; the
+/// computed ones differ only by the rounding of the history. The far-anchored scene's analytic
+/// scales must cover that difference, and the difference must exceed what the re-anchored
+/// scene's scales alone allow: the history's rounding is real (measured: up to ~1,100 ε times
+/// the re-anchored scales, 0.02 ε times the far-anchored ones), so a scale that lost a term of
+/// the history (or cancelled the acceleration term against the others) is too small.
+#[test]
+fn rounding_of_a_long_history_is_in_the_analytic_scales() {
+    use derivcheck::check::agreement::rounding_bound;
+    use derivcheck::model::Particle;
+    let (tau0, tau, h) = (1.0, 30001.0, 0.8);
+    let dt: f64 = tau - tau0;
+    let (mut far, mut near) = (Vec::new(), Vec::new());
+    for k in 0..7 {
+        let angle = k as f64 * 0.9;
+        let q = [0.55 * angle.cos() * (k as f64 / 7.0), 0.5 * angle.sin() * (k as f64 / 7.0)];
+        let u = [0.42 + 0.03 * k as f64, 0.0];
+        // aΔ between u and 2u: v0 = u − aΔ < 0 and x0 = q − uΔ + aΔ²/2 < 0.
+        let a = [1.5 * u[0] / dt * (1.0 + 0.01 * k as f64), 0.0];
+        let v0 = [0, 1].map(|c| u[c] - a[c] * dt);
+        let x0 = [0, 1].map(|c| q[c] - v0[c] * dt - 0.5 * a[c] * dt * dt);
+        let nu = 1.0 + 0.05 * k as f64;
+        far.push(Particle { acceleration: a, ..Particle::new(x0, v0, nu) });
+        let at_tau = [0, 1].map(|c| exact_motion(x0[c], v0[c], a[c], dt));
+        let v_at_tau = [0, 1].map(|c| {
+            let p = a[c] * dt;
+            let (s, e) = two_sum(v0[c], p);
+            s + (e + a[c].mul_add(dt, -p))
+        });
+        near.push(Particle { acceleration: a, ..Particle::new(at_tau, v_at_tau, nu) });
+    }
+    assert!(far.iter().all(|p| p.position[0] < -0.05 * dt && p.velocity[0] * dt < -0.15 * dt), "the history cancels");
+    let far = Scene::new(tau0, h, common::conformal(2.5), far).unwrap();
+    let near = Scene::new(tau, h, common::conformal(2.5), near).unwrap();
+    let (mut beyond_near, mut checked) = (0, 0);
+    for point in [[tau, 0.05, 0.02], [tau, -0.2, 0.1], [tau, 0.15, -0.25]] {
+        let (a, b) = (analytic::gradients(&far, point).unwrap(), analytic::gradients(&near, point).unwrap());
+        for f in 0..6 {
+            for k in 0..3 {
+                let diff = (a.result.grads[f][k] - b.result.grads[f][k]).abs();
+                let bound = rounding_bound(a.error[f][k] + b.error[f][k]);
+                assert!(diff <= bound, "{} {k} at {point:?}: {diff:e} > {bound:e}", FIELD_NAMES[f]);
+                beyond_near += usize::from(diff > rounding_bound(2.0 * b.error[f][k]));
+                checked += 1;
+            }
+        }
+    }
+    assert!(beyond_near > 0, "no difference of {checked} exceeds the re-anchored scales: the history did not round");
+}
