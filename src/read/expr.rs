@@ -155,14 +155,14 @@ impl Expr {
     /// same tree: every sum, product, dot, power and operand in its own \left( \right).
     pub fn canonical(&self) -> String {
         let mut s = String::new();
-        self.write_canonical(&mut s, 0);
+        self.write_canonical(&mut s);
         s
     }
 
-    fn write_canonical(&self, s: &mut String, depth: usize) {
-        let wrap = |s: &mut String, e: &Expr, d: usize| {
+    fn write_canonical(&self, s: &mut String) {
+        let wrap = |s: &mut String, e: &Expr| {
             s.push_str(r"\left(");
-            e.write_canonical(s, d);
+            e.write_canonical(s);
             s.push_str(r"\right)");
         };
         match &self.kind {
@@ -183,7 +183,7 @@ impl Expr {
                     } else if k > 0 {
                         s.push_str(" + ");
                     }
-                    t.write_canonical(s, depth);
+                    t.write_canonical(s);
                 }
                 s.push_str(r"\right)");
             }
@@ -193,38 +193,38 @@ impl Expr {
                     if k > 0 {
                         s.push(' ');
                     }
-                    wrap(s, f, depth);
+                    wrap(s, f);
                 }
                 s.push_str(r"\right)");
             }
             Kind::Dot(a, b) => {
                 s.push_str(r"\left(");
-                wrap(s, a, depth);
+                wrap(s, a);
                 s.push_str(r" \cdot ");
-                wrap(s, b, depth);
+                wrap(s, b);
                 s.push_str(r"\right)");
             }
             Kind::Frac(a, b) => {
                 s.push_str(r"\frac{");
-                a.write_canonical(s, depth);
+                a.write_canonical(s);
                 s.push_str("}{");
-                b.write_canonical(s, depth);
+                b.write_canonical(s);
                 s.push('}');
             }
             Kind::Pow(a, b) => {
-                wrap(s, a, depth);
+                wrap(s, a);
                 s.push_str("^{");
-                b.write_canonical(s, depth);
+                b.write_canonical(s);
                 s.push('}');
             }
             Kind::Sqrt(a) => {
                 s.push_str(r"\sqrt{");
-                a.write_canonical(s, depth);
+                a.write_canonical(s);
                 s.push('}');
             }
             Kind::Abs(a) => {
                 s.push_str(r"\left|");
-                a.write_canonical(s, depth);
+                a.write_canonical(s);
                 s.push_str(r"\right|");
             }
             Kind::Tuple(fs) => {
@@ -233,26 +233,26 @@ impl Expr {
                     if k > 0 {
                         s.push_str(", ");
                     }
-                    f.write_canonical(s, depth);
+                    f.write_canonical(s);
                 }
                 s.push_str(r"\right)");
             }
             Kind::SphSum { var, body, .. } => {
                 s.push_str(&format!(r"\sum_{{{}}} ", var_name(*var)));
-                wrap(s, body, depth + 1);
+                wrap(s, body);
             }
             Kind::Kernel(a) => {
                 s.push('W');
-                wrap(s, a, depth);
+                wrap(s, a);
             }
             Kind::Grad { of, .. } => {
                 s.push_str(r"\nabla ");
-                wrap(s, of, depth);
+                wrap(s, of);
             }
             Kind::Deriv { wrt, of, total } => {
                 let d = if *total { "d" } else { r"\partial" };
                 s.push_str(&format!(r"\frac{{{d}}}{{{d} {}}} ", COORD_LATEX[*wrt]));
-                wrap(s, of, depth);
+                wrap(s, of);
             }
             Kind::EosDeriv => s.push_str(r"\frac{\partial T}{\partial s}"),
             Kind::Tensor { symbol, indices } => {
@@ -272,9 +272,9 @@ impl Expr {
             }
             Kind::Underbrace(a, b) => {
                 s.push_str(r"\underbrace{");
-                a.write_canonical(s, depth);
+                a.write_canonical(s);
                 s.push_str("}_{=");
-                b.write_canonical(s, depth);
+                b.write_canonical(s);
                 s.push('}');
             }
         }

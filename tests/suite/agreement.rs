@@ -225,6 +225,11 @@ fn the_three_paths_give_the_same_field_values() {
                     let bound = rounding_bound(w.analytic.value_error[f]);
                     assert!((v - d).abs() <= bound, "{method} field {f}: {v} against {d} (bound {bound:e})");
                 }
+                // fd's own bound of its value (its rounding model, VALUE_ROUNDING_ULPS ε|v|) bounds
+                // it too, and is no looser than the analytic path's propagated scale of the value.
+                let own = w.fd.value_error[f];
+                assert!((w.fd.result.values[f] - d).abs() <= own, "fd field {f}: own bound {own:e}");
+                assert!(own <= rounding_bound(w.analytic.value_error[f]), "fd field {f}: own bound {own:e}");
             }
             n += 1;
         }

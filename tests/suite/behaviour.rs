@@ -146,6 +146,21 @@ fn the_sampling_ranges_are_the_promised_ones() {
     assert!(quadrants.iter().all(|q| (62..=188).contains(q)), "{quadrants:?}");
 }
 
+/// Corrections are re-checked on fresh samples: scenes other than those they were found
+/// on, whatever the seed (a fresh seed that could equal the run's would re-check nothing).
+#[test]
+fn fresh_samples_are_other_scenes() {
+    use derivcheck::check::samples::Samples;
+    use derivcheck::check::verify::fresh_samples;
+    for seed in [0, 1, 3, 7, 0xF2E5_11E5, u64::MAX] {
+        let (run, fresh) = (Samples::random(seed, 8, 4), fresh_samples(seed, 8));
+        assert!(!run.ideal.is_empty() && !run.bulk.is_empty());
+        for (a, b) in run.ideal.iter().zip(&fresh.ideal).chain(run.bulk.iter().zip(&fresh.bulk)) {
+            assert_ne!(a.scene.to_toml(), b.scene.to_toml(), "seed {seed}");
+        }
+    }
+}
+
 mod evaluation {
     //! The evaluator's rules that no excerpt equation reaches: nested and circular
     //! definitions, a dot between scalars, a second derivative of a tuple, the messages.
