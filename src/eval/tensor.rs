@@ -202,9 +202,8 @@ impl Tensor {
                             ),
                         ));
                     }
-                    if pairs.iter().any(|&(x, y)| x == a || y == b) {
-                        return Err(ill_formed(span, format!("the index {} appears more than twice", ia.0)));
-                    }
+                    // Each is paired once: a tensor's free indices are distinct (`traced`), and a
+                    // product refuses a third appearance before it multiplies.
                     pairs.push((a, b));
                 }
             }
@@ -366,9 +365,20 @@ impl TensorEnv<'_> {
                 acc.expect("a sum has a term")
             }
             Kind::Prod(fs) => {
-                let mut acc = self.eval_inner(&fs[0], depth)?;
-                for f in &fs[1..] {
-                    acc = acc.times(&self.eval_inner(f, depth)?, e.span)?;
+                let factors = fs.iter().map(|f| self.eval_inner(f, depth)).collect::<Result<Vec<_>, _>>()?;
+                // Einstein's convention: an index appears at most twice in one product. Contracting
+                // pairwise alone would sum the first two and leave the third free.
+                let mut seen: Vec<&str> = Vec::new();
+                for (t, f) in factors.iter().zip(fs) {
+                    seen.extend(t.idx.iter().map(|i| i.0.as_str()));
+                    if let Some(name) = t.idx.iter().find(|i| seen.iter().filter(|n| **n == i.0).count() > 2) {
+                        return Err(ill_formed(f.span, format!("the index {} appears more than twice", name.0)));
+                    }
+                }
+                let mut it = factors.into_iter();
+                let mut acc = it.next().expect("a product has a factor");
+                for t in it {
+                    acc = acc.times(&t, e.span)?;
                 }
                 acc
             }

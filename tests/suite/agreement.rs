@@ -230,6 +230,8 @@ fn the_three_paths_give_the_same_field_values() {
                 let own = w.fd.value_error[f];
                 assert!((w.fd.result.values[f] - d).abs() <= own, "fd field {f}: own bound {own:e}");
                 assert!(own <= rounding_bound(w.analytic.value_error[f]), "fd field {f}: own bound {own:e}");
+                // And no smaller than the half ulp that rounding the value once leaves.
+                assert!(own >= 0.5 * f64::EPSILON * d.abs(), "fd field {f}: own bound {own:e}");
             }
             n += 1;
         }

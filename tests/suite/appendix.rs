@@ -124,6 +124,20 @@ fn free_index_mismatches_and_repeated_positions_are_named() {
         }
         other => panic!("{other:?}"),
     }
+    // An index three times in a product is no contraction, whichever factor repeats it (pairwise
+    // contraction alone read `u_μ u^μ u_μ` as (u·u) u_μ).
+    for text in ["u^\\mu \\Delta_{\\mu\\mu}", "\\Delta_{\\mu\\mu} u^\\mu", "u_\\mu u^\\mu u_\\mu"] {
+        match eval(text, &c) {
+            Err(EvalError::Unsupported { message, span }) => {
+                assert!(message.contains("\\mu appears"), "{text}: {message}");
+                // Named where it comes the third time (a factor that repeats it is named itself).
+                if text.starts_with("u_") {
+                    assert_eq!(span.start, text.rfind("u_").unwrap(), "{text}");
+                }
+            }
+            other => panic!("{text}: {other:?}"),
+        }
+    }
     let a = eval("\\Delta^{\\mu\\nu}", &c).unwrap();
     let b = eval("\\Delta^{\\mu}_{\\nu}", &c).unwrap();
     assert!(relative_residual(&a, &b, Default::default()).is_err());

@@ -332,3 +332,22 @@ fn a_scalar_zero_keeps_its_rounding_scale() {
     let r = relative_residual(&scalar(1e-17, 0.0), &scalar(0.0, 1e-16), span).unwrap();
     assert!((r - 0.1).abs() < 1e-3, "{r}");
 }
+
+/// A line's outcome over its samples: the worst residual and where it is; stopping early
+/// (the correction search) stops at the first sample that fails, never at one that holds,
+/// so an edit that holds on one sample and fails on a later one is not taken for a fix.
+#[test]
+fn a_line_fails_at_any_sample_and_stops_only_at_a_failure() {
+    use derivcheck::check::lines::tolerance;
+    use derivcheck::check::steps::{Outcome, fold};
+    let (ok, bad, worse) = (0.5 * tolerance(), 1e3 * tolerance(), 1e6 * tolerance());
+    for stop_early in [false, true] {
+        let o = fold([Ok(ok), Ok(bad), Ok(ok)].into_iter(), stop_early);
+        assert!(matches!(o, Outcome::Residual(x, 1) if x == bad), "{o:?}");
+        let o = fold([Ok(ok), Ok(ok)].into_iter(), stop_early);
+        assert!(matches!(o, Outcome::Residual(x, 0) if x == ok), "{o:?}");
+    }
+    // Stopped at the first failure, the later worse one is not seen; without stopping it is.
+    assert!(matches!(fold([Ok(bad), Ok(worse)].into_iter(), true), Outcome::Residual(x, 0) if x == bad));
+    assert!(matches!(fold([Ok(bad), Ok(worse)].into_iter(), false), Outcome::Residual(x, 1) if x == worse));
+}

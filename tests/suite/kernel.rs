@@ -97,7 +97,17 @@ fn the_cell_list_finds_every_particle_within_the_radius() {
             .map(|p| Particle { velocity: [0.0; 2], acceleration: [-r.random_range(0.0..0.9) / dt_max, 0.0], ..*p })
             .collect();
         let pushed = Scene::new(random.tau0, random.h, random.eos, accelerating).unwrap();
-        for scene in [random, left, pushed] {
+        // And both along −y (a bound that weighed the components unequally would show here).
+        let along_y = |s: &Scene| {
+            let ps = s.particles.iter().map(|p| Particle {
+                velocity: [p.velocity[1], p.velocity[0]],
+                acceleration: [p.acceleration[1], p.acceleration[0]],
+                ..*p
+            });
+            Scene::new(s.tau0, s.h, s.eos, ps.collect()).unwrap()
+        };
+        let (down, pushed_down) = (along_y(&left), along_y(&pushed));
+        for scene in [random, left, pushed, down, pushed_down] {
             let radius = scene.kernel().support();
             for _ in 0..200 {
                 let dt = r.random_range(-0.1..0.1) * scene.tau0.min(1.0);
@@ -124,7 +134,7 @@ fn the_cell_list_finds_every_particle_within_the_radius() {
             }
         }
     }
-    assert!(checked >= 3000, "{checked}");
+    assert!(checked >= 5000, "{checked}");
     // And a point beyond the grid on any side, by more than the radius and the motion bound,
     // has no candidates at all.
     let scene = random_scene(&mut rng(24), SceneOptions { max_particles: 400, bulk: false, max_speed: 0.95 });
@@ -143,20 +153,28 @@ fn the_cell_list_finds_every_particle_within_the_radius() {
 #[test]
 fn a_wide_sparse_scene_gets_a_small_grid() {
     use derivcheck::model::neighbours::CellList;
-    for positions in
-        [vec![[0.0, 0.0], [1e4, 0.0]], vec![[0.0, 0.0], [3e3, 7e3]], (0..50).map(|i| [0.0, 100.0 * i as f64]).collect()]
-    {
-        let n = positions.len();
-        let still = vec![[0.0; 2]; n];
-        let grid = CellList::build(&positions, &still, &still, 1.0);
-        assert!(grid.cell_count() <= 4 * n + 16, "{n} particles: {} cells", grid.cell_count());
-        // And not coarser than one doubling past the cap needs.
-        assert!(grid.cell_count() * 4 > 4 * n + 16 || grid.cell_count() == 1, "{} cells", grid.cell_count());
-    }
-    // The cap itself is allowed: two particles spanning 4 × 6 unit cells keep them (24 =
-    // 4·2 + 16); spanning 4 × 7 they get cells of 2, 2 × 4 of them.
-    let still = [[0.0; 2]; 2];
-    for (far, cells) in [([3.5, 5.5], 24), ([3.5, 6.5], 8)] {
-        assert_eq!(CellList::build(&[[0.0, 0.0], far], &still, &still, 1.0).cell_count(), cells, "{far:?}");
+    // Wherever the scene lies: the grid depends on its extent only (offsets exact in binary).
+    for offset in [[0.0, 0.0], [40.25, 60.5], [-7000.5, -3000.25]] {
+        let at = |p: [f64; 2]| [p[0] + offset[0], p[1] + offset[1]];
+        for positions in [
+            vec![[0.0, 0.0], [1e4, 0.0]],
+            vec![[0.0, 0.0], [3e3, 7e3]],
+            (0..50).map(|i| [0.0, 100.0 * i as f64]).collect(),
+        ] {
+            let positions: Vec<[f64; 2]> = positions.into_iter().map(at).collect();
+            let n = positions.len();
+            let still = vec![[0.0; 2]; n];
+            let grid = CellList::build(&positions, &still, &still, 1.0);
+            assert!(grid.cell_count() <= 4 * n + 16, "{n} particles at {offset:?}: {} cells", grid.cell_count());
+            // And not coarser than one doubling past the cap needs.
+            assert!(grid.cell_count() * 4 > 4 * n + 16 || grid.cell_count() == 1, "{} cells", grid.cell_count());
+        }
+        // The cap itself is allowed: two particles spanning 4 × 6 unit cells keep them (24 =
+        // 4·2 + 16); spanning 4 × 7 they get cells of 2, 2 × 4 of them.
+        let still = [[0.0; 2]; 2];
+        for (far, cells) in [([3.5, 5.5], 24), ([3.5, 6.5], 8)] {
+            let grid = CellList::build(&[at([0.0, 0.0]), at(far)], &still, &still, 1.0);
+            assert_eq!(grid.cell_count(), cells, "{far:?} at {offset:?}");
+        }
     }
 }
