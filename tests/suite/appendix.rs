@@ -138,6 +138,13 @@ fn free_index_mismatches_and_repeated_positions_are_named() {
             other => panic!("{text}: {other:?}"),
         }
     }
+    // A tensor divides nothing: only a scalar is a denominator.
+    for text in ["\\frac{1}{u^\\mu}", "\\frac{u_\\mu}{u^\\nu}"] {
+        match eval(text, &c) {
+            Err(EvalError::Shape { message, .. }) => assert!(message.contains("denominator"), "{message}"),
+            other => panic!("{text}: {other:?}"),
+        }
+    }
     let a = eval("\\Delta^{\\mu\\nu}", &c).unwrap();
     let b = eval("\\Delta^{\\mu}_{\\nu}", &c).unwrap();
     assert!(relative_residual(&a, &b, Default::default()).is_err());

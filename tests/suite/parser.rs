@@ -263,6 +263,24 @@ fn errors_name_the_symbol_and_its_column() {
     assert!(m.contains("expected `\\right` to close `\\left`"), "{m}");
 }
 
+/// Every token's span is where it stands in the file: the mathematics' offset (`base`) plus
+/// its place, commands and letters alike, so an error's column and a correction's splice
+/// land on the printed text.
+#[test]
+fn tokens_span_their_own_text_at_any_offset() {
+    let src = "s + \\gamma \\cdot T \\\\ \\{ \\} \\|";
+    for base in [0, 7, 100] {
+        let file = format!("{}{src}", " ".repeat(base));
+        let toks = lex(src, base).unwrap();
+        let texts: Vec<&str> = toks.iter().map(|t| &file[t.span.start..t.span.end]).collect();
+        assert_eq!(texts, ["s", "+", "\\gamma", "\\cdot", "T", "\\\\", "\\{", "\\}", "\\|"], "base {base}");
+    }
+    // A `\cdot` with nothing before it is named as such, not as an unbound symbol.
+    let (m, c) = error("\\cdot s");
+    assert!(m.contains("`\\cdot` with nothing before it"), "{m}");
+    assert_eq!(c, 1);
+}
+
 #[test]
 fn a_nested_sum_reusing_its_index_is_an_error_when_the_notation_says_so() {
     let mut strict = Notation::default_notation();
