@@ -138,6 +138,13 @@ fn free_index_mismatches_and_repeated_positions_are_named() {
             other => panic!("{text}: {other:?}"),
         }
     }
+    // Nor is a tensor a base or an exponent.
+    for text in ["(u^\\mu)^2", "2^{u^\\mu}"] {
+        match eval(text, &c) {
+            Err(EvalError::Shape { message, .. }) => assert!(message.contains("a power of a tensor"), "{message}"),
+            other => panic!("{text}: {other:?}"),
+        }
+    }
     // A tensor divides nothing: only a scalar is a denominator.
     for text in ["\\frac{1}{u^\\mu}", "\\frac{u_\\mu}{u^\\nu}"] {
         match eval(text, &c) {
