@@ -330,12 +330,14 @@ fn two_sum(a: f64, b: f64) -> (f64, f64) {
     (s, (a - (s - bb)) + (b - bb))
 }
 
+/// `x y` exactly, as a pair (rounded product, its error): TwoProd by a fused multiply-add.
+fn prod(x: f64, y: f64) -> (f64, f64) {
+    let p = x * y;
+    (p, x.mul_add(y, -p))
+}
+
 /// `x0 + v0 Δ + a Δ²/2` in double-double arithmetic (error ~1e-32 relative), rounded once.
 fn exact_motion(x0: f64, v0: f64, a: f64, dt: f64) -> f64 {
-    let prod = |x: f64, y: f64| {
-        let p = x * y;
-        (p, x.mul_add(y, -p))
-    };
     let (h1, l1) = prod(v0, dt);
     let (h2, l2) = prod(0.5 * a, dt);
     let (h2, l2) = {
@@ -376,9 +378,9 @@ fn rounding_of_a_long_history_is_in_the_analytic_scales() {
         far.push(Particle { acceleration: a, ..Particle::new(x0, v0, nu) });
         let at_tau = [0, 1].map(|c| exact_motion(x0[c], v0[c], a[c], dt));
         let v_at_tau = [0, 1].map(|c| {
-            let p = a[c] * dt;
-            let (s, e) = two_sum(v0[c], p);
-            s + (e + a[c].mul_add(dt, -p))
+            let (p, e1) = prod(a[c], dt);
+            let (s, e2) = two_sum(v0[c], p);
+            s + (e2 + e1)
         });
         near.push(Particle { acceleration: a, ..Particle::new(at_tau, v_at_tau, nu) });
     }
