@@ -274,14 +274,14 @@ fn strip_environment(toks: Vec<Token>) -> Result<Vec<Token>, ReadError> {
         if let Tok::Cmd(c) = &toks[k].tok {
             if c == "begin" || c == "end" {
                 // Skip the braced argument.
-                let mut j = k + 1;
+                let j = k + 1;
                 if !matches!(toks.get(j).map(|t| &t.tok), Some(Tok::LBrace)) {
                     return Err(ReadError::new(toks[k].span, format!("\\{c} without its {{…}}")));
                 }
-                while j < toks.len() && toks[j].tok != Tok::RBrace {
-                    j += 1;
-                }
-                let name: String = toks[k + 2..j.min(toks.len())]
+                let Some(j) = (j..toks.len()).find(|&i| toks[i].tok == Tok::RBrace) else {
+                    return Err(ReadError::new(toks[j].span, format!("\\{c}{{ without its closing }}")));
+                };
+                let name: String = toks[k + 2..j]
                     .iter()
                     .map(|t| match &t.tok {
                         Tok::Letter(ch) => ch.to_string(),

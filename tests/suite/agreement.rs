@@ -156,6 +156,35 @@ fn a_second_order_dual_takes_the_general_path_and_agrees() {
     assert!(e2 < e1 / 3.0, "{e1:e} {e2:e} (T'' = {})", x.T.v2);
 }
 
+/// In τ the general path is exact to second order too, where the τ-only particle quantities
+/// are not linear in τ (accelerations, a rate of s/σ): ∂²T/∂τ² of a second-order dual
+/// matches a central difference of the dual's ∂T/∂τ, the difference shrinking like h².
+#[test]
+fn a_second_order_dual_in_tau_sees_accelerations() {
+    use derivcheck::model::fields;
+    use num_dual::Dual2_64;
+    let moving = [([0.3, -0.2], 0.1), ([-0.25, 0.1], -0.2), ([0.1, 0.3], 0.05)];
+    let mut ps = relativistic_scene().particles;
+    for (p, (a, rate)) in ps.iter_mut().zip(moving) {
+        p.acceleration = a;
+        p.s_over_sigma_rate = rate;
+    }
+    let scene = Scene::new(2.7, 0.8, conformal(2.5), ps).unwrap();
+    let p = [2.8, 0.1, 0.2];
+    let first = dual::gradients(&scene, p).unwrap();
+    let est = derivcheck::diff::analytic::gradients(&scene, p).unwrap();
+    let t =
+        fields(&scene, Dual2_64::from_re(p[0]).derivative(), Dual2_64::from_re(p[1]), Dual2_64::from_re(p[2])).unwrap();
+    for (f, d) in t.to_array().iter().enumerate() {
+        let bound = derivcheck::check::agreement::rounding_bound(est.error[f][0]);
+        assert!((d.v1 - first.grads[f][0]).abs() <= bound, "field {f} d_tau");
+    }
+    let dt = |tau: f64| dual::gradients(&scene, [tau, p[1], p[2]]).unwrap().grad_T()[0];
+    let err = |h: f64| (t.T.v2 - (dt(p[0] + h) - dt(p[0] - h)) / (2.0 * h)).abs();
+    let (e1, e2) = (err(2e-3), err(1e-3));
+    assert!(e2 < e1 / 3.0, "{e1:e} {e2:e} (T'' = {})", t.T.v2);
+}
+
 /// The agreement bounds decide, both ways: moving a method's result to 1.5× its bound from
 /// the dual one is reported (with everything a reader needs to reproduce it), to 0.5× not.
 #[test]

@@ -109,6 +109,36 @@ fn contraction_matches_hand_written_loops() {
     }
 }
 
+/// Defined tensors are remembered per sample, keyed by the whole of u and the metric: two
+/// samples with the same γ and τ and the flow turned (only u^x, u^y differ) each get their
+/// own Δ, so Δ^{μν} u_ν = 0 in both, in either order.
+#[test]
+fn a_remembered_projector_is_the_one_of_its_own_flow() {
+    let a = TensorCtx::milne(2.0, [0.6, 0.8, 0.0], 1.7);
+    let b = TensorCtx::milne(2.0, [0.8, -0.6, 0.0], 1.7);
+    assert_eq!((a.u[0], a.u[3], a.g), (b.u[0], b.u[3], b.g));
+    for c in [&a, &b, &a] {
+        let got = eval("\\Delta^{\\mu\\nu} u_\\nu", c).unwrap();
+        for m in 0..4 {
+            assert!(got.v[m].abs() <= 64.0 * f64::EPSILON * got.s[m], "{m}: {:?}", got.v);
+        }
+    }
+}
+
+/// A quotient scales its numerator's values and scales by 1/d, its scale adding |x| s_d/|d|
+/// (d's own; a printed 4 has scale |4|): exactly (s + |x|)/4, no more and no less.
+#[test]
+fn a_quotient_scales_values_and_rounding_by_its_denominator() {
+    let c = TensorCtx::milne(3.0, [0.48, 0.6, 0.64], 2.7);
+    let whole = eval("\\Delta^{\\mu\\nu}", &c).unwrap();
+    let quarter = eval("\\frac{\\Delta^{\\mu\\nu}}{4}", &c).unwrap();
+    assert_eq!(quarter.idx, whole.idx);
+    assert!(whole.s.iter().any(|s| *s > 0.0));
+    for k in 0..16 {
+        assert_eq!((quarter.v[k], quarter.s[k]), (whole.v[k] / 4.0, (whole.s[k] + whole.v[k].abs()) / 4.0), "{k}");
+    }
+}
+
 #[test]
 fn free_index_mismatches_and_repeated_positions_are_named() {
     let c = TensorCtx::minkowski(2.0, [1.0, 0.0, 0.0]);

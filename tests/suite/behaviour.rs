@@ -299,6 +299,10 @@ mod num_rules {
         assert_eq!(zero_moving.powf(1.5).unwrap().v, 0.0);
         assert!(Num::norm(&[zero_moving, zero_flat]).is_none(), "|v| at 0 with v varying");
         assert_eq!(Num::norm(&[zero_flat, zero_flat]).unwrap().v, 0.0);
+        // The flat zero is exact only if both components are.
+        let inexact = Num { exact: false, ..zero_flat };
+        assert!(Num::norm(&[zero_flat, zero_flat]).unwrap().exact);
+        assert!(!Num::norm(&[zero_flat, inexact]).unwrap().exact && !Num::norm(&[inexact, zero_flat]).unwrap().exact);
         let v = Num::norm(&[n(3.0, [1.0, 0.0, 0.0], 3.0, [0.0; 3]), n(4.0, [0.0; 3], 4.0, [0.0; 3])]).unwrap();
         assert!((v.v - 5.0).abs() < 1e-15 && (v.d[0] - 0.6).abs() < 1e-15);
     }

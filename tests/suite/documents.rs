@@ -387,10 +387,13 @@ fn multiplying_a_fraction_lowers_the_power_in_its_denominator() {
 }
 
 /// Flipping the sign of a leading minus drops the minus wherever the sum stands: at the start
-/// of a side, in a numerator, in brackets (it wrote `\left(+1 - \gamma\right)` there).
+/// of a side, in a numerator, in brackets (it wrote `\left(+1 - \gamma\right)` there); a
+/// later summand's minus becomes a plus, at the top of a side and in a numerator alike.
 #[test]
 fn a_flipped_leading_minus_goes_away() {
     for (printed, want) in [
+        ("1 + \\gamma = 1 - \\gamma", "1 + \\gamma"),
+        ("\\frac{1 + \\gamma}{\\tau} = \\frac{1 - \\gamma}{\\tau}", "\\frac{1 + \\gamma}{\\tau}"),
         ("1 - \\gamma = -1 - \\gamma", "1 - \\gamma"),
         ("\\frac{1 - \\gamma}{\\tau} = \\frac{-1 - \\gamma}{\\tau}", "\\frac{1 - \\gamma}{\\tau}"),
         ("\\tau \\left(1 - \\gamma\\right) = \\tau \\left(-1 - \\gamma\\right)", "\\tau \\left(1 - \\gamma\\right)"),
@@ -430,6 +433,11 @@ fn a_quad_between_two_equalities_separates_two_claims() {
         sides("$$s = \\frac{s^*}{\\tau \\gamma}, \\quad T = s \\tag{c}$$\n"),
         [vec!["s", "\\frac{s^*}{\\tau \\gamma}"], vec!["T", "s"]]
     );
+    // Without the comma the clause ends where it ends: its last token stays.
+    assert_eq!(
+        sides("$$s = \\frac{s^*}{\\tau \\gamma} \\quad T = s \\tag{c}$$\n"),
+        [vec!["s", "\\frac{s^*}{\\tau \\gamma}"], vec!["T", "s"]]
+    );
     assert_eq!(
         sides("$$s = \\frac{s^*}{\\tau} \\quad \\gamma \\tag{c}$$\n"),
         [vec!["s", "\\frac{s^*}{\\tau} \\quad \\gamma"]]
@@ -450,6 +458,34 @@ fn a_lone_enumeration_label_is_not_a_claim() {
     let text = "$$\\begin{aligned} 1. \\quad s &= \\frac{s^*}{\\tau \\gamma} \\end{aligned} \\tag{e}$$\n";
     let d = document::read(text, "t.md", false, &nt).unwrap();
     assert!(d.equations[0].error.is_none() && d.equations[0].claims.len() == 1, "{:?}", d.equations[0]);
+}
+
+/// A sum after `\cdot` (read as a factor, not at the start of a term) takes the rest of the
+/// term as its summand, as at the start: γ · Σ_i ν_i W = γ σ*.
+#[test]
+fn a_sum_after_a_dot_is_read_as_a_sum() {
+    let sum = "\\sum_i \\nu_i W(|\\mathbf{r} - \\mathbf{r}_i|)";
+    for (rhs, verdict) in [("\\gamma \\sigma^*", Verdict::Holds), ("2 \\gamma \\sigma^*", Verdict::Fails)] {
+        let r = verify_text(&format!("$$\\gamma \\cdot {sum} = {rhs} \\tag{{d}}$$\n"), 4, 8);
+        let e = r.equation("d").unwrap();
+        assert_eq!(e.verdict, verdict, "{rhs}: {:?}", e.reason);
+    }
+}
+
+/// An environment's name without its closing brace is an error at its opening brace, not a
+/// name read to the end of the display.
+#[test]
+fn an_environment_name_without_its_closing_brace_is_named() {
+    let nt = Notation::default_notation();
+    for text in
+        ["$$\\begin{aligned s &= \\gamma \\tag{e}$$\n", "$$\\begin{aligned} s &= \\gamma \\end{aligned \\tag{e}$$\n"]
+    {
+        let d = document::read(text, "t.md", false, &nt).unwrap();
+        let e = d.equations[0].error.as_ref().unwrap_or_else(|| panic!("{text}: no error"));
+        assert!(e.message.contains("without its closing }"), "{}", e.message);
+        assert_eq!(&text[e.span.start..e.span.end], "{", "{text}");
+        assert!(text[e.span.end..].starts_with("aligned"), "{text}");
+    }
 }
 
 /// Dropping the first summand and flipping the sign of the next (a pair of edits) writes the

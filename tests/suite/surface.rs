@@ -249,6 +249,8 @@ fn gamma_is_read_where_written_and_derived_where_not() {
     };
     let e = surface("tau x y n_tau n_x n_y ux uy", "1 0 0 1 0 0 0.75 0");
     assert_eq!(e[0].u, Some([1.25, 0.75, 0.0]));
+    let e = surface("tau x y n_tau n_x n_y ux uy", "1 0 0 1 0 0 4 8");
+    assert_eq!(e[0].u, Some([9.0, 4.0, 8.0]));
     let e = surface("tau x y n_tau n_x n_y gamma ux uy", "1 0 0 1 0 0 3.5 0.75 0");
     assert_eq!(e[0].u, Some([3.5, 0.75, 0.0]));
     assert_eq!(surface("tau x y n_tau n_x n_y", "1 0 0 1 0 0")[0].u, None);
