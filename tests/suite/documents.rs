@@ -170,6 +170,18 @@ fn particle_factors_and_starred_spellings_in_corrections() {
         .map(|e| derivcheck::check::edits::describe(&line, src, e))
         .collect();
     assert!(described.iter().any(|d| d.ends_with("by s_\\alpha^*")), "{described:?}");
+    // So is σ_i, a particle factor, braced as printed (the plain spelling is for a line that
+    // does not print it).
+    let nt = Notation::default_notation();
+    let src = "\\sum_i \\nu_i \\frac{W(|\\mathbf{r} - \\mathbf{r}_i|)}{\\sigma_{i}}";
+    let toks = derivcheck::read::lex::lex(src, 0).unwrap();
+    let (line, _) = derivcheck::read::parse::parse_side(&toks, src, &nt, None, &[]).unwrap();
+    let described: Vec<String> = derivcheck::check::edits::candidates(&line, src, &nt)
+        .iter()
+        .map(|e| derivcheck::check::edits::describe(&line, src, e))
+        .collect();
+    assert!(described.iter().any(|d| d.ends_with("by \\sigma_{i}")), "{described:?}");
+    assert!(!described.iter().any(|d| d.ends_with("by \\sigma_i")), "{described:?}");
 }
 
 /// The diagnosis may multiply or divide by a listed factor a line does not print (Eq. 317

@@ -193,6 +193,128 @@ fn analytic_rounding_scales_are_reached_by_the_actual_differences() {
     }
 }
 
+/// The analytic values and rounding scales are homogeneous as the fields are, in the
+/// particles' weights ν (σ*, s* linear in ν; ṽ's ν_i/σ_i and so γ of degree 0) and in their
+/// (s/σ)_i with its rate (s* linear, σ*, ṽ, γ untouched); s = s*/(τγ) follows s*. With
+/// either times 2¹⁰ (exact in binary) each value, derivative and scale comes out exactly
+/// 2¹⁰ times or exactly 1 times itself. T = T(s) is not homogeneous. A scale term that
+/// divides by ν or s/σ where it should multiply is off by 2²⁰ here, however small its share
+/// of the sum when ν and s/σ are near 1.
+#[test]
+fn analytic_scales_are_homogeneous_in_the_weights_and_entropy_ratios() {
+    let k = 1024.0;
+    let mut compared = 0;
+    for (scene, points) in relativistic_points(30) {
+        let scaled = |f: &dyn Fn(&mut derivcheck::model::Particle)| {
+            let mut ps = scene.particles.clone();
+            ps.iter_mut().for_each(f);
+            Scene::new(scene.tau0, scene.h, scene.eos.clone(), ps).unwrap()
+        };
+        let heavy = scaled(&|p| p.nu *= k);
+        let entropic = scaled(&|p| {
+            p.s_over_sigma *= k;
+            p.s_over_sigma_rate *= k;
+        });
+        // Degrees of s, s*, σ*, ṽ, γ (FIELD_NAMES 1..6).
+        for (other, degrees) in [(&heavy, [k, k, k, 1.0, 1.0]), (&entropic, [k, k, 1.0, 1.0, 1.0])] {
+            for &p in &points {
+                let (Ok(a), Ok(b)) = (analytic::gradients(&scene, p), analytic::gradients(other, p)) else { continue };
+                compared += 1;
+                for (f, degree) in (1..6).zip(degrees) {
+                    let name = FIELD_NAMES[f];
+                    assert_eq!(b.result.values[f], degree * a.result.values[f], "{name} at {p:?}");
+                    assert_eq!(b.value_error[f], degree * a.value_error[f], "{name}'s value scale at {p:?}");
+                    for c in 0..3 {
+                        assert_eq!(b.result.grads[f][c], degree * a.result.grads[f][c], "{name} {c} at {p:?}");
+                        assert_eq!(b.error[f][c], degree * a.error[f][c], "{name} {c}'s scale at {p:?}");
+                    }
+                }
+            }
+        }
+    }
+    assert!(compared > 120, "{compared} points");
+}
+
+/// Two rules the analytic scales follow by construction, checked on the relativistic scenes:
+/// a value's rounding scale is at least its magnitude (a sum of positive terms, σ* and s*,
+/// is at least the sum: each kernel value enters with the scale of the numbers it comes
+/// from), and s = s*/(τγ) takes its scales from s*'s and γ's by the quotient rule, exactly
+/// (rel_γ = γ's value scale over γ):
+///   vs(s)  = vs(s*)/(τγ) + s rel_γ + s
+///   ds_k(s) = ds_k(s*)/(τγ) + |∂_k s*| rel_γ/(τγ) + [k = τ] vs(s)/τ + vs(s) |∂_k γ|/γ
+///             + s ds_k(γ)/γ + s |∂_k γ| rel_γ/γ + |∂_k s|
+/// The terms of γ's value scale never dominate ds(s), even at γ ≈ 40 (a term 10³ times too
+/// large moves no difference of the tightness test above): only the rule itself sees them.
+#[test]
+fn analytic_value_scales_bound_the_values_and_s_composes_its_scales() {
+    let (s, s_star, gamma) = (1, 2, 5);
+    let mut compared = 0;
+    for (scene, points) in relativistic_points(30) {
+        for p in points {
+            let Ok(a) = analytic::gradients(&scene, p) else { continue };
+            compared += 1;
+            let (v, d) = (a.result.values, a.result.grads);
+            for f in 0..6 {
+                assert!(a.value_error[f] >= v[f].abs(), "{}: {} < {}", FIELD_NAMES[f], a.value_error[f], v[f]);
+            }
+            let (tau, g, sv) = (p[0], v[gamma], v[s]);
+            let rel_g = a.value_error[gamma] / g;
+            let vs = a.value_error[s_star] / (tau * g) + sv * rel_g + sv;
+            assert_eq!(a.value_error[s], vs, "at {p:?}");
+            for k in 0..3 {
+                let ds = a.error[s_star][k] / (tau * g)
+                    + d[s_star][k].abs() / (tau * g) * rel_g
+                    + if k == 0 { vs / tau } else { 0.0 }
+                    + vs * d[gamma][k].abs() / g
+                    + sv * a.error[gamma][k] / g
+                    + sv * d[gamma][k].abs() * rel_g / g
+                    + d[s][k].abs();
+                assert_eq!(a.error[s][k], ds, "{k} at {p:?}");
+            }
+        }
+    }
+    assert!(compared > 60, "{compared} points");
+}
+
+/// One particle's σ* and s* value scales: the kernel value plus its sensitivity to the
+/// separation times the size of the numbers the separation is formed from (|x| + |y| and
+/// the particle's p_i, v_i Δ, a_i Δ²/2), times ν (and (s/σ)_i) — to the rounding of those
+/// few operations, not a 1.5× W more (or less).
+#[test]
+fn one_particles_value_scales_are_its_kernel_and_the_separations_sensitivity() {
+    use derivcheck::model::Particle;
+    let particle = Particle {
+        acceleration: [0.2, -0.3],
+        s_over_sigma: 1.7,
+        s_over_sigma_rate: 0.1,
+        ..Particle::new([0.25, -0.5], [0.6, 0.3], 1.3)
+    };
+    let scene = Scene::new(1.5, 0.8, common::conformal(2.5), vec![particle.clone()]).unwrap();
+    let p = [2.2, 0.9, -0.1];
+    let dt = p[0] - scene.tau0;
+    let r = particle.position_at(dt);
+    let d = [p[1] - r[0], p[2] - r[1]];
+    let kernel = scene.kernel();
+    let (w, grad) = (kernel.w(d), kernel.grad(d));
+    assert!(w > 0.0);
+    let pos = p[1].abs()
+        + p[2].abs()
+        + (0..2)
+            .map(|k| {
+                particle.position[k].abs()
+                    + (particle.velocity[k] * dt).abs()
+                    + (0.5 * particle.acceleration[k] * dt * dt).abs()
+            })
+            .sum::<f64>();
+    let want = particle.nu * (w + grad[0].hypot(grad[1]) * pos);
+    let a = analytic::gradients(&scene, p).unwrap();
+    let sos = particle.s_over_sigma_at(dt);
+    for (f, want) in [(3, want), (2, sos * want)] {
+        let got = a.value_error[f];
+        assert!((got - want).abs() <= 16.0 * EPS * want, "{}: {got} vs {want}", FIELD_NAMES[f]);
+    }
+}
+
 /// Richardson's estimate both ways: the actual error exceeds the trust factor the checks
 /// allow it (FD_ESTIMATE_TRUST, 10×) nowhere, and at the 99th percentile reaches a quarter of
 /// the estimate (measured 0.47). A quarter is what a cleanly converging component gives: for
