@@ -199,8 +199,32 @@ fn unprinted_factors_are_offered_only_outside_tensor_identities() {
     };
     let scalar = described("s + \\gamma");
     assert!(["\\tau", "\\gamma"].iter().all(|f| scalar.iter().any(|d| d.ends_with(&format!("by {f}")))), "{scalar:?}");
+    // A field the line does not print is offered in the notation's spelling of that field.
+    let scalar = described("s + \\tau");
+    assert!(scalar.iter().any(|d| d.ends_with("by \\gamma")), "{scalar:?}");
+    assert!(!scalar.iter().any(|d| d.ends_with("by T")), "{scalar:?}");
     let tensor = described("\\Delta^{\\mu}_{\\mu} + u^\\mu u_\\mu");
     assert!(!tensor.is_empty() && tensor.iter().all(|d| !d.contains(" by ")), "{tensor:?}");
+}
+
+/// A flip of a summand's sign splices the text even where the side begins the text (no byte
+/// before it to look at for a sign): a sign is inserted before the first summand, and a
+/// later one's `+` becomes `-`.
+#[test]
+fn a_sign_flip_splices_a_side_at_the_start_of_its_text() {
+    use derivcheck::check::edits::{Edit, candidates, splice};
+    let nt = Notation::default_notation();
+    let src = "s + \\tau";
+    let toks = derivcheck::read::lex::lex(src, 0).unwrap();
+    let (line, _) = derivcheck::read::parse::parse_side(&toks, src, &nt, None, &[]).unwrap();
+    let side = derivcheck::read::Span { start: 0, end: src.len() };
+    let mut flipped: Vec<String> = candidates(&line, src, &nt)
+        .into_iter()
+        .filter(|e| matches!(e, Edit::FlipSign(_)))
+        .map(|e| splice(&line, side, src, &[e]))
+        .collect();
+    flipped.sort();
+    assert_eq!(flipped, ["-s + \\tau", "s - \\tau"]);
 }
 
 /// Stripping bars is offered where they turn a particle's velocity into its speed (|v⃗_i| for

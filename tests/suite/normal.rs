@@ -43,6 +43,17 @@ fn a_vanishing_gradient_has_no_normal() {
     assert_eq!(covariant_unit_normal([0.0; 3], [0.0; 3]), Err(NormalError::GradientVanishes));
     // Smaller than its own uncertainty: indistinguishable from zero.
     assert_eq!(covariant_unit_normal([1e-20, 0.0, 0.0], [1e-18; 3]), Err(NormalError::GradientVanishes));
+    // |∂T| against the norm of its uncertainty: equal is zero within it; 0.6 of it is not zero,
+    // but the square 1 is then within its first-order slack 2·1·0.6: a null surface.
+    assert_eq!(covariant_unit_normal([1.0, 0.0, 0.0], [1.0, 0.0, 0.0]), Err(NormalError::GradientVanishes));
+    assert_eq!(
+        covariant_unit_normal([1.0, 0.0, 0.0], [0.6, 0.0, 0.0]),
+        Err(NormalError::NullSurface { relative_square: 1.0 })
+    );
+    assert_eq!(
+        covariant_unit_normal([0.0, 0.0, 1.0], [0.0, 0.0, 0.6]),
+        Err(NormalError::NullSurface { relative_square: -1.0 })
+    );
 }
 
 #[test]

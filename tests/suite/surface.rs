@@ -422,6 +422,30 @@ fn the_flag_threshold_is_six_scatters_beyond_the_median() {
     }
 }
 
+/// The angle statistics are order statistics of the sorted angles, at index round((n − 1) q):
+/// on a flat sheet τ = 1 (each fitted plane exact) whose 25 written normals are tilted by
+/// 1°, 2°, …, 25°, the median is the 13th (13°) and the 90th percentile the 23rd (23°), the
+/// largest 25°. A null normal (n² = 0) is not timelike.
+#[test]
+fn angle_statistics_are_order_statistics_and_a_null_normal_is_not_timelike() {
+    let mut sheet = Vec::new();
+    for i in 0..25 {
+        // Tilts scattered over the grid, each once.
+        let tilt = ((i * 7) % 25 + 1) as f64;
+        let t = tilt.to_radians();
+        sheet.push(Element { tau: 1.0, x: (i % 5) as f64, y: (i / 5) as f64, n: [t.cos(), t.sin(), 0.0], u: None });
+    }
+    let a = audit(&sheet);
+    let written = &a.readings[0];
+    assert_eq!(written.name, "as written");
+    // The tilts are 1° apart: half a degree tells which one is reported.
+    for (got, want) in [(written.median_deg, 13.0), (written.p90_deg, 23.0), (written.max_deg, 25.0)] {
+        assert!((got - want).abs() < 0.5, "{got} for {want} ({:?})", written);
+    }
+    let null: Vec<Element> = sheet.iter().map(|e| Element { n: [1.0, 1.0, 0.0], ..*e }).collect();
+    assert_eq!(audit(&null).timelike, 0);
+}
+
 /// The flux n_μ u^μ = n_τ γ + n_x u^x + n_y u^y. On the expanding cylinder r = 1 + τ/2 the
 /// outward normal is spacelike, n_μ = (−1/2, cos φ, sin φ), and a radial flow at speed v
 /// gives γ(v − 1/2): negative exactly where v < 1/2. The speeds run over [0, 0.9), so that many
