@@ -466,7 +466,7 @@ pub fn audit(elements: &[Element]) -> Audit {
         }
         if m2 > 0.0 {
             timelike += 1
-        } else {
+        } else if m2 < 0.0 {
             spacelike += 1
         }
         if let Some([g, ux, uy]) = e.u {

@@ -61,7 +61,7 @@ pub fn run(
             "flagged": a.flagged.iter().take(100).map(|(i, d)| json!({"index": i, "angle_deg": d})).collect::<Vec<_>>(),
             "flagged_count": a.flagged.len(),
             "degenerate": a.degenerate.len(),
-            "normalization": {"minkowski_unit": a.minkowski_unit, "other": a.elements - a.minkowski_unit, "timelike": a.timelike, "spacelike": a.spacelike},
+            "normalization": {"minkowski_unit": a.minkowski_unit, "other": a.elements - a.minkowski_unit, "timelike": a.timelike, "spacelike": a.spacelike, "null": a.elements - a.timelike - a.spacelike},
             "orientation": {"with_flow": a.with_flow, "negative_flux": a.negative_flux, "sign_flips_between_neighbours": a.sign_flips},
         });
         println!("{}", serde_json::to_string_pretty(&out).expect("finite JSON"));
@@ -96,9 +96,15 @@ pub fn run(
     if !a.degenerate.is_empty() {
         println!("{} elements whose neighbourhood is a line or a point (not fitted)", a.degenerate.len());
     }
+    // A null normal (n^2 = 0 exactly) is neither timelike nor spacelike.
+    let null = a.elements - a.timelike - a.spacelike;
     println!(
-        "normalization: {} of {} Minkowski-unit (|n_tau^2 - n_x^2 - n_y^2| = 1); {} timelike, {} spacelike",
-        a.minkowski_unit, a.elements, a.timelike, a.spacelike
+        "normalization: {} of {} Minkowski-unit (|n_tau^2 - n_x^2 - n_y^2| = 1); {} timelike, {} spacelike{}",
+        a.minkowski_unit,
+        a.elements,
+        a.timelike,
+        a.spacelike,
+        if null > 0 { format!(", {null} null (n^2 = 0)") } else { String::new() }
     );
     if a.with_flow > 0 {
         println!(

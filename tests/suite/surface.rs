@@ -425,7 +425,7 @@ fn the_flag_threshold_is_six_scatters_beyond_the_median() {
 /// The angle statistics are order statistics of the sorted angles, at index round((n − 1) q):
 /// on a flat sheet τ = 1 (each fitted plane exact) whose 25 written normals are tilted by
 /// 1°, 2°, …, 25°, the median is the 13th (13°) and the 90th percentile the 23rd (23°), the
-/// largest 25°. A null normal (n² = 0) is not timelike.
+/// largest 25°. A null normal (n² = 0) is neither timelike nor spacelike.
 #[test]
 fn angle_statistics_are_order_statistics_and_a_null_normal_is_not_timelike() {
     let mut sheet = Vec::new();
@@ -443,7 +443,36 @@ fn angle_statistics_are_order_statistics_and_a_null_normal_is_not_timelike() {
         assert!((got - want).abs() < 0.5, "{got} for {want} ({:?})", written);
     }
     let null: Vec<Element> = sheet.iter().map(|e| Element { n: [1.0, 1.0, 0.0], ..*e }).collect();
-    assert_eq!(audit(&null).timelike, 0);
+    let a = audit(&null);
+    assert_eq!((a.timelike, a.spacelike), (0, 0));
+}
+
+/// The command names null normals where there are any, in text and JSON.
+#[test]
+fn the_command_counts_null_normals_apart() {
+    let rows: String =
+        (0..25).map(|i| format!("1 {} {} {} 1 0\n", i % 5, i / 5, if i < 3 { 1.0 } else { 2.0 })).collect();
+    let path = std::env::temp_dir().join(format!("derivcheck-null-{}.dat", std::process::id()));
+    std::fs::write(&path, format!("# columns: tau x y n_tau n_x n_y\n{rows}")).unwrap();
+    let run = |json: bool| {
+        let mut args = vec!["surface".to_string(), path.display().to_string()];
+        if json {
+            args.push("--json".into());
+        }
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_derivcheck")).args(&args).output().unwrap();
+        assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let text = run(false);
+    assert!(text.contains("22 timelike, 0 spacelike, 3 null (n^2 = 0)"), "{text}");
+    let v: serde_json::Value = serde_json::from_str(&run(true)).unwrap();
+    let n = &v["normalization"];
+    assert_eq!(
+        (n["timelike"].as_u64(), n["spacelike"].as_u64(), n["null"].as_u64()),
+        (Some(22), Some(0), Some(3)),
+        "{n}"
+    );
+    std::fs::remove_file(&path).ok();
 }
 
 /// The flux n_μ u^μ = n_τ γ + n_x u^x + n_y u^y. On the expanding cylinder r = 1 + τ/2 the
