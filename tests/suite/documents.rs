@@ -225,6 +225,36 @@ fn a_sign_flip_splices_a_side_at_the_start_of_its_text() {
         .collect();
     flipped.sort();
     assert_eq!(flipped, ["-s + \\tau", "s - \\tau"]);
+    // Through a `\cdot` to the sum it multiplies (on either side of it), besides the whole side.
+    for (src, want) in [
+        (
+            r"\gamma \cdot \left(s + \tau\right)",
+            [
+                r"-\gamma \cdot \left(s + \tau\right)",
+                r"\gamma \cdot \left(-s + \tau\right)",
+                r"\gamma \cdot \left(s - \tau\right)",
+            ],
+        ),
+        (
+            r"\left(s + \tau\right) \cdot \gamma",
+            [
+                r"-\left(s + \tau\right) \cdot \gamma",
+                r"\left(-s + \tau\right) \cdot \gamma",
+                r"\left(s - \tau\right) \cdot \gamma",
+            ],
+        ),
+    ] {
+        let toks = derivcheck::read::lex::lex(src, 0).unwrap();
+        let (line, _) = derivcheck::read::parse::parse_side(&toks, src, &nt, None, &[]).unwrap();
+        let side = derivcheck::read::Span { start: 0, end: src.len() };
+        let mut flipped: Vec<String> = candidates(&line, src, &nt)
+            .into_iter()
+            .filter(|e| matches!(e, Edit::FlipSign(_)))
+            .map(|e| splice(&line, side, src, &[e]))
+            .collect();
+        flipped.sort();
+        assert_eq!(flipped, want, "{src}");
+    }
 }
 
 /// Stripping bars is offered where they turn a particle's velocity into its speed (|v⃗_i| for
