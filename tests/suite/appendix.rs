@@ -139,6 +139,14 @@ fn a_quotient_scales_values_and_rounding_by_its_denominator() {
     }
 }
 
+/// Latin letters are indices as Greek ones are: u^a u_a = 1.
+#[test]
+fn latin_letters_are_indices_too() {
+    let c = TensorCtx::milne(2.5, [0.6, 0.8, 0.0], 1.9);
+    let got = eval("u^a u_a", &c).unwrap();
+    assert!(got.idx.is_empty() && (got.v[0] - 1.0).abs() <= 64.0 * f64::EPSILON * got.s[0], "{:?}", got.v);
+}
+
 #[test]
 fn free_index_mismatches_and_repeated_positions_are_named() {
     let c = TensorCtx::minkowski(2.0, [1.0, 0.0, 0.0]);

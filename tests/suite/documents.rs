@@ -257,6 +257,27 @@ fn a_sign_flip_splices_a_side_at_the_start_of_its_text() {
     }
 }
 
+/// Multiplying by a factor the summand raises to an integer power raises the power
+/// (`\gamma^2` → `\gamma^3`); one raised to a fractional power is not an integer power to
+/// raise: the factor is written beside it.
+#[test]
+fn only_an_integer_power_is_raised_by_a_correction() {
+    use derivcheck::check::edits::{Edit, candidates, splice};
+    let nt = Notation::default_notation();
+    let multiplied = |src: &str| -> Vec<String> {
+        let toks = derivcheck::read::lex::lex(src, 0).unwrap();
+        let (line, _) = derivcheck::read::parse::parse_side(&toks, src, &nt, None, &[]).unwrap();
+        let side = derivcheck::read::Span { start: 0, end: src.len() };
+        candidates(&line, src, &nt)
+            .into_iter()
+            .filter(|e| matches!(e, Edit::Multiply(_, f) if f.latex == "\\gamma"))
+            .map(|e| splice(&line, side, src, &[e]))
+            .collect()
+    };
+    assert_eq!(multiplied("s \\gamma^2"), ["s \\gamma^3"]);
+    assert_eq!(multiplied("s \\gamma^{0.5}"), ["\\gamma s \\gamma^{0.5}"]);
+}
+
 /// Stripping bars is offered where they turn a particle's velocity into its speed (|v⃗_i| for
 /// v⃗_i, the slip the excerpt's ṽ invites), and nowhere else: the bars of W's distance or of
 /// a scalar are no such slip.

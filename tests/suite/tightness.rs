@@ -371,6 +371,22 @@ fn null_surface_slack_is_the_reachable_change_of_the_square() {
     }
 }
 
+/// With exact input the slack is the square's own rounding, SQUARE_ROUNDING_ULPS ε |∂T|²:
+/// ∂T = (1 + jε, 1, 0) has the Minkowski square 2jε exactly and |∂T|² ≈ 2, so j below the
+/// ulps is a null surface and j above has a normal — also at any power-of-two scale of ∂T
+/// (the slack scales with |∂T|², not against it).
+#[test]
+fn the_slack_of_an_exact_gradient_is_the_squares_rounding() {
+    let ulps = SQUARE_ROUNDING_ULPS as i32;
+    for scale in [1.0, 2f64.powi(40), 2f64.powi(-40)] {
+        for j in [ulps - 1, ulps + 1] {
+            let grad = [(1.0 + j as f64 * EPS) * scale, scale, 0.0];
+            let r = covariant_unit_normal(grad, [0.0; 3]);
+            assert_eq!(r.is_ok(), j > ulps, "j = {j} at scale {scale:e}: {r:?}");
+        }
+    }
+}
+
 /// The normal's properties are judged against the verdict tolerance widened by ∇T's own
 /// relative rounding (a unit normal c∇T carries it into every n·t): tol = tolerance ×
 /// Σ_k scale(∂_kT)/|∇T| (≥ 1, since each scale includes |∂_kT|; measured ≥ 48 here). A planted error δ in n_τ gives n·t = δ n_τ t_τ, so the δ
