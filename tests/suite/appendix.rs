@@ -139,12 +139,15 @@ fn a_quotient_scales_values_and_rounding_by_its_denominator() {
     }
 }
 
-/// Latin letters are indices as Greek ones are: u^a u_a = 1.
+/// Latin letters are indices as Greek ones are: u^a u_a = 1; any other command is not.
 #[test]
 fn latin_letters_are_indices_too() {
     let c = TensorCtx::milne(2.5, [0.6, 0.8, 0.0], 1.9);
     let got = eval("u^a u_a", &c).unwrap();
     assert!(got.idx.is_empty() && (got.v[0] - 1.0).abs() <= 64.0 * f64::EPSILON * got.s[0], "{:?}", got.v);
+    let toks = lex("u^\\infty u_\\infty", 0).unwrap();
+    let e = parse_side(&toks, "u^\\infty u_\\infty", nt(), None, &[]).expect_err("\\infty is no index");
+    assert!(e.message.contains("is not an index"), "{}", e.message);
 }
 
 #[test]

@@ -332,6 +332,50 @@ fn vtilde_reaching_one() {
     assert!(err.contains("vtilde"), "{err}");
 }
 
+/// ṽ = 1 exactly is not subluminal either: on the ring above with the speed tuned ulp by ulp
+/// until the analytic path's ṽ rounds to exactly 1, that path names ṽ (not γ = ∞ after it).
+#[test]
+fn vtilde_exactly_one_is_named_as_vtilde() {
+    let h = 0.9;
+    let ring = |speed: f64| {
+        let ps = (0..6)
+            .map(|k| {
+                let a = k as f64 * std::f64::consts::PI / 3.0;
+                derivcheck::model::Particle::new([0.9 * h * a.cos(), 0.9 * h * a.sin()], [speed, 0.0], 1.0)
+            })
+            .collect();
+        Scene::new(1.3, h, derivcheck::model::Eos::Conformal(derivcheck::model::Conformal { kappa: 2.5 }), ps).unwrap()
+    };
+    let at = [1.3, 0.0, 0.0];
+    let vtilde = |speed: f64| match derivcheck::diff::analytic::gradients(&ring(speed), at) {
+        Ok(g) => Ok(g.result.values[4]),
+        Err(FieldError::VtildeNotSubluminal { vtilde, .. }) => Err(vtilde),
+        Err(e) => panic!("at speed {speed}: {e}"),
+    };
+    // ṽ is linear in the speed and its rounding monotone: bisect on the bits for the
+    // slowest ring that is not subluminal.
+    let (mut lo, mut hi) = (0.5f64.to_bits(), 0.99f64.to_bits());
+    assert!(vtilde(f64::from_bits(lo)).is_ok() && vtilde(f64::from_bits(hi)).is_err());
+    while hi - lo > 1 {
+        let mid = lo + (hi - lo) / 2;
+        if vtilde(f64::from_bits(mid)).is_ok() { lo = mid } else { hi = mid }
+    }
+    assert_eq!(vtilde(f64::from_bits(hi)), Err(1.0), "below: {:?}", vtilde(f64::from_bits(lo)));
+}
+
+/// The kernel W is a function of its bracket only: a subscript or a power on it, alone or
+/// together, is refused where it stands.
+#[test]
+fn a_function_with_scripts_is_refused() {
+    let nt = derivcheck::read::Notation::default_notation();
+    for src in ["W_i(|\\mathbf{r}|)", "W^2(|\\mathbf{r}|)", "W_i^2(|\\mathbf{r}|)"] {
+        let toks = derivcheck::read::lex::lex(src, 0).unwrap();
+        let e = derivcheck::read::parse::parse_side(&toks, src, &nt, None, &[]).expect_err(src);
+        assert!(e.message.contains("the function `W` takes no scripts"), "{src}: {}", e.message);
+        assert_eq!(e.span.start, 0, "{src}");
+    }
+}
+
 /// Scales each within the accepted range whose product is not: ν = s/σ = 1e-150 and h = 1e15
 /// (W ≈ 1e-31) make s* = Σ ν (s/σ) W round to 0 while σ* does not. Every path names s not
 /// positive, at the particle and beside it, and the binary says so; none goes on to T = 0

@@ -54,6 +54,11 @@ fn a_vanishing_gradient_has_no_normal() {
         covariant_unit_normal([0.0, 0.0, 1.0], [0.0, 0.0, 0.6]),
         Err(NormalError::NullSurface { relative_square: -1.0 })
     );
+    // The square relative to |∂T|²: (2.25 − 0.5625)/(2.25 + 0.5625) = 0.6.
+    assert_eq!(
+        covariant_unit_normal([1.5, 0.75, 0.0], [0.9, 0.9, 0.0]),
+        Err(NormalError::NullSurface { relative_square: 0.6 })
+    );
 }
 
 #[test]
