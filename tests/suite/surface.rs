@@ -586,6 +586,28 @@ fn points_on_one_spot_and_zero_normals_are_not_fitted() {
     assert!(a.element_angle.iter().flatten().all(|x| x.is_finite()));
 }
 
+/// A neighbourhood is two-dimensional when its middle spread is not negligible beside its
+/// largest: a strip 40 long and 2·10⁻³ wide is a line (λ_mid/λ_max ~ 10⁻⁸), one 0.2 wide is
+/// a surface (~ 10⁻⁴), and scaling every length by 10³ changes neither.
+#[test]
+fn a_thin_strip_is_a_line_at_any_scale() {
+    let strip = |width: f64, scale: f64| -> Vec<Element> {
+        (0..40)
+            .map(|i| Element {
+                tau: 1.0,
+                x: i as f64 * scale,
+                y: if i % 2 == 0 { width } else { -width } * scale,
+                n: [1.0, 0.0, 0.0],
+                u: None,
+            })
+            .collect()
+    };
+    for scale in [1.0, 1e3, 1e-3] {
+        assert_eq!(audit(&strip(1e-3, scale)).degenerate.len(), 40, "thin at {scale}");
+        assert!(audit(&strip(0.1, scale)).degenerate.is_empty(), "wide at {scale}");
+    }
+}
+
 /// Every written normal a little off, the same way: consistent while the median angle is
 /// within three of the fit's own scatters, not beyond (the positions, and so the planes and
 /// the scatter, do not move). The tilt is found by bisection so that the median lands 10%
