@@ -512,6 +512,14 @@ fn particle_quantities_carry_the_scales_they_are_formed_from() {
             .sum();
         assert!((r[k].sv - want).abs() <= bound * want, "r {k}: {} against {want}", r[k].sv);
     }
+    // σ_i(τ)'s rate from the dual path, its scale |σ'_i| plus the analytic path's rate scale.
+    let Val::S(sigma) = eval("\\sum_i \\sigma_i") else { panic!() };
+    let dual = derivcheck::model::OwnDensities::dual(&s.scene, tau);
+    let analytic = derivcheck::diff::analytic::own_densities(&s.scene, tau);
+    let (rate, rate_scale) = (dual.rate.unwrap(), analytic.rate_scale.unwrap());
+    let want: f64 = rate.iter().zip(&rate_scale).map(|(r, sc)| r.abs() + sc).sum();
+    assert!(rate_scale.iter().all(|sc| *sc > 0.0));
+    assert!((sigma.sd[0] - want).abs() <= bound * want, "sigma_i's rate: {} against {want}", sigma.sd[0]);
 }
 
 /// A composite symbol in plain brackets, (s/σ)_i, is the one `\left( \right)` prints.
