@@ -214,17 +214,19 @@ fn unprinted_factors_are_offered_only_outside_tensor_identities() {
 fn a_sign_flip_splices_a_side_at_the_start_of_its_text() {
     use derivcheck::check::edits::{Edit, candidates, splice};
     let nt = Notation::default_notation();
-    let src = "s + \\tau";
-    let toks = derivcheck::read::lex::lex(src, 0).unwrap();
-    let (line, _) = derivcheck::read::parse::parse_side(&toks, src, &nt, None, &[]).unwrap();
-    let side = derivcheck::read::Span { start: 0, end: src.len() };
-    let mut flipped: Vec<String> = candidates(&line, src, &nt)
-        .into_iter()
-        .filter(|e| matches!(e, Edit::FlipSign(_)))
-        .map(|e| splice(&line, side, src, &[e]))
-        .collect();
-    flipped.sort();
-    assert_eq!(flipped, ["-s + \\tau", "s - \\tau"]);
+    let flipped = |src: &str| -> Vec<String> {
+        let toks = derivcheck::read::lex::lex(src, 0).unwrap();
+        let (line, _) = derivcheck::read::parse::parse_side(&toks, src, &nt, None, &[]).unwrap();
+        let side = derivcheck::read::Span { start: 0, end: src.len() };
+        let mut out: Vec<String> = candidates(&line, src, &nt)
+            .into_iter()
+            .filter(|e| matches!(e, Edit::FlipSign(_)))
+            .map(|e| splice(&line, side, src, &[e]))
+            .collect();
+        out.sort();
+        out
+    };
+    assert_eq!(flipped("s + \\tau"), ["-s + \\tau", "s - \\tau"]);
     // Through a `\cdot` to the sum it multiplies (on either side of it), besides the whole side.
     for (src, want) in [
         (
@@ -244,16 +246,7 @@ fn a_sign_flip_splices_a_side_at_the_start_of_its_text() {
             ],
         ),
     ] {
-        let toks = derivcheck::read::lex::lex(src, 0).unwrap();
-        let (line, _) = derivcheck::read::parse::parse_side(&toks, src, &nt, None, &[]).unwrap();
-        let side = derivcheck::read::Span { start: 0, end: src.len() };
-        let mut flipped: Vec<String> = candidates(&line, src, &nt)
-            .into_iter()
-            .filter(|e| matches!(e, Edit::FlipSign(_)))
-            .map(|e| splice(&line, side, src, &[e]))
-            .collect();
-        flipped.sort();
-        assert_eq!(flipped, want, "{src}");
+        assert_eq!(flipped(src), want, "{src}");
     }
 }
 
