@@ -363,6 +363,27 @@ fn vtilde_exactly_one_is_named_as_vtilde() {
     assert_eq!(vtilde(f64::from_bits(hi)), Err(1.0), "below: {:?}", vtilde(f64::from_bits(lo)));
 }
 
+/// A gradient that overflows while every value is finite (h = 1e-150, ν = 1: W ~ 1e299, ∇W
+/// ~ 1e449) is named by the quantity that is not finite — a derivative part, never a field
+/// value that is fine.
+#[test]
+fn an_overflowing_gradient_is_named_by_its_part() {
+    let p = derivcheck::model::Particle::new([0.0, 0.0], [0.3, 0.1], 1.0);
+    let h = 1e-150;
+    let scene =
+        Scene::new(1.3, h, derivcheck::model::Eos::Conformal(derivcheck::model::Conformal { kappa: 2.5 }), vec![p])
+            .unwrap();
+    let at = [1.3, 0.5 * h, 0.25 * h];
+    let f = fields(&scene, at[0], at[1], at[2]).unwrap();
+    assert!(f.to_array().iter().all(|x| x.is_finite()), "{f:?}");
+    match derivcheck::diff::analytic::gradients(&scene, at) {
+        Err(FieldError::NotFinite { what, .. }) => {
+            assert!(what.starts_with("d_") || what.starts_with("the error bound of d_"), "{what}")
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
 /// The kernel W is a function of its bracket only: a subscript or a power on it, alone or
 /// together, is refused where it stands.
 #[test]
