@@ -207,25 +207,27 @@ fn unprinted_factors_are_offered_only_outside_tensor_identities() {
     assert!(!tensor.is_empty() && tensor.iter().all(|d| !d.contains(" by ")), "{tensor:?}");
 }
 
+/// Each candidate edit of `src` (a side that is the whole text) that `keep` keeps, spliced
+/// into the text; sorted.
+fn spliced(src: &str, keep: impl Fn(&derivcheck::check::edits::Edit) -> bool) -> Vec<String> {
+    use derivcheck::check::edits::{candidates, splice};
+    let nt = Notation::default_notation();
+    let toks = derivcheck::read::lex::lex(src, 0).unwrap();
+    let (line, _) = derivcheck::read::parse::parse_side(&toks, src, &nt, None, &[]).unwrap();
+    let side = derivcheck::read::Span { start: 0, end: src.len() };
+    let mut out: Vec<String> =
+        candidates(&line, src, &nt).into_iter().filter(|e| keep(e)).map(|e| splice(&line, side, src, &[e])).collect();
+    out.sort();
+    out
+}
+
 /// A flip of a summand's sign splices the text even where the side begins the text (no byte
 /// before it to look at for a sign): a sign is inserted before the first summand, and a
 /// later one's `+` becomes `-`.
 #[test]
 fn a_sign_flip_splices_a_side_at_the_start_of_its_text() {
-    use derivcheck::check::edits::{Edit, candidates, splice};
-    let nt = Notation::default_notation();
-    let flipped = |src: &str| -> Vec<String> {
-        let toks = derivcheck::read::lex::lex(src, 0).unwrap();
-        let (line, _) = derivcheck::read::parse::parse_side(&toks, src, &nt, None, &[]).unwrap();
-        let side = derivcheck::read::Span { start: 0, end: src.len() };
-        let mut out: Vec<String> = candidates(&line, src, &nt)
-            .into_iter()
-            .filter(|e| matches!(e, Edit::FlipSign(_)))
-            .map(|e| splice(&line, side, src, &[e]))
-            .collect();
-        out.sort();
-        out
-    };
+    use derivcheck::check::edits::Edit;
+    let flipped = |src: &str| spliced(src, |e| matches!(e, Edit::FlipSign(_)));
     assert_eq!(flipped("s + \\tau"), ["-s + \\tau", "s - \\tau"]);
     // Through a `\cdot` to the sum it multiplies (on either side of it), besides the whole side.
     for (src, want) in [
@@ -255,18 +257,8 @@ fn a_sign_flip_splices_a_side_at_the_start_of_its_text() {
 /// raise: the factor is written beside it.
 #[test]
 fn only_an_integer_power_is_raised_by_a_correction() {
-    use derivcheck::check::edits::{Edit, candidates, splice};
-    let nt = Notation::default_notation();
-    let multiplied = |src: &str| -> Vec<String> {
-        let toks = derivcheck::read::lex::lex(src, 0).unwrap();
-        let (line, _) = derivcheck::read::parse::parse_side(&toks, src, &nt, None, &[]).unwrap();
-        let side = derivcheck::read::Span { start: 0, end: src.len() };
-        candidates(&line, src, &nt)
-            .into_iter()
-            .filter(|e| matches!(e, Edit::Multiply(_, f) if f.latex == "\\gamma"))
-            .map(|e| splice(&line, side, src, &[e]))
-            .collect()
-    };
+    use derivcheck::check::edits::Edit;
+    let multiplied = |src: &str| spliced(src, |e| matches!(e, Edit::Multiply(_, f) if f.latex == "\\gamma"));
     assert_eq!(multiplied("s \\gamma^2"), ["s \\gamma^3"]);
     assert_eq!(multiplied("s \\gamma^{0.5}"), ["\\gamma s \\gamma^{0.5}"]);
 }
