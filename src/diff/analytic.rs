@@ -15,7 +15,7 @@
 
 use super::{Estimated, FieldGradients};
 use crate::error::FieldError;
-use crate::model::{EquationOfState, OwnDensities, Scene};
+use crate::model::{EquationOfState, OwnDensities, Scene, fields::over_square};
 
 /// A value with its gradient and rounding scales (value scale `vs`, gradient scales `ds`).
 #[derive(Clone, Copy, Debug, Default)]
@@ -179,8 +179,8 @@ pub fn gradients_with(
             None => own_density_rate(scene, i, tau),
         };
         let c = nu * speed / sigma_i;
-        let dc = nu * (dspeed / sigma_i - speed * dsigma_i / (sigma_i * sigma_i));
-        let dc_scale = nu * (dspeed.abs() / sigma_i + speed * dsigma_i_scale / (sigma_i * sigma_i));
+        let dc = nu * (dspeed / sigma_i - over_square(speed * dsigma_i, sigma_i));
+        let dc_scale = nu * (dspeed.abs() / sigma_i + over_square(speed * dsigma_i_scale, sigma_i));
         vtilde.add(
             c * w,
             [dc * w - c * vg, c * g[0], c * g[1]],

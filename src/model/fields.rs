@@ -162,7 +162,7 @@ pub fn fields_with<D: DualF64>(
         match speed {
             // A particle at rest for good adds exactly nothing to ṽ; skip its σ_i.
             Ok(speed) if speed.re() == 0.0 => {}
-            Ok(speed) => vtilde += nu_w * speed / own_density_as(scene, i, tau, cache),
+            Ok(speed) => vtilde += scaled_quotient(nu_w * speed, own_density_as(scene, i, tau, cache)),
             Err(e) => {
                 if kink.is_none() {
                     kink = Some(e);
@@ -199,4 +199,28 @@ pub fn fields_with<D: DualF64>(
         return Err(not_finite("T", T.re()));
     }
     Ok(Fields { T, s, s_star, sigma_star, vtilde, gamma })
+}
+
+/// A power of two near 1/|x| (2^-⌊log2|x|⌋, kept in f64's normal range). Scaling by it is
+/// exact, so a quotient whose numerator and denominator are both scaled by it has the same
+/// bits; but the quotient rule's square of the denominator then stays near 1, where for σ_i
+/// itself it underflows below ~1e-154 and overflows above ~1e154 — values a scene's units
+/// give (h = 1e70 puts σ_i near 1e-140 and its rate's term of ṽ at 1e-350).
+pub fn recip_scale(x: f64) -> f64 {
+    let e = x.abs().log2().floor().clamp(-1022.0, 1022.0);
+    2f64.powi(-(e as i32))
+}
+
+/// a / b of duals as (a k)/(b k), k = `recip_scale(b)`: bit for bit a / b where that is
+/// representable, and the derivatives kept where b² is not.
+pub fn scaled_quotient<D: DualF64>(a: D, b: D) -> D {
+    let k = recip_scale(b.re());
+    (a * k) / (b * k)
+}
+
+/// a / b² as (a k k)/((b k)(b k)), k = `recip_scale(b)`: bit for bit a / (b b) where b² is
+/// representable, and finite where it is not.
+pub fn over_square(a: f64, b: f64) -> f64 {
+    let k = recip_scale(b);
+    a * k * k / ((b * k) * (b * k))
 }

@@ -61,8 +61,8 @@ impl CubicSpline2D {
         } else {
             0.0
         };
-        let f = w_prime_over_q / (self.h * self.h);
-        [f * d[0], f * d[1]]
+        let h2 = self.h * self.h; // F d / h², not (F / h²) d: F / h² is subnormal for h > ~1e77
+        [w_prime_over_q * d[0] / h2, w_prime_over_q * d[1] / h2]
     }
 
     /// Sensitivities of W and ∇W to an error in the separation d, for rounding estimates:

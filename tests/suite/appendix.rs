@@ -126,7 +126,8 @@ fn a_remembered_projector_is_the_one_of_its_own_flow() {
 }
 
 /// A quotient scales its numerator's values and scales by 1/d, its scale adding |x| s_d/|d|
-/// (d's own; a printed 4 has scale |4|): exactly (s + |x|)/4, no more and no less.
+/// (d's own; a printed 4 has scale |4|): exactly (s + |x|)/4, no more and no less; over a
+/// denominator that cancels, |x| is weighted by that denominator's relative scale.
 #[test]
 fn a_quotient_scales_values_and_rounding_by_its_denominator() {
     let c = TensorCtx::milne(3.0, [0.48, 0.6, 0.64], 2.7);
@@ -136,6 +137,12 @@ fn a_quotient_scales_values_and_rounding_by_its_denominator() {
     assert!(whole.s.iter().any(|s| *s > 0.0));
     for k in 0..16 {
         assert_eq!((quarter.v[k], quarter.s[k]), (whole.v[k] / 4.0, (whole.s[k] + whole.v[k].abs()) / 4.0), "{k}");
+    }
+    // A denominator that cancels, 8 − 4 (scale 12): its relative rounding is 3, not 1, so the
+    // |x| term is weighted by it: (s + 3|x|)/4.
+    let cancelled = eval("\\frac{\\Delta^{\\mu\\nu}}{8 - 4}", &c).unwrap();
+    for k in 0..16 {
+        assert_eq!(cancelled.s[k], (whole.s[k] + whole.v[k].abs() * 3.0) / 4.0, "{k}");
     }
 }
 

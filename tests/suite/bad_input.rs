@@ -541,3 +541,111 @@ fn a_notation_declaring_the_unknown_is_named() {
         assert!(e.contains(expect) && e.contains("n.toml"), "{to}: {e}");
     }
 }
+
+/// A particle at rest for good adds exactly nothing to ṽ, even where its own density σ_i
+/// underflows to 0 (ν_i = 1e-150, h = 1e100: ν_i W(0) ~ 1e-351) so that its ν W |v| / σ_i
+/// would be 0/0: the field point between it and a moving particle (2.5 h apart, so neither
+/// is in the other's support) has the moving particle's ṽ on every path.
+#[test]
+fn a_particle_at_rest_with_an_underflowing_own_density_adds_nothing() {
+    use derivcheck::model::{Conformal, Eos, Particle};
+    let h = 1e100;
+    let resting = Particle::new([0.0, 0.0], [0.0, 0.0], 1e-150);
+    let moving = Particle::new([2.5 * h, 0.0], [0.3, 0.0], 1.0);
+    let eos = Eos::Conformal(Conformal { kappa: 2.5 });
+    let scene = Scene::new(1.3, h, eos, vec![resting, moving]).unwrap();
+    let alone = Scene::new(1.3, h, eos, vec![moving]).unwrap();
+    let at = [1.3, 1.25 * h, 0.0];
+    assert_eq!(derivcheck::model::own_density(&scene, 0, 1.3), 0.0, "σ_i must underflow for this test");
+    let f = fields(&scene, at[0], at[1], at[2]).unwrap();
+    let expected = fields(&alone, at[0], at[1], at[2]).unwrap();
+    assert!(f.vtilde > 0.0 && f.vtilde.is_finite(), "{f:?}");
+    assert_eq!(f.to_array(), expected.to_array());
+    let dual = derivcheck::diff::dual::gradients(&scene, at).unwrap();
+    assert_eq!(dual, derivcheck::diff::dual::gradients(&alone, at).unwrap());
+    // The analytic path's error bounds leave f64 at this h (its ∂W sensitivities go as h⁻⁴):
+    // it refuses by name rather than give a value.
+    match derivcheck::diff::analytic::gradients(&scene, at) {
+        Ok(a) => assert_eq!(a.result, derivcheck::diff::analytic::gradients(&alone, at).unwrap().result),
+        Err(e) => assert!(matches!(e, FieldError::NotFinite { .. }), "{e:?}"),
+    }
+}
+
+/// The fields and their gradients are homogeneous in the scene's unit of length: with every
+/// position and h times L = 2^k (exact in binary), at τ0 and for ideal particles at constant
+/// velocity, σ*, s*, s are L⁻² times themselves and their gradients L⁻³ times (∂τ of s
+/// aside: s = s*/(τγ) has a τ that is not scaled); ṽ and γ are unchanged, their gradients
+/// L⁻¹ times. Exactly, wherever those numbers are normal f64 (|k| ≤ 320 keeps ∂σ* within
+/// 2^±1000): so no intermediate may underflow or overflow on the way. The dual path dropped
+/// ṽ's gradient from h ~ 1e65 (the quotient rule's σ_i² underflowed) and returned 0 for it
+/// below h ~ 1e-77 (σ_i² overflowed); the analytic path lost digits from h ~ 1e78 (∇W
+/// formed as (W'/q h²) d, subnormal). T = T(s) is a cube root, exact only to pow's rounding.
+#[test]
+fn fields_are_homogeneous_in_the_unit_of_length_across_f64s_range() {
+    use derivcheck::check::sampling::{SceneOptions, random_scene, rng};
+    use derivcheck::model::{FIELD_NAMES, Particle};
+    use rand::RngExt;
+    let mut r = rng(61);
+    let (mut dual_compared, mut analytic_compared) = (0, 0);
+    for _ in 0..6 {
+        let random = random_scene(&mut r, SceneOptions { max_particles: 12, bulk: false, max_speed: 0.95 });
+        let ps: Vec<Particle> = random.particles.iter().map(|p| Particle::new(p.position, p.velocity, p.nu)).collect();
+        let at_unit = |l: f64| {
+            let ps = ps.iter().map(|p| Particle::new(p.position.map(|x| x * l), p.velocity, p.nu)).collect();
+            Scene::new(random.tau0, random.h * l, random.eos, ps).unwrap()
+        };
+        let base = at_unit(1.0);
+        let points: Vec<[f64; 3]> = (0..4)
+            .map(|_| {
+                let q = ps[r.random_range(0..ps.len())].position;
+                [random.tau0, q[0] + r.random_range(-0.5..0.5) * random.h, q[1] + r.random_range(-0.5..0.5) * random.h]
+            })
+            .collect();
+        for k in [-320, -300, -260, -230, -100, 100, 230, 260, 270, 300, 320] {
+            let l = 2f64.powi(k);
+            let scaled = at_unit(l);
+            for p in &points {
+                let q = [p[0], p[1] * l, p[2] * l];
+                // Degrees of (value, ∂τ, ∂x, ∂y) per field s, s*, σ*, ṽ, γ (FIELD_NAMES 1..6);
+                // None where it is not homogeneous.
+                let (l2, l3) = (l.powi(-2), l.powi(-3));
+                let s_degrees = [Some(l2), None, Some(l3), Some(l3)];
+                let density = [Some(l2), Some(l3), Some(l3), Some(l3)];
+                let unitless = [Some(1.0), Some(1.0 / l), Some(1.0 / l), Some(1.0 / l)];
+                let degrees = [s_degrees, density, density, unitless, unitless];
+                let same = |a: &derivcheck::diff::FieldGradients, b: &derivcheck::diff::FieldGradients, what: &str| {
+                    for (f, deg) in (1..6).zip(degrees) {
+                        let (x, y) = (
+                            [a.values[f], a.grads[f][0], a.grads[f][1], a.grads[f][2]],
+                            [b.values[f], b.grads[f][0], b.grads[f][1], b.grads[f][2]],
+                        );
+                        for c in 0..4 {
+                            if let Some(d) = deg[c] {
+                                assert_eq!(y[c], x[c] * d, "{what}: {} part {c} at 2^{k}, {p:?}", FIELD_NAMES[f]);
+                            }
+                        }
+                    }
+                };
+                if let (Ok(a), Ok(b)) =
+                    (derivcheck::diff::dual::gradients(&base, *p), derivcheck::diff::dual::gradients(&scaled, q))
+                {
+                    same(&a, &b, "dual");
+                    dual_compared += 1;
+                }
+                if let Ok(a) = derivcheck::diff::analytic::gradients(&base, *p) {
+                    match derivcheck::diff::analytic::gradients(&scaled, q) {
+                        Ok(b) => {
+                            same(&a.result, &b.result, "analytic");
+                            analytic_compared += 1;
+                        }
+                        Err(e) => assert!(matches!(e, FieldError::NotFinite { .. }) && k.abs() > 230, "2^{k}: {e:?}"),
+                    }
+                }
+            }
+        }
+    }
+    // Every point of every scale on the dual path (outside the support is no point at all);
+    // on the analytic path, at least the scales up to 2^±230 (~1e±69) and 2^260 (~1e78).
+    assert!(dual_compared >= 6 * 4 * 11 * 3 / 4, "{dual_compared}");
+    assert!(analytic_compared >= 6 * 4 * 6 * 3 / 4, "{analytic_compared}");
+}

@@ -137,13 +137,16 @@ fn the_sampling_ranges_are_the_promised_ones() {
         assert!(p.velocity[0].hypot(p.velocity[1]) < 0.9);
         assert!((0.5..1.5).contains(&p.nu));
     }
-    // Directions are uniform: each quadrant of velocity directions holds about a quarter
-    // (500 draws: a quarter ± 4.5 standard deviations is 62 to 188).
-    let mut quadrants = [0; 4];
-    for p in &u.particles {
-        quadrants[usize::from(p.velocity[0] < 0.0) + 2 * usize::from(p.velocity[1] < 0.0)] += 1;
+    // Directions are uniform, of velocities and of positions about the centre: each quadrant
+    // holds about a quarter (500 draws: a quarter ± 4.5 standard deviations is 62 to 188).
+    for of in [|p: &derivcheck::model::Particle| p.velocity, |p: &derivcheck::model::Particle| p.position] {
+        let mut quadrants = [0; 4];
+        for p in &u.particles {
+            let d = of(p);
+            quadrants[usize::from(d[0] < 0.0) + 2 * usize::from(d[1] < 0.0)] += 1;
+        }
+        assert!(quadrants.iter().all(|q| (62..=188).contains(q)), "{quadrants:?}");
     }
-    assert!(quadrants.iter().all(|q| (62..=188).contains(q)), "{quadrants:?}");
 }
 
 /// Corrections are re-checked on fresh samples: scenes other than those they were found

@@ -199,12 +199,18 @@ fn unprinted_factors_are_offered_only_outside_tensor_identities() {
     };
     let scalar = described("s + \\gamma");
     assert!(["\\tau", "\\gamma"].iter().all(|f| scalar.iter().any(|d| d.ends_with(&format!("by {f}")))), "{scalar:?}");
+    // Only listed factors: s is printed but not in the notation's diagnosis list.
+    assert!(!scalar.iter().any(|d| d.ends_with("by s")), "{scalar:?}");
     // A field the line does not print is offered in the notation's spelling of that field.
     let scalar = described("s + \\tau");
     assert!(scalar.iter().any(|d| d.ends_with("by \\gamma")), "{scalar:?}");
     assert!(!scalar.iter().any(|d| d.ends_with("by T")), "{scalar:?}");
     let tensor = described("\\Delta^{\\mu}_{\\mu} + u^\\mu u_\\mu");
     assert!(!tensor.is_empty() && tensor.iter().all(|d| !d.contains(" by ")), "{tensor:?}");
+    // A listed factor a tensor identity does print (τ here) is offered there, and only it.
+    let tensor = described("\\tau u^\\mu u_\\mu + \\Delta^{\\mu}_{\\mu}");
+    let by: Vec<&String> = tensor.iter().filter(|d| d.contains(" by ")).collect();
+    assert!(!by.is_empty() && by.iter().all(|d| d.ends_with("by \\tau")), "{tensor:?}");
 }
 
 /// Each candidate edit of `src` (a side that is the whole text) that `keep` keeps, spliced

@@ -178,3 +178,21 @@ fn a_wide_sparse_scene_gets_a_small_grid() {
         }
     }
 }
+
+/// Sums over at most PLAIN_SUM_LIMIT particles (64) visit them in file order, with no cell
+/// list; one more particle and they go through one (README, *Speed and accuracy*). Seen in
+/// the order the scene's particles are visited: particles laid out right to left are in file
+/// order at the limit and in cell order (left first) past it.
+#[test]
+fn the_cell_list_starts_past_the_plain_sum_limit() {
+    use derivcheck::model::neighbours::PLAIN_SUM_LIMIT;
+    use derivcheck::model::{Conformal, Eos, Particle, Scene};
+    let scene = |n: usize| {
+        let ps = (0..n).map(|i| Particle::new([3.0 * (n - i) as f64, 0.0], [0.0; 2], 1.0)).collect();
+        Scene::new(1.3, 1.0, Eos::Conformal(Conformal { kappa: 2.5 }), ps).unwrap()
+    };
+    let file_order = |n: usize| (0..n).collect::<Vec<usize>>();
+    assert_eq!(scene(PLAIN_SUM_LIMIT).cell_order(), file_order(PLAIN_SUM_LIMIT));
+    let past = scene(PLAIN_SUM_LIMIT + 1).cell_order();
+    assert_eq!(past, file_order(PLAIN_SUM_LIMIT + 1).into_iter().rev().collect::<Vec<_>>());
+}

@@ -44,6 +44,10 @@ fn the_exact_isotherm_is_consistent_in_every_format() {
         .collect();
     let (f, e) = read(&forty, "fo40", None).unwrap();
     assert_eq!((f, e.len()), (Format::Ccake40, exact().len()));
+    // Forty columns without that line are no known layout (CCAKE writes it first).
+    let bare: String = forty.lines().skip(1).map(|l| format!("{l}\n")).collect();
+    let e = read(&bare, "fo40", None).unwrap_err().to_string();
+    assert!(e.contains("40 columns: not a known layout"), "{e}");
 }
 
 #[test]
