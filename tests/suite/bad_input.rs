@@ -644,8 +644,8 @@ fn fields_are_homogeneous_in_the_unit_of_length_across_f64s_range() {
             }
         }
     }
-    // Every point of every scale on the dual path (outside the support is no point at all);
-    // on the analytic path, at least the scales up to 2^±230 (~1e±69) and 2^260 (~1e78).
-    assert!(dual_compared >= 6 * 4 * 11 * 3 / 4, "{dual_compared}");
-    assert!(analytic_compared >= 6 * 4 * 6 * 3 / 4, "{analytic_compared}");
+    // Every point of every scale on the dual path; on the analytic path, every point of the
+    // scales up to 2^±230 (~1e±69) and of 2^260 (~1e78), where the old ∇W lost digits.
+    assert_eq!(dual_compared, 6 * 4 * 11);
+    assert!(analytic_compared >= 6 * 4 * 5, "{analytic_compared}");
 }
