@@ -206,14 +206,14 @@ pub fn fields_with<D: DualF64>(
 /// bits; but the quotient rule's square of the denominator then stays near 1, where for σ_i
 /// itself it underflows below ~1e-154 and overflows above ~1e154 — values a scene's units
 /// give (h = 1e70 puts σ_i near 1e-140 and its rate's term of ṽ at 1e-350).
-pub fn recip_scale(x: f64) -> f64 {
+fn recip_scale(x: f64) -> f64 {
     let e = x.abs().log2().floor().clamp(-1022.0, 1022.0);
     2f64.powi(-(e as i32))
 }
 
 /// a / b of duals as (a k)/(b k), k = `recip_scale(b)`: bit for bit a / b where that is
 /// representable, and the derivatives kept where b² is not.
-pub fn scaled_quotient<D: DualF64>(a: D, b: D) -> D {
+fn scaled_quotient<D: DualF64>(a: D, b: D) -> D {
     let k = recip_scale(b.re());
     (a * k) / (b * k)
 }
