@@ -53,28 +53,7 @@ fn node_mut<'a>(root: &'a mut Expr, path: &[usize]) -> &'a mut Expr {
 }
 
 fn child_mut(e: &mut Expr, k: usize) -> &mut Expr {
-    match &mut e.kind {
-        Kind::Sum(ts) => &mut ts[k].1,
-        Kind::Prod(fs) | Kind::Tuple(fs) => &mut fs[k],
-        Kind::Dot(a, b) | Kind::Frac(a, b) | Kind::Pow(a, b) | Kind::Underbrace(a, b) => {
-            if k == 0 {
-                a
-            } else {
-                b
-            }
-        }
-        Kind::ThermoDeriv { of, wrt } => {
-            if k == 0 {
-                of
-            } else {
-                wrt
-            }
-        }
-        Kind::Sqrt(a) | Kind::Abs(a) | Kind::Kernel(a) => a,
-        Kind::SphSum { body, .. } => body,
-        Kind::Grad { of, .. } | Kind::Deriv { of, .. } | Kind::At { of, .. } => of,
-        _ => unreachable!("a leaf has no children"),
-    }
+    e.children_mut().swap_remove(k)
 }
 
 /// Sums whose summands are edit sites: reached through products, sums, numerators, sum
@@ -88,7 +67,12 @@ fn sites(e: &Expr, path: &mut Path, out: &mut Vec<Path>) {
         }
         Kind::Prod(fs) | Kind::Tuple(fs) => (0..fs.len()).collect(),
         Kind::Frac(..) => vec![0],
-        Kind::SphSum { .. } | Kind::Deriv { .. } | Kind::Grad { .. } => vec![0],
+        Kind::SphSum { .. }
+        | Kind::Deriv { .. }
+        | Kind::Grad { .. }
+        | Kind::Partial { .. }
+        | Kind::Covariant { .. }
+        | Kind::Div { .. } => vec![0],
         Kind::Dot(..) => vec![0, 1],
         _ => vec![],
     };

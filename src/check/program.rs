@@ -5,7 +5,7 @@
 use crate::read::define;
 use crate::read::document::{Document, Side};
 use crate::read::manifest::Manifest;
-use crate::read::notation::{Notation, NoteKind};
+use crate::read::notation::{IndexRange, Notation, NoteKind, TensorKind};
 use crate::read::parse::{self, Binding, Context, Reading};
 use crate::read::symbols::{Definition, Entry, SubPattern, Symbols};
 use crate::read::{Expr, Kind, ReadError, Span};
@@ -117,6 +117,7 @@ impl Program {
         let mut equations = Vec::new();
         for (k, e) in doc.equations.iter().enumerate() {
             let mut c = compile(e, k, &doc, &notation, &symbols);
+            beyond_order(&mut c, &doc, &defs);
             if let Some(err) = redefined.remove(&k) {
                 c.error = Some(err);
                 c.chains.clear();
@@ -135,7 +136,12 @@ impl Program {
                         };
                         defs.insert(
                             key.clone(),
-                            Definition { symbol: entry.spelled(), params, bodies: vec![(None, p.expr)] },
+                            Definition {
+                                symbol: entry.spelled(),
+                                params,
+                                bodies: vec![(None, p.expr)],
+                                indices: entry.indices.clone(),
+                            },
                         );
                     }
                     Some(Err(err)) => entry.broken = Some(err.located(&doc.text)),
@@ -155,7 +161,12 @@ impl Program {
                 let key = format!("Eq. {id}");
                 defs.insert(
                     key,
-                    Definition { symbol: sym.clone(), params: Vec::new(), bodies: vec![(None, p.expr.clone())] },
+                    Definition {
+                        symbol: sym.clone(),
+                        params: Vec::new(),
+                        bodies: vec![(None, p.expr.clone())],
+                        indices: Vec::new(),
+                    },
                 );
             }
         }
@@ -218,6 +229,7 @@ fn text_entry(
         at: Some(at),
         span: Some(d.span),
         broken: None,
+        indices: d.indices.clone(),
     };
     let spelled = entry.spelled();
     if let Some(old) = syms.entries.iter().find(|x| x.base == entry.base && x.sub == entry.sub) {
@@ -400,6 +412,33 @@ fn index_conflicts(acc: &Reading, nt: &Notation) -> Option<ReadError> {
     None
 }
 
+/// A side that would need a third derivative is not read: the error names the operator
+/// (values carry derivatives up to second order).
+fn beyond_order(c: &mut Compiled, doc: &Document, defs: &BTreeMap<String, Definition>) {
+    let refuse = |side: &mut Result<Parsed, ReadError>| {
+        if let Ok(p) = side {
+            if let Some(at) = crate::eval::beyond_order(&p.expr, defs) {
+                *side = Err(ReadError::new(
+                    at,
+                    format!(
+                        "`{}` takes a third derivative: values carry derivatives up to second order",
+                        doc.source(at).trim()
+                    ),
+                ));
+            }
+        }
+    };
+    for ch in &mut c.chains {
+        if let Some(d) = &mut ch.definition {
+            refuse(d);
+        }
+        refuse(&mut ch.lhs);
+        for st in &mut ch.steps {
+            refuse(&mut st.2);
+        }
+    }
+}
+
 /// Every side read, each made of tensors and numbers only, and a tensor among them.
 fn is_tensor_identity(c: &Compiled) -> bool {
     let mut sides = Vec::new();
@@ -410,7 +449,12 @@ fn is_tensor_identity(c: &Compiled) -> bool {
     let (mut tensor, mut other) = (false, false);
     for side in sides {
         let Ok(p) = side else { return false };
-        p.expr.walk(&mut |n| match n.kind {
+        p.expr.walk(&mut |n| match &n.kind {
+            // Γ needs the metric's derivatives, a coordinate's name a field point: fields.
+            Kind::Tensor { kind: TensorKind::Christoffel, .. } => other = true,
+            Kind::Tensor { ranges, .. } if ranges.iter().flatten().any(|r| !matches!(r, IndexRange::Spacetime)) => {
+                other = true
+            }
             Kind::Tensor { .. } => tensor = true,
             // `\cdot` too: the tensor evaluator names it (the indices decide contractions).
             Kind::Num(_)

@@ -12,12 +12,15 @@
 pub mod index;
 pub mod num;
 pub mod sample;
+pub mod second;
+pub mod spacetime;
 pub mod tensor;
 pub mod thermo;
 
 pub use num::{Num, Val};
 pub use sample::Sample;
 
+use crate::read::expr::Function;
 use crate::read::symbols::Definition;
 use crate::read::{Expr, Kind, Span, expr::ParticleQ};
 use std::collections::BTreeMap;
@@ -62,6 +65,10 @@ pub struct Env<'a> {
     /// not through a sum.
     vars: Vec<(usize, usize, bool)>,
     def_depth: usize,
+    /// The order of derivatives the values carry: 1, or 2 for an expression that takes a
+    /// second derivative (chosen from the tree; `at_order` fixes it for a pair of sides).
+    order: Option<u8>,
+    current: u8,
 }
 
 /// The derivative parts of a value that are not the quantity's derivatives (a field at
@@ -71,6 +78,7 @@ fn inexact(v: Val) -> Val {
     match v {
         Val::S(a) => Val::S(off(a)),
         Val::V([a, b]) => Val::V([off(a), off(b)]),
+        Val::T(t) => Val::T(t.map(|n| off(*n))),
     }
 }
 
@@ -84,7 +92,18 @@ impl<'a> Env<'a> {
             .enumerate()
             .map(|(k, &(v, i))| (v, i, k == 0 && sample.point_particle == Some(i)))
             .collect();
-        Env { sample, defs, particle_gradient, vars, def_depth: 0 }
+        Env { sample, defs, particle_gradient, vars, def_depth: 0, order: None, current: 1 }
+    }
+
+    /// Evaluations at this derivative order (the larger of two sides' depths, so that both
+    /// sides of a line carry the same values).
+    pub fn at_order(mut self, order: u8) -> Self {
+        self.order = Some(order.clamp(1, num::MAX_ORDER));
+        self
+    }
+
+    fn metric(&self) -> spacetime::Metric {
+        spacetime::Metric::milne(&Num::variable(self.sample.point[0], 0))
     }
 
     /// Whether `var` is bound as the particle the sample's point sits on (not through a sum).
@@ -105,6 +124,52 @@ impl<'a> Env<'a> {
             .ok_or_else(|| unsupported(span, "a particle quantity outside its sum"))
     }
 
+    /// In an equation about particle a, a derivative of another particle's density is
+    /// refused (the notation decides neither reading).
+    fn point_gradient_allowed(&self, of: &Expr, span: Span) -> Result<(), EvalError> {
+        if self.sample.point_particle.is_some() && self.densities_of_others(of) {
+            return Err(unsupported(span, AMBIGUOUS_GRADIENT));
+        }
+        Ok(())
+    }
+
+    /// A tensor the text defines, at its use: the right side's value (free indices as the
+    /// left side prints them) renamed to the use's indices, each moved through the metric
+    /// to the use's position, components selected and repeated names traced.
+    fn defined_tensor(
+        &self,
+        v: Val,
+        def_indices: &[crate::read::expr::FieldIndex],
+        use_indices: &[crate::read::expr::FieldIndex],
+        symbol: &str,
+        span: Span,
+    ) -> Result<Val, EvalError> {
+        let want: Vec<index::Index> = def_indices.iter().map(|i| (i.name.clone(), i.up)).collect();
+        let t = match v {
+            Val::T(t) if index::index_set(&t.idx) == index::index_set(&want) => t,
+            other => {
+                return Err(shape(
+                    span,
+                    format!(
+                        "`{symbol}`: its definition's right side is a {}, its left side has free indices {{{}}}",
+                        other.described(),
+                        index::index_set(&want).join(" ")
+                    ),
+                ));
+            }
+        };
+        let g = self.metric();
+        let names = spacetime::working(use_indices);
+        let mut t = t.permuted(&want);
+        for (k, (_, up)) in names.iter().enumerate() {
+            if t.idx[k].1 != *up {
+                t = t.moved(k, *up, if *up { &g.up } else { &g.down });
+            }
+        }
+        t.idx = names.clone();
+        spacetime::finish(t, use_indices, &names, span)
+    }
+
     /// Whether `e` names the density of a particle other than the one the point sits on
     /// (a sum's particle, or another particle index).
     fn densities_of_others(&self, e: &Expr) -> bool {
@@ -121,6 +186,7 @@ impl<'a> Env<'a> {
     }
 
     pub fn eval(&mut self, e: &Expr) -> Result<Val, EvalError> {
+        self.current = self.order.unwrap_or_else(|| derivative_depth(e, self.defs).clamp(1, num::MAX_ORDER as usize) as u8);
         let v = self.eval_inner(e)?;
         if !v.is_finite() {
             return Err(EvalError::Undefined {
@@ -135,11 +201,11 @@ impl<'a> Env<'a> {
         Ok(match &e.kind {
             Kind::Num(x) => Val::S(Num::constant(*x)),
             Kind::Coord(k) => Val::S(Num::variable(s.point[*k], *k)),
-            Kind::Field(k) => Val::S(s.field(*k)),
+            Kind::Field(k) => Val::S(s.field_at(*k, self.current).map_err(|m| EvalError::Undefined { message: m })?),
             Kind::Point => Val::V([Num::variable(s.point[1], 1), Num::variable(s.point[2], 2)]),
             Kind::Particle(q, var) => {
                 let (i, here) = self.binding(*var, e.span)?;
-                let p = s.particle(i);
+                let p = s.particle_at(i, self.current).map_err(|m| EvalError::Undefined { message: m })?;
                 match q {
                     ParticleQ::Nu => Val::S(Num::constant(p.nu)),
                     // The particle the point sits on: its density is σ* there (to first order;
@@ -166,6 +232,8 @@ impl<'a> Env<'a> {
                     particle_gradient: false,
                     vars: Vec::new(),
                     def_depth: self.def_depth,
+                    order: Some(1),
+                    current: 1,
                 };
                 inexact(env.eval_inner(of)?)
             }
@@ -178,7 +246,7 @@ impl<'a> Env<'a> {
                     ));
                 }
             },
-            Kind::Def { symbol, key, args } => {
+            Kind::Def { symbol, key, args, indices } => {
                 let Some(def) = self.defs.get(key) else {
                     return Err(unsupported(
                         e.span,
@@ -207,7 +275,12 @@ impl<'a> Env<'a> {
                 let v = self.eval_inner(body);
                 self.vars = saved;
                 self.def_depth -= 1;
-                v?
+                let v = v?;
+                if def.indices.is_empty() {
+                    v
+                } else {
+                    self.defined_tensor(v, &def.indices, indices, symbol, e.span)?
+                }
             }
             Kind::Sum(ts) => {
                 let mut acc: Option<Val> = None;
@@ -222,9 +295,13 @@ impl<'a> Env<'a> {
                 acc.expect("a sum has a term")
             }
             Kind::Prod(fs) => {
-                let mut acc = self.eval_inner(&fs[0])?;
-                for f in &fs[1..] {
-                    let v = self.eval_inner(f)?;
+                let vals = fs.iter().map(|f| self.eval_inner(f)).collect::<Result<Vec<_>, _>>()?;
+                if vals.iter().any(|v| matches!(v, Val::T(_))) {
+                    return contracted(vals, fs, e.span);
+                }
+                let mut it = vals.into_iter().zip(fs);
+                let mut acc = it.next().expect("a product has a factor").0;
+                for (v, f) in it {
                     acc = acc.mul(&v).map_err(|m| shape(f.span, m))?;
                 }
                 acc
@@ -280,6 +357,7 @@ impl<'a> Env<'a> {
             Kind::Abs(a) => match self.eval_inner(a)? {
                 Val::S(x) => Val::S(x.abs().ok_or_else(|| kink(s))?),
                 Val::V(v) => Val::S(Num::norm(&v).ok_or_else(|| kink(s))?),
+                Val::T(_) => return Err(shape(a.span, "the absolute value of an expression with free indices")),
             },
             Kind::Tuple(items) => {
                 if items.len() != 2 {
@@ -320,6 +398,7 @@ impl<'a> Env<'a> {
                 let d2 = match self.eval_inner(inner)? {
                     Val::S(x) => x.mul(&x),
                     Val::V(v) => v[0].mul(&v[0]).add(&v[1].mul(&v[1])),
+                    Val::T(_) => return Err(shape(inner.span, "a kernel of an expression with free indices")),
                 };
                 Val::S(s.kernel_of_d2(&d2))
             }
@@ -363,6 +442,7 @@ impl<'a> Env<'a> {
                 match x {
                     Val::S(n) => Val::S(d(&n)),
                     Val::V(v) => Val::V([d(&v[0]), d(&v[1])]),
+                    Val::T(t) => Val::T(t.map(d)),
                 }
             }
             Kind::EosDeriv => Val::S(s.eos_derivative()),
@@ -372,16 +452,107 @@ impl<'a> Env<'a> {
                 Val::S(g)
             }
             Kind::Underbrace(a, _) => self.eval_inner(a)?,
-            Kind::Tensor { .. } => return Err(unsupported(e.span, "a tensor in an SPH expression")),
+            Kind::Tensor { symbol, indices, ranges, kind } => {
+                spacetime::symbol(*kind, symbol, indices, ranges, &self.metric(), e.span)?
+            }
+            Kind::MetricDet { .. } => Val::S(self.metric().determinant()),
+            Kind::Partial { of, index } | Kind::Covariant { of, index, .. } => {
+                self.point_gradient_allowed(of, e.span)?;
+                let x = self.eval_inner(of)?;
+                let work = spacetime::working(std::slice::from_ref(index));
+                let g = self.metric();
+                let t = match &e.kind {
+                    Kind::Partial { .. } => spacetime::partial(x, &work[0].0, e.span)?,
+                    _ => spacetime::covariant(x, &work[0].0, &g, e.span)?,
+                };
+                let t = if index.up { spacetime::raise_first(t, &g) } else { t };
+                spacetime::finish(t, std::slice::from_ref(index), &work, e.span)?
+            }
+            Kind::Div { of, in_sum } => {
+                self.point_gradient_allowed(of, e.span)?;
+                let Val::V([a, b]) = self.eval_inner(of)? else {
+                    return Err(shape(of.span, "`\\nabla \\cdot` of an expression that is not a 2-vector"));
+                };
+                if !(a.exact() && b.exact()) {
+                    return Err(unsupported(e.span, NOT_DIFFERENTIABLE));
+                }
+                let div = a.part(1).add(&b.part(2));
+                Val::S(if *in_sum && self.particle_gradient { div.neg() } else { div })
+            }
+            Kind::Func { f, name, arg } => {
+                let Val::S(x) = self.eval_inner(arg)? else {
+                    return Err(shape(arg.span, format!("`{name}` of a value that is not a scalar")));
+                };
+                Val::S(match f {
+                    Function::Exp => x.exp(),
+                    Function::Ln => x.ln().ok_or_else(|| EvalError::Undefined {
+                        message: format!("the logarithm of a number that is not positive ({})", s.describe()),
+                    })?,
+                    Function::Kernel => unreachable!("the kernel is Kind::Kernel"),
+                })
+            }
         })
     }
+}
+
+/// A product with a tensor among its factors: contracted by the indices (Einstein's
+/// convention); a 2-vector among them has no index to contract.
+fn contracted(vals: Vec<Val>, fs: &[Expr], span: Span) -> Result<Val, EvalError> {
+    let mut factors = Vec::with_capacity(vals.len());
+    for (v, f) in vals.into_iter().zip(fs) {
+        factors.push(match v {
+            Val::S(n) => index::Indexed::scalar(n),
+            Val::T(t) => t,
+            Val::V(_) => {
+                return Err(shape(f.span, "a 2-vector times a tensor: write the vector's components in index notation"));
+            }
+        });
+    }
+    let spans: Vec<Span> = fs.iter().map(|f| f.span).collect();
+    Ok(index::Indexed::product(factors, &spans, span)?.into())
+}
+
+/// How many derivatives deep an expression is (definitions included): the order its values
+/// must carry. A derivative along the EOS counts one (its values are carried to first order).
+pub fn derivative_depth(e: &Expr, defs: &BTreeMap<String, Definition>) -> usize {
+    derivative_depth_in(e, defs, 0)
+}
+
+fn derivative_depth_in(e: &Expr, defs: &BTreeMap<String, Definition>, guard: usize) -> usize {
+    let inner = |x: &Expr| derivative_depth_in(x, defs, guard);
+    match &e.kind {
+        Kind::Grad { of, .. } | Kind::Deriv { of, .. } | Kind::Partial { of, .. } | Kind::Covariant { of, .. } | Kind::Div { of, .. } => {
+            1 + inner(of)
+        }
+        Kind::EosDeriv | Kind::ThermoDeriv { .. } => 1,
+        Kind::Def { key, .. } if guard < 8 => defs
+            .get(key)
+            .map_or(0, |d| d.bodies.iter().map(|(_, b)| derivative_depth_in(b, defs, guard + 1)).max().unwrap_or(0)),
+        _ => e.children().into_iter().map(inner).max().unwrap_or(0),
+    }
+}
+
+/// The operator that would take a third derivative (values carry derivatives to second
+/// order): the innermost derivative whose depth passes `num::MAX_ORDER`, or, where that lies
+/// inside a definition, the definition's use.
+pub fn beyond_order(e: &Expr, defs: &BTreeMap<String, Definition>) -> Option<Span> {
+    let mut found = None;
+    e.walk(&mut |n| {
+        if found.is_none() && derivative_depth(n, defs) > num::MAX_ORDER as usize {
+            let deeper = n.children().into_iter().any(|c| derivative_depth(c, defs) > num::MAX_ORDER as usize);
+            if !deeper {
+                found = Some(n.span);
+            }
+        }
+    });
+    found
 }
 
 /// ∇_a of another particle's density: two readings, and the notation decides neither.
 const AMBIGUOUS_GRADIENT: &str = "∇ of another particle's density σ_b in an equation about particle a: the SPH derivative ∂σ_b/∂r_a (= ν_a ∇_a W_ab) or the field-point gradient (0, as a sum over i reads σ_i)? The notation decides neither: write the terms out";
 
 /// Why a value's derivative parts are not its derivatives.
-const NOT_DIFFERENTIABLE: &str = "a derivative of a derivative, or of a quantity at another particle's position: the evaluator differentiates once, at the field point";
+const NOT_DIFFERENTIABLE: &str = "a third derivative, or a derivative of a quantity at another particle's position: values carry derivatives up to second order, at the field point";
 
 fn kink(s: &Sample) -> EvalError {
     EvalError::Undefined { message: format!("|…| of zero with a nonzero derivative (a kink) at {}", s.describe()) }

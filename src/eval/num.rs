@@ -230,11 +230,31 @@ impl Num {
     }
 }
 
-/// A scalar or a spatial 2-vector (x, y).
-#[derive(Clone, Copy, Debug, PartialEq)]
+impl super::index::Component for Num {
+    fn zero() -> Self {
+        Num::constant(0.0)
+    }
+    fn add(&self, o: &Self) -> Self {
+        Num::add(self, o)
+    }
+    fn mul(&self, o: &Self) -> Self {
+        Num::mul(self, o)
+    }
+    fn neg(&self) -> Self {
+        Num::neg(self)
+    }
+}
+
+/// A tensor on the fields: a `Num` per component, over its free indices.
+pub type FieldTensor = super::index::Indexed<Num>;
+
+/// A scalar, a spatial 2-vector (x, y), or a tensor with free indices (index notation on
+/// the fields; a tensor with no free index is a scalar).
+#[derive(Clone, Debug, PartialEq)]
 pub enum Val {
     S(Num),
     V([Num; 2]),
+    T(FieldTensor),
 }
 
 impl From<Num> for Val {
@@ -243,30 +263,61 @@ impl From<Num> for Val {
     }
 }
 
+impl From<FieldTensor> for Val {
+    /// A tensor with no free index is the scalar it is.
+    fn from(t: FieldTensor) -> Val {
+        if t.rank() == 0 { Val::S(t.c[0]) } else { Val::T(t) }
+    }
+}
+
+fn free_indices(t: &FieldTensor) -> String {
+    super::index::index_set(&t.idx).join(" ")
+}
+
 impl Val {
     pub fn shape_name(&self) -> &'static str {
         match self {
             Val::S(_) => "scalar",
             Val::V(_) => "vector",
+            Val::T(_) => "tensor",
+        }
+    }
+    /// The shape in words, with a tensor's free indices.
+    pub fn described(&self) -> String {
+        match self {
+            Val::T(t) => format!("tensor with free indices {{{}}}", free_indices(t)),
+            other => other.shape_name().to_string(),
         }
     }
     pub fn neg(&self) -> Val {
         match self {
             Val::S(a) => Val::S(a.neg()),
             Val::V(v) => Val::V([v[0].neg(), v[1].neg()]),
+            Val::T(t) => Val::T(t.negated()),
         }
     }
     pub fn add(&self, o: &Val) -> Result<Val, String> {
         match (self, o) {
             (Val::S(a), Val::S(b)) => Ok(Val::S(a.add(b))),
             (Val::V(a), Val::V(b)) => Ok(Val::V([a[0].add(&b[0]), a[1].add(&b[1])])),
-            _ => Err(format!("a {} added to a {}", o.shape_name(), self.shape_name())),
+            (Val::T(a), Val::T(b)) => {
+                a.plus(b, false, Default::default()).map(Val::from).map_err(|e| e.message().to_string())
+            }
+            _ => Err(format!("a {} added to a {}", o.described(), self.described())),
         }
     }
+    /// The product of two values; tensors are contracted by their indices.
     pub fn mul(&self, o: &Val) -> Result<Val, String> {
         match (self, o) {
             (Val::S(a), Val::S(b)) => Ok(Val::S(a.mul(b))),
             (Val::S(a), Val::V(v)) | (Val::V(v), Val::S(a)) => Ok(Val::V([v[0].mul(a), v[1].mul(a)])),
+            (Val::S(a), Val::T(t)) | (Val::T(t), Val::S(a)) => Ok(Val::T(t.map(|x| x.mul(a)))),
+            (Val::T(a), Val::T(b)) => {
+                a.times(b, Default::default()).map(Val::from).map_err(|e| e.message().to_string())
+            }
+            (Val::V(_), Val::T(_)) | (Val::T(_), Val::V(_)) => {
+                Err("a 2-vector times a tensor: write the vector's components in index notation".into())
+            }
             _ => Err("two vectors side by side: a product of vectors needs `\\cdot`".into()),
         }
     }
@@ -274,12 +325,14 @@ impl Val {
         match self {
             Val::S(a) => Val::S(a.mul(k)),
             Val::V(v) => Val::V([v[0].mul(k), v[1].mul(k)]),
+            Val::T(t) => Val::T(t.map(|x| x.mul(k))),
         }
     }
     pub fn components(&self) -> Vec<&Num> {
         match self {
             Val::S(a) => vec![a],
             Val::V(v) => v.iter().collect(),
+            Val::T(t) => t.c.iter().collect(),
         }
     }
     pub fn is_finite(&self) -> bool {
@@ -287,13 +340,40 @@ impl Val {
     }
 }
 
+/// The component of a tensor residual that is worst, named by its indices' values
+/// (`\mu = \tau, \nu = \eta`).
+pub fn worst_component(a: &Val, b: &Val) -> Option<String> {
+    let (Val::T(p), Val::T(q)) = (a, b) else { return None };
+    let q = (super::index::index_set(&p.idx) == super::index::index_set(&q.idx)).then(|| q.permuted(&p.idx))?;
+    let mut worst = (0.0f64, None);
+    for (k, (x, y)) in p.c.iter().zip(&q.c).enumerate() {
+        let diff = (x.v - y.v).abs();
+        let scale = x.sv + y.sv;
+        let r = if diff == 0.0 { 0.0 } else if scale > 0.0 { diff / scale } else { f64::MAX };
+        if r > worst.0 {
+            worst = (r, Some(k));
+        }
+    }
+    let k = worst.1?;
+    let mut at = vec![0; p.rank()];
+    super::index::unflatten(k, &mut at);
+    const NAMES: [&str; 4] = ["\\tau", "x", "y", "\\eta"];
+    Some(p.idx.iter().zip(&at).map(|((n, _), c)| format!("{n} = {}", NAMES[*c])).collect::<Vec<_>>().join(", "))
+}
+
 /// |a − b| relative to the rounding scales of both, the largest over components; Err when
-/// the shapes differ.
+/// the shapes (or a tensor's free indices) differ.
 pub fn relative_residual(a: &Val, b: &Val) -> Result<f64, String> {
-    let (x, y) = match (a, b) {
+    let (x, y): (Vec<Num>, Vec<Num>) = match (a, b) {
         (Val::S(p), Val::S(q)) => (vec![*p], vec![*q]),
         (Val::V(p), Val::V(q)) => (p.to_vec(), q.to_vec()),
-        _ => return Err(format!("a {} set equal to a {}", b.shape_name(), a.shape_name())),
+        (Val::T(p), Val::T(q)) => {
+            if super::index::index_set(&p.idx) != super::index::index_set(&q.idx) {
+                return Err(format!("a {} set equal to a {}", b.described(), a.described()));
+            }
+            (p.c.clone(), q.permuted(&p.idx).c)
+        }
+        _ => return Err(format!("a {} set equal to a {}", b.described(), a.described())),
     };
     let mut worst = 0.0f64;
     for (p, q) in x.iter().zip(&y) {

@@ -36,6 +36,17 @@ pub struct Sample {
     pub point_particle: Option<usize>,
     /// Samples at other particles' positions (for T_b), made when first asked for.
     elsewhere: Arc<std::sync::Mutex<Vec<(usize, Result<Arc<Sample>, String>)>>>,
+    /// The fields and the support's particle quantities to second order, made when an
+    /// expression first takes a second derivative here.
+    second: Arc<std::sync::OnceLock<Result<SecondOrder, String>>>,
+    /// The fields are an exact solution's (`with_fields`), given to first order only.
+    given_fields: bool,
+}
+
+#[derive(Clone, Debug)]
+struct SecondOrder {
+    fields: [Num; 6],
+    particles: Vec<(usize, ParticleVals)>,
 }
 
 fn tau_num(v: f64, rate: f64, sv: f64, srate: f64) -> Num {
@@ -69,13 +80,15 @@ impl Sample {
             assignment: Vec::new(),
             point_particle: None,
             elsewhere: Arc::default(),
+            second: Arc::default(),
+            given_fields: false,
         })
     }
 
     /// The same sample with other field values and derivatives (an exact solution's), so
     /// that an expression of the fields alone is evaluated on those.
     pub fn with_fields(&self, fields: FieldGradients) -> Sample {
-        Sample { fields, rounding: [[0.0; 3]; 6], ..self.clone() }
+        Sample { fields, rounding: [[0.0; 3]; 6], given_fields: true, second: Arc::default(), ..self.clone() }
     }
 
     /// The sample at particle a's position r_a(τ), for an equation about every particle,
@@ -129,6 +142,43 @@ impl Sample {
             Ok(k) => self.cached[k],
             Err(_) => particle_vals(&self.scene, i, self.point[0]),
         }
+    }
+
+    fn second_order(&self) -> Result<&SecondOrder, String> {
+        if self.given_fields {
+            return Err("second derivatives of given fields (an exact solution's) are not carried".into());
+        }
+        self.second
+            .get_or_init(|| {
+                let tau = self.point[0];
+                let particles: Vec<(usize, ParticleVals)> =
+                    self.support.iter().map(|&i| (i, super::second::particle(&self.scene, i, tau))).collect();
+                let fields = super::second::fields(&self.scene, self.point, &particles)?;
+                Ok(SecondOrder { fields, particles })
+            })
+            .as_ref()
+            .map_err(Clone::clone)
+    }
+
+    /// Field k carried to `order` (1: the dual path with the analytic path's rounding
+    /// scales; 2: `second`).
+    pub fn field_at(&self, k: usize, order: u8) -> Result<Num, String> {
+        if order < 2 {
+            return Ok(self.field(k));
+        }
+        Ok(self.second_order()?.fields[k])
+    }
+
+    /// Particle i's quantities carried to `order`.
+    pub fn particle_at(&self, i: usize, order: u8) -> Result<ParticleVals, String> {
+        if order < 2 {
+            return Ok(self.particle(i));
+        }
+        let second = self.second_order()?;
+        Ok(match second.particles.binary_search_by_key(&i, |(k, _)| *k) {
+            Ok(k) => second.particles[k].1,
+            Err(_) => super::second::particle(&self.scene, i, self.point[0]),
+        })
     }
 
     /// Field k at the point with its derivatives (dual path) and their rounding scales.

@@ -148,7 +148,7 @@ impl TensorEnv<'_> {
     fn eval_inner(&self, e: &Expr, depth: usize) -> Result<Tensor, EvalError> {
         Ok(match &e.kind {
             Kind::Num(x) => Tensor::number(*x, x.abs()),
-            Kind::Tensor { symbol, indices } => self.symbol(symbol, indices, e.span, depth)?,
+            Kind::Tensor { symbol, indices, .. } => self.symbol(symbol, indices, e.span, depth)?,
             Kind::Sum(ts) => {
                 let mut acc: Option<Tensor> = None;
                 for (neg, t) in ts {
@@ -220,6 +220,9 @@ impl TensorEnv<'_> {
                         _ => f64::from(u8::from(at[0] == at[1])),
                     })
                 })
+            }
+            Some(TensorKind::Kronecker) => {
+                Tensor::from_fn(indices.to_vec(), |at| Tensor::exact(f64::from(u8::from(at[0] == at[1]))))
             }
             Some(TensorKind::Velocity) => {
                 let low = !indices[0].1;

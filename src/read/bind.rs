@@ -4,7 +4,7 @@
 //! a field's arguments, the kernel's free index (rule `free-index-in-sum`), a time argument.
 //! The grammar that calls these is `parse`.
 
-use super::expr::{Expr, Kind, ParticleQ};
+use super::expr::{Expr, Function, Kind, ParticleQ};
 use super::lex::Tok;
 use super::parse::{PENDING, Parser, Pres};
 use super::symbols::{Entry, SubPattern, split_indices};
@@ -141,7 +141,8 @@ impl<'a> Parser<'a> {
     /// power, c_s^2).
     pub(super) fn bind_symbol(&mut self, pres: &Pres) -> Result<(Expr, bool), ReadError> {
         let text = self.text(pres.span).to_string();
-        if let Some(indices) = &pres.indices {
+        // A tensor the text defines (V^\mu \equiv …) is bound as a definition, below.
+        if let Some(indices) = pres.indices.as_ref().filter(|_| self.nt.tensors.contains_key(&pres.key)) {
             let ranks = self.nt.tensor_ranks(&pres.key);
             if !ranks.contains(&indices.len()) {
                 return Err(ReadError::new(
@@ -165,7 +166,17 @@ impl<'a> Parser<'a> {
                         .join(" ")
                 ),
             );
-            let e = Expr::new(Kind::Tensor { symbol: pres.key.clone(), indices: indices.clone() }, pres.span);
+            if indices.is_empty() {
+                // A bare metric symbol: its determinant (√−g).
+                self.bind(pres.span, format!("the determinant of the metric {}", pres.key));
+                return Ok((Expr::new(Kind::MetricDet { symbol: pres.key.clone() }, pres.span), false));
+            }
+            let ranges = indices.iter().map(|(n, _)| self.nt.index_notation.range(n)).collect();
+            let kind = self.nt.tensors[&pres.key].kind;
+            let e = Expr::new(
+                Kind::Tensor { symbol: pres.key.clone(), indices: indices.clone(), ranges, kind },
+                pres.span,
+            );
             return Ok((e, false));
         }
         if let Some(inner) = pres.key.strip_prefix("\\dot{").and_then(|k| k.strip_suffix('}')) {
@@ -229,13 +240,16 @@ impl<'a> Parser<'a> {
             self.bind(pres.span, format!("defined by Eq. {eq}"));
             self.used_definition(&text, &format!("Eq. {eq}"));
             let e = Expr::new(
-                Kind::Def { symbol: pres.key.clone(), key: format!("Eq. {eq}"), args: Vec::new() },
+                Kind::Def { symbol: pres.key.clone(), key: format!("Eq. {eq}"), args: Vec::new(), indices: Vec::new() },
                 pres.span,
             );
             return Ok((e, false));
         }
         if let Some(bound) = self.bind_defined(pres)? {
             return Ok(bound);
+        }
+        if let Some(f @ (Function::Ln | Function::Exp)) = self.nt.functions.get(&pres.key).copied() {
+            return self.elementary(pres, f).map(|e| (e, false));
         }
         if self.nt.functions.contains_key(&pres.key) {
             if pres.sub.is_some() || pres.power.is_some() {
@@ -258,6 +272,23 @@ impl<'a> Parser<'a> {
             return Ok((Expr::new(Kind::Kernel(Box::new(arg)), span), false));
         }
         Err(ReadError::new(pres.span, format!("unbound symbol `{text}`: the notation does not declare `{}`", pres.key)))
+    }
+
+    /// `\ln X`, `\exp(X)`: the function of a bracketed argument, or of the next factor.
+    fn elementary(&mut self, pres: &Pres, f: Function) -> Result<Expr, ReadError> {
+        if pres.sub.is_some() || pres.power.is_some() {
+            return Err(ReadError::new(
+                pres.span,
+                format!("`{}` with a script: write the power after its argument, (\\ln x)^2", pres.key),
+            ));
+        }
+        if self.at_terminator() || self.is_cmd("cdot") {
+            return Err(ReadError::new(pres.span, format!("the function `{}` needs an argument", pres.key)));
+        }
+        let arg = if self.is(&Tok::LParen) || self.is_cmd("left") { self.group(self.is_cmd("left"))? } else { self.factor()? };
+        let span = pres.span.join(arg.span);
+        self.bind(pres.span, format!("the function {}", pres.key));
+        Ok(Expr::new(Kind::Func { f, name: pres.key.clone(), arg: Box::new(arg) }, span))
     }
 
     /// A subscript naming a particle: a sum's index, or a particle index the notation declares
@@ -313,7 +344,8 @@ impl<'a> Parser<'a> {
         if candidates.is_empty() {
             return Ok(None);
         }
-        let fits = |e: &Entry| match (&e.sub, &sub) {
+        let tensor_use = pres.indices.is_some();
+        let fits = |e: &Entry| (!e.indices.is_empty()) == tensor_use && match (&e.sub, &sub) {
             (SubPattern::Plain, None) => true,
             (SubPattern::Plain, Some((s, _))) => {
                 self.point.contains(s) || self.nt.indices.particle.contains(s) || self.lookup_var(s).is_some()
@@ -375,8 +407,26 @@ impl<'a> Parser<'a> {
         }
         self.rule("definition");
         self.used_definition(&text, &entry.origin);
+        let indices = match &pres.indices {
+            None => Vec::new(),
+            Some(ix) => {
+                if ix.len() != entry.indices.len() {
+                    return Err(ReadError::new(
+                        pres.span,
+                        format!("`{text}` has {} indices; it is defined as `{}`", ix.len(), entry.spelled()),
+                    ));
+                }
+                ix.iter()
+                    .map(|(name, up)| super::expr::FieldIndex {
+                        name: name.clone(),
+                        up: *up,
+                        range: self.nt.index_notation.range(name).expect("read as a declared index"),
+                    })
+                    .collect()
+            }
+        };
         let mut e = Expr::new(
-            Kind::Def { symbol: pres.key.clone() + &literal_sub(&entry), key: entry.key.clone(), args },
+            Kind::Def { symbol: pres.key.clone() + &literal_sub(&entry), key: entry.key.clone(), args, indices },
             pres.span,
         );
         self.bind(pres.span, format!("defined by {}", entry.origin));

@@ -106,6 +106,7 @@ pub fn notation_symbols(
             at: None,
             span: None,
             broken: None,
+            indices: dd.indices.clone(),
         };
         let spelled = entry.spelled();
         entry.key = format!("notation: {spelled}");
@@ -130,7 +131,7 @@ pub fn notation_symbols(
             }
             Some(_) => return Err(format!("`{}`: `{spelled}` is defined twice in the notation", d.latex)),
             None => {
-                defs.insert(entry.key.clone(), Definition { symbol: spelled, params, bodies: vec![(kind, rhs)] });
+                defs.insert(entry.key.clone(), Definition { symbol: spelled, params, bodies: vec![(kind, rhs)], indices: dd.indices.clone() });
                 syms.entries.push(entry);
             }
         }

@@ -2,6 +2,7 @@
 //! transparent (a bracket only groups); every node keeps the span of its printed text.
 
 use super::Span;
+pub use super::notation::{Function, IndexRange, TensorKind};
 
 /// A quantity of particle i inside an SPH sum (docs/conventions.md, "The scene model").
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -57,6 +58,21 @@ pub const FIELD_LATEX: [(&str, &str); 6] = [
 
 pub const COORD_LATEX: [&str; 3] = [r"\tau", "x", "y"];
 
+/// An index of index notation on the fields: its printed name, whether it is upper, and
+/// what it ranges over (the notation's `index_notation`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct FieldIndex {
+    pub name: String,
+    pub up: bool,
+    pub range: IndexRange,
+}
+
+impl FieldIndex {
+    pub fn script(&self) -> String {
+        format!("{}{{{}}}", if self.up { "^" } else { "_" }, self.name)
+    }
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub enum Kind {
     Num(f64),
@@ -86,6 +102,8 @@ pub enum Kind {
         symbol: String,
         key: String,
         args: Vec<(usize, usize)>,
+        /// A tensor the text defines (V^μ ≡ ∂^μ T): the use's indices.
+        indices: Vec<FieldIndex>,
     },
     /// A signed sum: (negative?, summand).
     Sum(Vec<(bool, Expr)>),
@@ -130,10 +148,41 @@ pub enum Kind {
     },
     /// \underbrace{X}_{=k}: X, with the side claim X = k.
     Underbrace(Box<Expr>, Box<Expr>),
-    /// A tensor the notation declares, with its indices in printed order (name, upper?).
+    /// A tensor the notation declares, with its indices in printed order (name, upper?), and
+    /// each index's range on the fields (None: a name index notation on the fields does not
+    /// declare, read only in a tensor identity).
     Tensor {
         symbol: String,
         indices: Vec<(String, bool)>,
+        ranges: Vec<Option<IndexRange>>,
+        kind: TensorKind,
+    },
+    /// ∂_μ X (∂^μ X): the covector (vector) of X's derivatives in (τ, x, y, η); X may carry
+    /// indices of its own, after μ.
+    Partial {
+        of: Box<Expr>,
+        index: FieldIndex,
+    },
+    /// D_μ X: the covariant derivative, with one Christoffel term per index of X.
+    Covariant {
+        of: Box<Expr>,
+        index: FieldIndex,
+        op: String,
+    },
+    /// A bare metric symbol: the determinant of the metric (−τ² for Milne's).
+    MetricDet {
+        symbol: String,
+    },
+    /// ∇ · X, the divergence of a 2-vector expression in the plane; `in_sum` as for ∇.
+    Div {
+        of: Box<Expr>,
+        in_sum: bool,
+    },
+    /// ln X or e^X, as the notation names them.
+    Func {
+        f: Function,
+        name: String,
+        arg: Box<Expr>,
     },
 }
 
@@ -158,6 +207,24 @@ impl Expr {
             Kind::Sqrt(a) | Kind::Abs(a) | Kind::Kernel(a) => vec![a],
             Kind::SphSum { body, .. } => vec![body],
             Kind::Grad { of, .. } | Kind::Deriv { of, .. } | Kind::At { of, .. } => vec![of],
+            Kind::Partial { of, .. } | Kind::Covariant { of, .. } | Kind::Div { of, .. } => vec![of],
+            Kind::Func { arg, .. } => vec![arg],
+            _ => vec![],
+        }
+    }
+
+    /// `children`, mutable: the same children in the same order.
+    pub fn children_mut(&mut self) -> Vec<&mut Expr> {
+        match &mut self.kind {
+            Kind::Sum(ts) => ts.iter_mut().map(|(_, t)| t).collect(),
+            Kind::Prod(fs) | Kind::Tuple(fs) => fs.iter_mut().collect(),
+            Kind::Dot(a, b) | Kind::Frac(a, b) | Kind::Pow(a, b) | Kind::Underbrace(a, b) => vec![a, b],
+            Kind::ThermoDeriv { of, wrt } => vec![of, wrt],
+            Kind::Sqrt(a) | Kind::Abs(a) | Kind::Kernel(a) => vec![a],
+            Kind::SphSum { body, .. } => vec![body],
+            Kind::Grad { of, .. } | Kind::Deriv { of, .. } | Kind::At { of, .. } => vec![of],
+            Kind::Partial { of, .. } | Kind::Covariant { of, .. } | Kind::Div { of, .. } => vec![of],
+            Kind::Func { arg, .. } => vec![arg],
             _ => vec![],
         }
     }
@@ -206,13 +273,36 @@ impl Expr {
                 s.push_str(latex);
                 s.push(' ');
             }
-            Kind::Def { symbol, args, .. } => {
+            Kind::Def { symbol, args, indices, .. } => {
                 s.push_str(symbol);
                 if !args.is_empty() {
                     let names: Vec<String> = args.iter().map(|(_, v)| var_name(*v)).collect();
                     s.push_str(&format!("_{{{}}}", names.join(" ")));
                 }
+                for i in indices {
+                    s.push_str(&i.script());
+                }
                 s.push(' ');
+            }
+            Kind::Partial { of, index } => {
+                s.push_str(&format!(r"\partial{} ", index.script()));
+                wrap(s, of);
+            }
+            Kind::Covariant { of, index, op } => {
+                s.push_str(&format!("{op}{} ", index.script()));
+                wrap(s, of);
+            }
+            Kind::MetricDet { symbol } => {
+                s.push_str(symbol);
+                s.push(' ');
+            }
+            Kind::Div { of, .. } => {
+                s.push_str(r"\nabla \cdot ");
+                wrap(s, of);
+            }
+            Kind::Func { name, arg, .. } => {
+                s.push_str(name);
+                wrap(s, arg);
             }
             Kind::Sum(ts) => {
                 s.push_str(r"\left(");
@@ -305,7 +395,7 @@ impl Expr {
                 wrap(s, wrt);
                 s.push('}');
             }
-            Kind::Tensor { symbol, indices } => {
+            Kind::Tensor { symbol, indices, .. } => {
                 s.push_str(symbol);
                 // Consecutive indices of one position in one script.
                 let mut k = 0;

@@ -40,7 +40,7 @@ fn read_tensor_defs(n: &mut Notation) -> Result<(), String> {
             };
             let lhs = read(&toks[..eq])?;
             let rhs = read(&toks[eq + 1..])?;
-            let Kind::Tensor { symbol: s, indices } = lhs.kind else {
+            let Kind::Tensor { symbol: s, indices, .. } = lhs.kind else {
                 return Err(format!("tensors.\"{symbol}\": the left side of `{text}` is not the tensor"));
             };
             if &s != symbol {

@@ -8,6 +8,7 @@ pub mod bind;
 pub mod define;
 pub mod document;
 pub mod expr;
+pub mod index;
 pub mod latex;
 pub mod lex;
 pub mod load;
@@ -23,7 +24,7 @@ pub mod tree;
 
 pub use document::{Claim, Document, Equation, Step};
 pub use expr::{Expr, Kind};
-pub use notation::Notation;
+pub use notation::{Notation, TensorKind};
 
 /// A byte range in the source file.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]

@@ -45,6 +45,10 @@ pub struct Notation {
     /// Printed symbol → tensor (Appendix A's index notation).
     #[serde(default)]
     pub tensors: BTreeMap<String, TensorSymbol>,
+    /// Index notation on the fields: which index names range over the four coordinates and
+    /// which over the plane, the coordinates as index names, the covariant derivative.
+    #[serde(default)]
+    pub index_notation: IndexNotation,
     /// The tensors' definitions, read from `tensors.*.definitions` when the file is loaded.
     #[serde(skip)]
     pub tensor_defs: Vec<TensorDef>,
@@ -52,6 +56,49 @@ pub struct Notation {
     /// defined tensors' values is keyed by it, so one notation's never serves another's.
     #[serde(skip)]
     pub tensor_defs_id: u64,
+}
+
+/// Index notation on the fields (∂_μ T, g_{μν}, Γ^λ_{μν}, D_μ V^μ): the coordinates are
+/// (τ, x, y, η), the metric Milne's at the field point, every field independent of η.
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct IndexNotation {
+    /// Index names that run over (τ, x, y, η).
+    #[serde(default)]
+    pub spacetime: Vec<String>,
+    /// Index names that run over (x, y) only (a spatial index is a spacetime index with its τ
+    /// and η components projected out).
+    #[serde(default)]
+    pub spatial: Vec<String>,
+    /// The coordinates' names as indices, in the order τ, x, y, η: `\partial_\eta T`,
+    /// `\Gamma^\tau_{\eta\eta}` name one component.
+    #[serde(default)]
+    pub components: Vec<String>,
+    /// Printed symbols of the covariant derivative D_μ (with one Γ term per index).
+    #[serde(default)]
+    pub covariant: Vec<String>,
+}
+
+/// What an index of index notation on the fields ranges over, as the notation says.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum IndexRange {
+    Spacetime,
+    Spatial,
+    /// One coordinate's component (τ, x, y, η: 0–3).
+    Component(usize),
+}
+
+impl IndexNotation {
+    /// The range of an index name, if the notation declares it.
+    pub fn range(&self, name: &str) -> Option<IndexRange> {
+        if let Some(k) = self.components.iter().position(|c| c == name) {
+            return Some(IndexRange::Component(k));
+        }
+        if self.spacetime.iter().any(|c| c == name) {
+            return Some(IndexRange::Spacetime);
+        }
+        self.spatial.iter().any(|c| c == name).then_some(IndexRange::Spatial)
+    }
 }
 
 #[derive(Clone, Debug, Default, Deserialize)]
@@ -109,12 +156,17 @@ pub struct TensorSymbol {
     pub definitions: Vec<String>,
 }
 
-/// The functions the model offers a notation to name: the menu is fixed (the kernel).
+/// The functions the model offers a notation to name: the menu is fixed (the kernel, the
+/// natural logarithm and the exponential).
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
 pub enum Function {
     /// The SPH kernel W of a separation's norm.
     Kernel,
+    /// ln x, x > 0.
+    Ln,
+    /// e^x.
+    Exp,
 }
 
 /// The derivatives the model offers a notation to name: ∂T/∂s along the EOS.
@@ -133,6 +185,11 @@ pub enum TensorKind {
     Velocity,
     /// Defined by its `definitions`.
     Defined,
+    /// δ^μ_ν, the Kronecker delta (one index up, one down).
+    Kronecker,
+    /// Γ^λ_{μν}, the Christoffel symbols of the metric at the field point, computed from the
+    /// metric's derivatives (on the fields only: a sampled metric has no derivatives).
+    Christoffel,
 }
 
 /// How ∇ is read.
@@ -167,8 +224,11 @@ impl Notation {
     /// The ranks a tensor symbol is declared with.
     pub fn tensor_ranks(&self, symbol: &str) -> Vec<usize> {
         match self.tensors.get(symbol).map(|t| t.kind) {
-            Some(TensorKind::Metric) => vec![2],
+            // A bare g is the metric's determinant.
+            Some(TensorKind::Metric) => vec![0, 2],
             Some(TensorKind::Velocity) => vec![1],
+            Some(TensorKind::Kronecker) => vec![2],
+            Some(TensorKind::Christoffel) => vec![3],
             // A defined tensor takes the ranks its definitions' left sides print.
             Some(_) => self.tensors[symbol]
                 .definitions
@@ -359,6 +419,29 @@ impl Notation {
             if self.indices.point.contains(p) {
                 return Err(format!("indices.particle: `{p}` is also a point index"));
             }
+        }
+        let ix = &self.index_notation;
+        if !ix.components.is_empty() && ix.components.len() != 4 {
+            return Err(format!(
+                "index_notation.components: {} names; the coordinates are four (tau, x, y, eta)",
+                ix.components.len()
+            ));
+        }
+        let mut seen = std::collections::BTreeSet::new();
+        for (list, names) in [("spacetime", &ix.spacetime), ("spatial", &ix.spatial), ("components", &ix.components)] {
+            for n in names {
+                if !seen.insert(n.clone()) {
+                    return Err(format!("index_notation.{list}: `{n}` is named twice"));
+                }
+                if self.indices.point.contains(n) || self.indices.particle.contains(n) {
+                    return Err(format!("index_notation.{list}: `{n}` is also a point or particle index"));
+                }
+            }
+        }
+        if let Some(d) = ix.covariant.iter().find(|d| self.tensors.contains_key(*d)) {
+            return Err(format!(
+                "index_notation.covariant: `{d}` is also a tensor: `{d}^{{\\mu\\nu}}` would read two ways"
+            ));
         }
         if let Some(k) = self.derivatives.keys().find(|k| *k != "T/s") {
             return Err(format!(

@@ -18,7 +18,7 @@ use std::collections::BTreeSet;
 pub use super::rules::RULES;
 use super::tree::{depends_on_field_point, kernel_weighted, squash};
 
-const GREEK: [&str; 43] = [
+pub(super) const GREEK: [&str; 43] = [
     "alpha",
     "beta",
     "gamma",
@@ -198,6 +198,8 @@ pub struct Definiendum {
     pub sub: Option<(String, Span)>,
     pub power: Option<f64>,
     pub span: Span,
+    /// A tensor's indices (V^μ): each a free index the notation's index notation declares.
+    pub indices: Vec<super::expr::FieldIndex>,
 }
 
 /// Reads a definition's left side: one symbol (`\mathcal{F}`, `c_s^2`, `W_{ab}`), nothing else.
@@ -208,6 +210,13 @@ pub fn definiendum(toks: &[Token], src: &str, nt: &Notation) -> Result<Definiend
         (Some(a), Some(b)) => a.span.join(b.span),
         _ => Span::default(),
     };
+    // A base with index scripts (V^μ, n_μ) defines a tensor.
+    if let Some(d) = p.tensor_definiendum()? {
+        if let Some(t) = p.toks.get(p.pos) {
+            return Err(ReadError::new(t.span, "a definition's left side is one symbol (with its indices)"));
+        }
+        return Ok(d);
+    }
     let pres = p.presentation(true)?.ok_or_else(|| ReadError::new(whole, "a definition's left side is one symbol"))?;
     if let Some(t) = p.toks.get(p.pos) {
         return Err(ReadError::new(t.span, "a definition's left side is one symbol (with its subscripts and a power)"));
@@ -223,7 +232,7 @@ pub fn definiendum(toks: &[Token], src: &str, nt: &Notation) -> Result<Definiend
         Some(Expr { kind: Kind::Num(x), .. }) => Some(*x),
         Some(e) => return Err(ReadError::new(e.span, "a definition's power is a number (c_s^2)")),
     };
-    Ok(Definiendum { base: pres.key, sub: pres.sub, power, span: pres.span })
+    Ok(Definiendum { base: pres.key, sub: pres.sub, power, span: pres.span, indices: Vec::new() })
 }
 
 /// The indices that name the field point in an equation: the notation's (α), and, by rule
@@ -498,20 +507,26 @@ impl<'a> Parser<'a> {
                     let s = span.join(Span { start: span.start, end: self.prev_end() });
                     Ok(Expr::new(Kind::Sqrt(Box::new(inner)), s))
                 }
-                "nabla" => self.nabla(),
+                "nabla" => match self.covariant_ahead() {
+                    Some(op) => self.covariant(op),
+                    None => self.nabla(),
+                },
                 "sum" => self.sum(),
                 "underbrace" => self.underbrace(),
-                "partial" => Err(ReadError::new(
-                    span,
-                    "`\\partial` outside a \\frac{\\partial …}{\\partial …}: index notation (∂_μ) is outside the subset",
-                )),
+                "partial" => self.partial(),
                 "cdot" => Err(ReadError::new(span, "`\\cdot` with nothing before it")),
                 "ldots" | "cdots" | "dots" => {
                     Err(ReadError::new(span, "an ellipsis: the terms it stands for are not printed, so not checkable"))
                 }
-                _ => self.symbol(),
+                _ => match self.covariant_ahead() {
+                    Some(op) => self.covariant(op),
+                    None => self.symbol(),
+                },
             },
-            Tok::Letter(c) if c.is_ascii_alphabetic() => self.symbol(),
+            Tok::Letter(c) if c.is_ascii_alphabetic() => match self.covariant_ahead() {
+                Some(op) => self.covariant(op),
+                None => self.symbol(),
+            },
             other => Err(ReadError::new(span, format!("expected a term, found `{}`", describe(other)))),
         }
     }
@@ -682,6 +697,13 @@ impl<'a> Parser<'a> {
     pub(super) fn presentation(&mut self, exponents: bool) -> Result<Option<Pres>, ReadError> {
         let start = self.here();
         let Some(key) = self.base_key()? else { return Ok(None) };
+        // A tensor the text defines takes index scripts (V^\mu), not a subscript and a power.
+        let defined_tensor = self.syms.with_base(&key).any(|e| !e.indices.is_empty()) && self.index_scripts_ahead(false);
+        if defined_tensor {
+            let indices = self.field_indices()?.into_iter().map(|i| (i.name, i.up)).collect();
+            let span = start.join(Span { start: start.start, end: self.prev_end() });
+            return Ok(Some(Pres { key, sub: None, power: None, span, indices: Some(indices) }));
+        }
         if self.nt.tensors.contains_key(&key) {
             let indices = self.tensor_indices()?;
             let span = start.join(Span { start: start.start, end: self.prev_end() });
@@ -739,7 +761,7 @@ impl<'a> Parser<'a> {
 
     /// A symbol's base as the notation keys it: a letter, a Greek letter, or an accent over
     /// one (`\tilde{v}`); `\dot` over any base (`\dot{\vec{r}}`).
-    fn base_key(&mut self) -> Result<Option<String>, ReadError> {
+    pub(super) fn base_key(&mut self) -> Result<Option<String>, ReadError> {
         let start = self.here();
         Ok(Some(match self.peek() {
             Some(Tok::Letter(c)) if c.is_ascii_alphabetic() => {
@@ -747,7 +769,7 @@ impl<'a> Parser<'a> {
                 self.bump();
                 c.to_string()
             }
-            Some(Tok::Cmd(c)) if GREEK.contains(&c.as_str()) => {
+            Some(Tok::Cmd(c)) if GREEK.contains(&c.as_str()) || self.nt.functions.contains_key(&format!("\\{c}")) => {
                 let c = c.clone();
                 self.bump();
                 format!("\\{c}")
@@ -869,7 +891,8 @@ impl<'a> Parser<'a> {
         // sum's i names that particle (in an equation about every particle, only a's is read).
         let mut explicit = false;
         let mut wrt = None;
-        if self.is(&Tok::Under) {
+        let subscripted = self.is(&Tok::Under);
+        if subscripted {
             self.bump();
             let (sub, span) = self.index()?;
             explicit = self.nt.indices.particle.contains(&sub);
@@ -884,6 +907,30 @@ impl<'a> Parser<'a> {
                 None => None,
             };
             self.reading.nabla_subscripts.push((sub, span));
+        }
+        let in_sum = !self.scopes.is_empty() && !explicit;
+        // ∇ · X, the divergence; ∇² X = ∇ · ∇X, the Laplacian (in the plane).
+        let divergence = !subscripted && self.is_cmd("cdot");
+        let laplacian = !subscripted
+            && self.is(&Tok::Caret)
+            && matches!(self.toks.get(self.pos + 1).map(|t| &t.tok), Some(Tok::Num(x)) if *x == 2.0);
+        if divergence || laplacian {
+            self.bump();
+            if laplacian {
+                self.bump();
+            }
+            if self.at_terminator() {
+                return Err(ReadError::new(start, "`\\nabla` with nothing to act on"));
+            }
+            self.rule("vector-calculus");
+            let of = self.factor()?;
+            let span = start.join(of.span);
+            let of = if laplacian {
+                Expr::new(Kind::Grad { of: Box::new(of), in_sum, wrt: None }, span)
+            } else {
+                of
+            };
+            return Ok(Expr::new(Kind::Div { of: Box::new(of), in_sum }, span));
         }
         if self.at_terminator() || self.is_cmd("cdot") {
             return Err(ReadError::new(start, "`\\nabla` with nothing to act on"));

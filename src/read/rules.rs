@@ -3,7 +3,7 @@
 //! the rules its reading used.
 
 /// Every reading rule, by name.
-pub const RULES: [&str; 18] = [
+pub const RULES: [&str; 21] = [
     "field-subscript",
     "point-index",
     "free-index-in-sum",
@@ -22,4 +22,7 @@ pub const RULES: [&str; 18] = [
     "eos",
     "juxtaposition",
     "field-arguments",
+    "index-notation",
+    "covariant-derivative",
+    "vector-calculus",
 ];

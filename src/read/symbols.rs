@@ -37,6 +37,8 @@ pub struct Entry {
     pub span: Option<Span>,
     /// Why its right side does not read (a use is then an error naming it).
     pub broken: Option<String>,
+    /// A tensor the text defines (V^μ ≡ ∂^μ T): the definiendum's indices.
+    pub indices: Vec<super::expr::FieldIndex>,
 }
 
 impl Entry {
@@ -47,6 +49,9 @@ impl Entry {
             SubPattern::Plain => {}
             SubPattern::Literal(l) => s.push_str(&format!("_{l}")),
             SubPattern::Params(ps) => s.push_str(&format!("_{{{}}}", ps.iter().collect::<String>())),
+        }
+        for i in &self.indices {
+            s.push_str(&i.script());
         }
         if let Some(p) = self.power {
             s.push_str(&format!("^{}", super::expr::format_num(p)));
@@ -76,6 +81,8 @@ pub struct Definition {
     pub params: Vec<usize>,
     /// (EOS kind, right side); None: for every EOS.
     pub bodies: Vec<(Option<String>, Expr)>,
+    /// A tensor's indices, as its left side prints them (its right side's free indices).
+    pub indices: Vec<super::expr::FieldIndex>,
 }
 
 impl Definition {

@@ -39,7 +39,7 @@ fn velocity() -> impl Strategy<Value = (f64, [f64; 3], f64)> {
 
 #[test]
 fn indices_keep_their_names_and_positions_in_printed_order() {
-    let Kind::Tensor { symbol, indices } = read("\\Delta^{\\mu\\nu}_{\\alpha\\beta}").kind else { panic!() };
+    let Kind::Tensor { symbol, indices, .. } = read("\\Delta^{\\mu\\nu}_{\\alpha\\beta}").kind else { panic!() };
     assert_eq!(symbol, "\\Delta");
     let names: Vec<(&str, bool)> = indices.iter().map(|(n, u)| (n.as_str(), *u)).collect();
     assert_eq!(names, [("\\mu", true), ("\\nu", true), ("\\alpha", false), ("\\beta", false)]);
@@ -372,7 +372,8 @@ fn two_defined_tensors_of_one_rank_are_told_apart() {
 #[test]
 fn defined_tensors_nest_nine_deep_and_a_circle_is_named() {
     let base = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/derivations/notation.toml")).unwrap();
-    let names = ["A", "B", "C", "D", "E", "F", "G", "H", "J"];
+    // (`D` is the covariant derivative in this notation.)
+    let names = ["A", "B", "C", "K", "E", "F", "G", "H", "J"];
     let chain = |links: usize, last: &str| -> Notation {
         let mut text = base.clone();
         for k in 0..links {

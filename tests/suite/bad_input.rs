@@ -543,12 +543,13 @@ fn a_notation_declaring_the_unknown_is_named() {
     for (from, to, expect) in [
         ("\"T/s\" = \"eos\"", "\"T/s\" = \"table\"", "unknown variant `table`, expected `eos`"),
         ("\"T/s\" = \"eos\"", "\"T/v\" = \"eos\"", "only \"T/s\" is known"),
-        ("\"W\" = \"kernel\"", "\"W\" = \"spline\"", "unknown variant `spline`, expected `kernel`"),
+        ("\"W\" = \"kernel\"", "\"W\" = \"spline\"", "unknown variant `spline`, expected one of `kernel`, `ln`, `exp`"),
         ("kind = \"metric\"", "kind = \"metrik\"", "unknown variant `metrik`"),
         ("[eos.kinds.conformal]", "[eos.kinds.stiff]", "eos.kinds.stiff: unknown EOS kind"),
         ("'\\kappa' = \"kappa\"", "'\\kappa' = \"kapa\"", "`kapa` is not a parameter of conformal"),
         ("particle = ['a', 'b']", "particle = ['a', 'bb']", "indices.particle: `bb` is not one letter"),
         ("latex = 'P \\equiv", "latex = 'P \\equi", "definitions:"),
+        ("covariant = ['D']", "covariant = ['g']", "`g` is also a tensor"),
     ] {
         assert!(text.contains(from), "{from}");
         let e = Notation::parse(&text.replacen(from, to, 1), "n.toml").unwrap_err().to_string();

@@ -215,18 +215,28 @@ mod evaluation {
         assert_eq!(verdict_and_reason(&r, "g").0, Verdict::Holds);
     }
 
-    /// A derivative of a tuple one of whose entries is already a derivative is a second
-    /// derivative, whichever entry it is; the reason names it.
+    /// A derivative of a tuple one of whose entries is already a second derivative is a third
+    /// derivative, whichever entry it is; the reason names the operator. One derivative inside
+    /// is a second derivative, and it is computed (both entries at second order).
     #[test]
-    fn a_second_derivative_in_either_entry_of_a_tuple_is_not_checkable() {
-        for tuple in ["\\frac{\\partial s}{\\partial x}, s", "s, \\frac{\\partial s}{\\partial x}"] {
+    fn a_third_derivative_in_either_entry_of_a_tuple_is_not_checkable() {
+        let second = "\\frac{\\partial}{\\partial x} \\frac{\\partial s}{\\partial x}";
+        for tuple in [format!("{second}, s"), format!("s, {second}")] {
             let text = format!(
                 "<!-- derivcheck: premise = bulk -->\n$$\\frac{{\\partial}}{{\\partial x}} \\left({tuple}\\right) = \\left(0, 0\\right) \\tag{{g}}$$\n"
             );
             let r = run(&text, crate::common::notation());
             let (v, why) = verdict_and_reason(&r, "g");
-            assert!(v == Verdict::NotCheckable && why.contains("differentiates once"), "{tuple}: {v:?}: {why}");
+            assert!(
+                v == Verdict::NotCheckable && why.contains("takes a third derivative") && why.contains("column"),
+                "{tuple}: {v:?}: {why}"
+            );
         }
+        let text = format!(
+            "<!-- derivcheck: premise = bulk -->\n$$\\frac{{\\partial}}{{\\partial x}} \\left(\\frac{{\\partial s}}{{\\partial x}}, s\\right) = \\left({second}, \\frac{{\\partial s}}{{\\partial x}}\\right) \\tag{{g}}$$\n"
+        );
+        let r = run(&text, crate::common::notation());
+        assert_eq!(verdict_and_reason(&r, "g").0, Verdict::Holds, "{:?}", verdict_and_reason(&r, "g"));
     }
 }
 

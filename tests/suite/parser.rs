@@ -219,8 +219,10 @@ fn errors_name_the_symbol_and_its_column() {
     let (m, c) = error("f(\\gamma + \\tau)");
     assert!(m.contains("unbound symbol `f`"), "{m}");
     assert_eq!(c, 1);
-    let (m, _) = error("\\partial_\\mu s");
-    assert!(m.contains("index notation"), "{m}");
+    // An index the notation declares in none of its lists is named, with the lists.
+    let (m, c) = error("\\partial_\\alpha s");
+    assert!(m.contains("`\\alpha`") && m.contains("\\mu"), "{m}");
+    assert_eq!(c, 10);
     let (m, _) = error("\\left( s + \\gamma");
     assert!(m.contains("\\right"), "{m}");
     let (m, c) = error("\\sum \\nu_i");
@@ -241,8 +243,10 @@ fn errors_name_the_symbol_and_its_column() {
     let (m, c) = error("\\vec{v}");
     assert!(m.contains("outside any sum names no particle"), "{m}");
     assert_eq!(c, 1);
-    // ∇ at the end of a side, or before a dot (a divergence is not a gradient).
-    for src in ["s + \\nabla", "s + \\nabla \\cdot s", "s + \\nabla_\\mu \\cdot s"] {
+    // ∇ at the end of a side, or a subscripted ∇ before a dot (`\\nabla \\cdot` is the
+    // divergence, read below).
+    assert!(matches!(read("s + \\nabla \\cdot s").kind, Kind::Sum(_)));
+    for src in ["s + \\nabla", "s + \\nabla_\\mu \\cdot s"] {
         let (m, c) = error(src);
         assert!(m.contains("`\\nabla` with nothing to act on"), "{src}: {m}");
         assert_eq!(c, 5, "{src}");
@@ -452,7 +456,8 @@ fn every_span_covers_whole_groups() {
 fn evaluation_errors_say_what_is_wrong() {
     let defs = BTreeMap::new();
     for (src, says) in [
-        ("\\frac{\\partial}{\\partial x} \\frac{\\partial s}{\\partial x}", "differentiates once"),
+        // A third derivative (values carry two): the check refuses it before, by its column.
+        ("\\frac{\\partial}{\\partial \\tau} \\frac{\\partial}{\\partial x} \\frac{\\partial s}{\\partial x}", "a third derivative"),
         ("\\nabla s \\cdot s", "a dot product needs two vectors"),
         ("\\frac{s}{\\nabla s}", "a vector in a denominator"),
         // Undefined at a point: the message names the point.

@@ -254,7 +254,7 @@ fn particle_quantities_match_the_model() {
     assert!(per.len() > 50, "{}", per.len());
     let eval = |s: &Sample, src: &str| match Env::new(s, &program().defs, false).eval(&read(src)).unwrap() {
         Val::S(n) => n,
-        Val::V(_) => panic!("{src}"),
+        _ => panic!("{src}"),
     };
     for s in &per {
         let smp = &s.sample;

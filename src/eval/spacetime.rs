@@ -1,0 +1,262 @@
+//! Index notation on the fields. The coordinates are (τ, x, y, η) and the scene is boost
+//! invariant, so every field is independent of η (∂_η X = 0). The metric is Milne's at the
+//! field point, g = diag(1, −1, −1, −τ²) — a field of τ like any other, carried as `Num`s
+//! with their derivatives — so the Christoffel symbols are computed from its derivatives,
+//! Γ^λ_{μν} = ½ g^{λσ}(∂_μ g_{σν} + ∂_ν g_{σμ} − ∂_σ g_{μν}), not typed in, and a
+//! covariant derivative adds one Γ term per index of what it acts on.
+
+use super::index::{Index, Indexed};
+use super::num::{FieldTensor, Num};
+use super::{EvalError, Val};
+use crate::read::expr::{FieldIndex, IndexRange};
+use crate::read::{Span, TensorKind};
+
+/// The coordinates' names in components' order, for messages.
+pub const COMPONENT_NAMES: [&str; 4] = ["τ", "x", "y", "η"];
+
+/// Derivative part `k` of `n` in (τ, x, y, η): η's is zero (boost invariance).
+pub fn d(n: &Num, k: usize) -> Num {
+    if k < 3 {
+        n.part(k)
+    } else {
+        Num::constant(0.0).capped(n.order.saturating_sub(1))
+    }
+}
+
+/// The Milne metric at proper time `tau` (a coordinate, with its derivatives): g_{μν} and
+/// g^{μν} as arrays of components.
+pub struct Metric {
+    pub down: [[Num; 4]; 4],
+    pub up: [[Num; 4]; 4],
+}
+
+impl Metric {
+    pub fn milne(tau: &Num) -> Metric {
+        let zero = Num::constant(0.0);
+        let one = Num::constant(1.0);
+        let minus = Num::constant(-1.0);
+        let tau2 = tau.mul(tau);
+        let diag_down = [one, minus, minus, tau2.neg()];
+        let diag_up = [one, minus, minus, tau2.recip().neg()];
+        let make = |diag: [Num; 4]| {
+            let mut m = [[zero; 4]; 4];
+            for (k, x) in diag.into_iter().enumerate() {
+                m[k][k] = x;
+            }
+            m
+        };
+        Metric { down: make(diag_down), up: make(diag_up) }
+    }
+
+    /// The determinant of g_{μν}.
+    pub fn determinant(&self) -> Num {
+        (0..4).fold(Num::constant(1.0), |acc, k| acc.mul(&self.down[k][k]))
+    }
+
+    /// Γ^λ_{μν}, indices (λ up, μ down, ν down) named by `names`.
+    pub fn christoffel(&self, names: [String; 3]) -> FieldTensor {
+        let half = Num::constant(0.5);
+        let g = &self.down;
+        let idx = vec![(names[0].clone(), true), (names[1].clone(), false), (names[2].clone(), false)];
+        Indexed::from_fn(idx, |at| {
+            let (l, m, n) = (at[0], at[1], at[2]);
+            let mut acc = Num::constant(0.0).capped(g[0][0].order.saturating_sub(1));
+            for s in 0..4 {
+                let bracket = d(&g[s][n], m).add(&d(&g[s][m], n)).add(&d(&g[m][n], s).neg());
+                acc = acc.add(&self.up[l][s].mul(&bracket));
+            }
+            half.mul(&acc)
+        })
+    }
+
+    /// The metric as a tensor with the use's index positions (mixed: δ).
+    pub fn tensor(&self, idx: Vec<Index>) -> FieldTensor {
+        let (a, b) = (idx[0].1, idx[1].1);
+        Indexed::from_fn(idx, |at| match (a, b) {
+            (false, false) => self.down[at[0]][at[1]],
+            (true, true) => self.up[at[0]][at[1]],
+            _ => Num::constant(f64::from(u8::from(at[0] == at[1]))),
+        })
+    }
+}
+
+fn unsupported(span: Span, m: impl Into<String>) -> EvalError {
+    EvalError::Unsupported { span, message: m.into() }
+}
+
+/// The name a component index is carried under until it is selected.
+fn placeholder(k: usize) -> String {
+    format!("#{k}")
+}
+
+/// What each printed index becomes while a tensor is built: its own name (a free index), or
+/// a placeholder for a component selected afterwards.
+pub fn working(indices: &[FieldIndex]) -> Vec<Index> {
+    indices
+        .iter()
+        .enumerate()
+        .map(|(k, i)| match i.range {
+            IndexRange::Component(_) => (placeholder(k), i.up),
+            _ => (i.name.clone(), i.up),
+        })
+        .collect()
+}
+
+/// The printed indices applied to a tensor built over their working names (`working`):
+/// spatial slots projected onto (x, y), component slots selected, then repeated names
+/// traced (a spatial trace sums over x and y only).
+pub fn finish(mut t: FieldTensor, indices: &[FieldIndex], names: &[Index], span: Span) -> Result<Val, EvalError> {
+    for (i, n) in indices.iter().zip(names) {
+        if i.range == IndexRange::Spatial {
+            if let Some(slot) = t.idx.iter().position(|x| x.0 == n.0) {
+                t = project_spatial(t, slot);
+            }
+        }
+    }
+    for (i, n) in indices.iter().zip(names) {
+        if let IndexRange::Component(c) = i.range {
+            if let Some(slot) = t.idx.iter().position(|x| x.0 == n.0) {
+                t = select(&t, slot, c);
+            }
+        }
+    }
+    Ok(t.traced(span)?.into())
+}
+
+/// The components with `slot` = τ or η set to zero (a spatial index runs over x, y).
+fn project_spatial(mut t: FieldTensor, slot: usize) -> FieldTensor {
+    let stride = 4usize.pow((t.rank() - 1 - slot) as u32);
+    for (off, c) in t.c.iter_mut().enumerate() {
+        let d = (off / stride) % 4;
+        if d == 0 || d == 3 {
+            *c = Num::constant(0.0).capped(c.order);
+        }
+    }
+    t
+}
+
+/// The tensor with `slot` fixed at component `c` (one index fewer).
+fn select(t: &FieldTensor, slot: usize, c: usize) -> FieldTensor {
+    let mut idx = t.idx.clone();
+    idx.remove(slot);
+    Indexed::from_fn(idx, |at| {
+        let mut full = at.to_vec();
+        full.insert(slot, c);
+        *t.get(&full)
+    })
+}
+
+/// A value as a tensor: a scalar is rank 0; a 2-vector has no index to contract.
+fn as_tensor(v: Val, span: Span, what: &str) -> Result<FieldTensor, EvalError> {
+    match v {
+        Val::S(n) => Ok(Indexed::scalar(n)),
+        Val::T(t) => Ok(t),
+        Val::V(_) => Err(EvalError::Shape {
+            span,
+            message: format!("{what} of a 2-vector expression: write it in index notation, or use \\nabla \\cdot"),
+        }),
+    }
+}
+
+/// ∂_μ X (before μ is raised, projected or selected): the new index first.
+pub fn partial(x: Val, name: &str, span: Span) -> Result<FieldTensor, EvalError> {
+    let t = as_tensor(x, span, "∂")?;
+    if t.c.iter().any(|n| !n.exact()) {
+        return Err(unsupported(span, super::NOT_DIFFERENTIABLE));
+    }
+    let mut idx = vec![(name.to_string(), false)];
+    idx.extend(t.idx.iter().cloned());
+    Ok(Indexed::from_fn(idx, |at| d(&t.c[super::index::flatten(&at[1..])], at[0])))
+}
+
+/// D_μ X: ∂_μ X plus Γ^a_{μλ} X^{…λ…} for each upper index a of X, minus Γ^λ_{μb} X_{…λ…}
+/// for each lower index b (the new index first, lower).
+pub fn covariant(x: Val, name: &str, g: &Metric, span: Span) -> Result<FieldTensor, EvalError> {
+    let t = as_tensor(x, span, "D")?;
+    let mut out = partial(Val::T(t.clone()), name, span)?;
+    if t.rank() == 0 {
+        return Ok(out);
+    }
+    let gamma = g.christoffel(["#l".into(), "#m".into(), "#n".into()]);
+    let r = t.rank();
+    let mut at_x = vec![0usize; r];
+    for (off, c) in out.c.iter_mut().enumerate() {
+        let mut at = vec![0usize; r + 1];
+        super::index::unflatten(off, &mut at);
+        let m = at[0];
+        for (s, (_, up)) in t.idx.iter().enumerate() {
+            for l in 0..4 {
+                at_x.copy_from_slice(&at[1..]);
+                at_x[s] = l;
+                let x = t.get(&at_x);
+                let term = if *up {
+                    gamma.get(&[at[1 + s], m, l]).mul(x)
+                } else {
+                    gamma.get(&[l, m, at[1 + s]]).mul(x).neg()
+                };
+                *c = c.add(&term);
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// Slot 0 raised through g^{μν} (for ∂^μ, D^μ).
+pub fn raise_first(t: FieldTensor, g: &Metric) -> FieldTensor {
+    t.moved(0, true, &g.up)
+}
+
+/// A tensor of the notation at the field point, with the use's indices.
+pub fn symbol(
+    kind: TensorKind,
+    symbol: &str,
+    indices: &[(String, bool)],
+    ranges: &[Option<IndexRange>],
+    g: &Metric,
+    span: Span,
+) -> Result<Val, EvalError> {
+    let mut fi = Vec::with_capacity(indices.len());
+    for ((name, up), range) in indices.iter().zip(ranges) {
+        let Some(range) = range else {
+            return Err(unsupported(
+                span,
+                format!("`{name}` in `{symbol}` is not an index the notation's index notation declares (on the fields)"),
+            ));
+        };
+        fi.push(FieldIndex { name: name.clone(), up: *up, range: *range });
+    }
+    let work = working(&fi);
+    let t = match kind {
+        TensorKind::Metric => g.tensor(work.clone()),
+        TensorKind::Kronecker => {
+            if work[0].1 == work[1].1 {
+                return Err(unsupported(
+                    span,
+                    format!("`{symbol}` with both indices {}: the Kronecker delta is δ^μ_ν (g_{{μν}} lowers both)", if work[0].1 { "upper" } else { "lower" }),
+                ));
+            }
+            Indexed::from_fn(work.clone(), |at| Num::constant(f64::from(u8::from(at[0] == at[1]))))
+        }
+        TensorKind::Christoffel => {
+            let names = [work[0].0.clone(), work[1].0.clone(), work[2].0.clone()];
+            let natural = g.christoffel(names);
+            // Γ's natural positions are (up, down, down); others move through the metric.
+            let mut t = natural;
+            for (k, (_, up)) in work.iter().enumerate() {
+                if t.idx[k].1 != *up {
+                    t = t.moved(k, *up, if *up { &g.up } else { &g.down });
+                }
+            }
+            t
+        }
+        TensorKind::Velocity | TensorKind::Defined => {
+            return Err(unsupported(
+                span,
+                format!(
+                    "`{symbol}` at the field point: the scene model has no four-velocity field (its fields are T, s, s*, σ*, ṽ and γ; ṽ is a speed), so {symbol} is read only in tensor identities"
+                ),
+            ));
+        }
+    };
+    finish(t, &fi, &work, span)
+}
