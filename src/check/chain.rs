@@ -12,21 +12,31 @@ use super::shrink::shrink_keeping;
 use super::steps::{self, Outcome, Step};
 use super::tolerance::{tolerance, within_tolerance};
 use crate::eval::num::relative_residual;
-use crate::eval::{Env, EvalError, Num, Sample, Val};
+use crate::eval::{Env, EvalError, Num, Sample, Val, derivative_depth};
 use crate::read::{Expr, Kind};
 use rayon::prelude::*;
 
-/// |rhs − lhs| relative to both scales at one sample.
-pub fn residual_at(s: &Sample, p: &Program, lhs: &Expr, rhs: &Expr, pg: bool) -> Result<f64, EvalError> {
-    let truth = Env::new(s, &p.defs, pg).eval(lhs)?;
-    let value = Env::new(s, &p.defs, pg).eval(rhs)?;
-    // A bare 0 is the zero of the other side's shape (∇σ* = 0 means the zero vector).
+/// Both sides at one sample, carried to the same derivative order (the deeper side's), a
+/// bare 0 read as the zero of the other side's shape (∇σ* = 0 is the zero vector,
+/// D_μ g^{μν} = 0 the zero vector of index ν).
+fn sides(s: &Sample, p: &Program, lhs: &Expr, rhs: &Expr, pg: bool) -> Result<(Val, Val), EvalError> {
+    let depth = derivative_depth(lhs, &p.defs).max(derivative_depth(rhs, &p.defs));
+    let order = depth.min(crate::eval::num::MAX_ORDER as usize) as u8;
+    let truth = Env::new(s, &p.defs, pg).at_order(order).eval(lhs)?;
+    let value = Env::new(s, &p.defs, pg).at_order(order).eval(rhs)?;
     let zero_like = |e: &Expr, other: &Val| match (&e.kind, other) {
         (Kind::Num(x), Val::V(_)) if *x == 0.0 => Some(Val::V([Num::constant(0.0); 2])),
+        (Kind::Num(x), Val::T(t)) if *x == 0.0 => Some(Val::T(t.map(|_| Num::constant(0.0)))),
         _ => None,
     };
     let truth = zero_like(lhs, &value).unwrap_or(truth);
     let value = zero_like(rhs, &truth).unwrap_or(value);
+    Ok((truth, value))
+}
+
+/// |rhs − lhs| relative to both scales at one sample.
+pub fn residual_at(s: &Sample, p: &Program, lhs: &Expr, rhs: &Expr, pg: bool) -> Result<f64, EvalError> {
+    let (truth, value) = sides(s, p, lhs, rhs, pg)?;
     relative_residual(&truth, &value).map_err(|m| EvalError::Shape { span: rhs.span, message: m })
 }
 
@@ -72,6 +82,7 @@ pub fn check(
         if let Outcome::Residual(_, at) = &o {
             if !o.holds() {
                 line.rel_error = relative_error(&samples[*at].sample, p, l.lhs, l.rhs);
+                line.component = worst_component_at(&samples[*at].sample, p, l.lhs, l.rhs);
             }
         }
         r.lines.push(line);
@@ -208,8 +219,7 @@ pub fn premise_use(c: &Compiled, p: &Program, broken: &[&SphSample]) -> PremiseU
 /// |printed − truth| over the truth's size (its largest component) at one sample: what a
 /// residual means for the quantity. None where the truth is 0 there, or not evaluable.
 pub fn relative_error(s: &Sample, p: &Program, lhs: &Expr, rhs: &Expr) -> Option<f64> {
-    let truth = Env::new(s, &p.defs, false).eval(lhs).ok()?;
-    let value = Env::new(s, &p.defs, false).eval(rhs).ok()?;
+    let (truth, value) = sides(s, p, lhs, rhs, false).ok()?;
     let (t, v) = (truth.components(), value.components());
     if t.len() != v.len() {
         return None;
@@ -217,4 +227,11 @@ pub fn relative_error(s: &Sample, p: &Program, lhs: &Expr, rhs: &Expr) -> Option
     let size = t.iter().fold(0.0f64, |m, x| m.max(x.v.abs()));
     let diff = t.iter().zip(&v).fold(0.0f64, |m, (a, b)| m.max((a.v - b.v).abs()));
     (size > 0.0).then_some(diff / size)
+}
+
+/// The component of an equation with free indices where the printed side is worst at one
+/// sample, named by its coordinates ("μ = τ, ν = η").
+pub fn worst_component_at(s: &Sample, p: &Program, lhs: &Expr, rhs: &Expr) -> Option<String> {
+    let (truth, value) = sides(s, p, lhs, rhs, false).ok()?;
+    crate::eval::num::worst_component(&truth, &value)
 }

@@ -23,6 +23,12 @@ pub enum Edit {
     /// ∂τX → X at this node.
     StripDeriv(Path),
     ParticleGradient,
+    /// ∂_μ ↔ D_μ at this node (a Christoffel term missing or extra); the covariant symbol is
+    /// the notation's first.
+    SwapCovariant(Path, String),
+    /// Every index of this tensor, or the operator's index, moved to the other position
+    /// (g^{μν} ↔ g_{μν}, ∂^μ ↔ ∂_μ).
+    FlipIndices(Path),
 }
 
 /// Summand `term` of the sum at `sum` (None: the whole side, which is no sum).
@@ -160,6 +166,7 @@ pub fn candidates(line: &Expr, text: &str, nt: &Notation) -> Vec<Edit> {
     }
     let mut path = Vec::new();
     strips(line, &mut path, &mut out);
+    index_edits(line, &mut Vec::new(), nt, &mut out);
     if offers_particle_gradient(line, nt) {
         out.push(Edit::ParticleGradient);
     }
@@ -189,6 +196,30 @@ fn strips(e: &Expr, path: &mut Path, out: &mut Vec<Edit>) {
     for (k, c) in e.children().into_iter().enumerate() {
         path.push(k);
         strips(c, path, out);
+        path.pop();
+    }
+}
+
+/// The index edits: ∂_μ ↔ D_μ on one operator, one factor's indices moved to the other
+/// position (a tensor the notation declares, or an operator's index).
+fn index_edits(e: &Expr, path: &mut Path, nt: &Notation, out: &mut Vec<Edit>) {
+    match &e.kind {
+        Kind::Partial { .. } => {
+            if let Some(d) = nt.index_notation.covariant.first() {
+                out.push(Edit::SwapCovariant(path.clone(), d.clone()));
+            }
+            out.push(Edit::FlipIndices(path.clone()));
+        }
+        Kind::Covariant { .. } => {
+            out.push(Edit::SwapCovariant(path.clone(), "\\partial".into()));
+            out.push(Edit::FlipIndices(path.clone()));
+        }
+        Kind::Tensor { .. } => out.push(Edit::FlipIndices(path.clone())),
+        _ => {}
+    }
+    for (k, c) in e.children().into_iter().enumerate() {
+        path.push(k);
+        index_edits(c, path, nt, out);
         path.pop();
     }
 }
@@ -270,6 +301,18 @@ fn rebuild(e: &Expr, path: &mut Path, edits: &[Edit]) -> Expr {
             Edit::StripAbs(p) | Edit::StripDeriv(p) if p == path => {
                 out = child_mut(&mut out, 0).clone();
             }
+            Edit::SwapCovariant(p, op) if p == path => {
+                out.kind = match std::mem::replace(&mut out.kind, Kind::Num(0.0)) {
+                    Kind::Partial { of, index } => Kind::Covariant { of, index, op: op.clone() },
+                    Kind::Covariant { of, index, .. } => Kind::Partial { of, index },
+                    other => other,
+                };
+            }
+            Edit::FlipIndices(p) if p == path => match &mut out.kind {
+                Kind::Partial { index, .. } | Kind::Covariant { index, .. } => index.up = !index.up,
+                Kind::Tensor { indices, .. } => indices.iter_mut().for_each(|i| i.1 = !i.1),
+                _ => {}
+            },
             _ => {}
         }
     }
@@ -356,6 +399,12 @@ pub fn describe(line: &Expr, text: &str, ed: &Edit) -> String {
         Edit::ParticleGradient => {
             "read \\nabla inside the sums as the gradient with respect to the particle position \\mathbf{r}_i".into()
         }
+        Edit::SwapCovariant(p, op) => {
+            let n = node(line, p);
+            let what = if matches!(n.kind, Kind::Partial { .. }) { "the covariant derivative" } else { "the partial derivative" };
+            format!("replace the operator of {} by {what} `{op}`", at(p))
+        }
+        Edit::FlipIndices(p) => format!("move the indices of {} to the other position", at(p)),
     }
 }
 
@@ -496,7 +545,45 @@ fn splices_for(line: &Expr, side: Span, text: &str, ed: &Edit) -> Vec<Splice> {
             }]
         }
         Edit::ParticleGradient => vec![],
+        Edit::SwapCovariant(p, op) => {
+            // The operator's own text (`\\partial_\\mu`), before its operand.
+            let n = node(line, p);
+            let (Kind::Partial { of, index } | Kind::Covariant { of, index, .. }) = &n.kind else { return vec![] };
+            vec![Splice { start: n.span.start, end: of.span.start, with: format!("{op}{} ", index.script()) }]
+        }
+        Edit::FlipIndices(p) => {
+            let n = node(line, p);
+            match &n.kind {
+                Kind::Partial { of, index } | Kind::Covariant { of, index, .. } => {
+                    let op = match &n.kind {
+                        Kind::Covariant { op, .. } => op.clone(),
+                        _ => "\\partial".to_string(),
+                    };
+                    let flipped = crate::read::expr::FieldIndex { up: !index.up, ..index.clone() };
+                    vec![Splice { start: n.span.start, end: of.span.start, with: format!("{op}{} ", flipped.script()) }]
+                }
+                Kind::Tensor { symbol, indices, .. } => {
+                    let flipped: Vec<(String, bool)> = indices.iter().map(|(n, u)| (n.clone(), !*u)).collect();
+                    vec![Splice { start: n.span.start, end: n.span.end, with: tensor_latex(symbol, &flipped) }]
+                }
+                _ => vec![],
+            }
+        }
     }
+}
+
+/// A tensor symbol with its indices, each run of one position in one script
+/// (`g^{\mu \nu}`, `\Gamma^{\lambda}_{\mu \nu}`).
+fn tensor_latex(symbol: &str, indices: &[(String, bool)]) -> String {
+    let mut s = symbol.to_string();
+    let mut k = 0;
+    while k < indices.len() {
+        let up = indices[k].1;
+        let run: Vec<&str> = indices[k..].iter().take_while(|i| i.1 == up).map(|i| i.0.as_str()).collect();
+        k += run.len();
+        s += &format!("{}{{{}}}", if up { "^" } else { "_" }, run.join(" "));
+    }
+    s
 }
 
 /// In a product (or single factor) `e`, the factor bound like `f`, raised by `by` in its

@@ -52,6 +52,9 @@ pub struct LineReport {
     /// At the worst sample, |printed − truth| over the truth's size (its largest component):
     /// what a residual means for the quantity itself. None where the truth is 0 there.
     pub rel_error: Option<f64>,
+    /// For an equation with free indices: the component where the printed side is worst at
+    /// the worst sample ("μ = τ, ν = η").
+    pub component: Option<String>,
 }
 
 #[derive(Clone, Debug)]

@@ -225,6 +225,7 @@ pub fn check_normal(
             note: None,
             at: None,
             rel_error: None,
+            component: None,
         });
     }
     if r.verdict != Verdict::Fails {
@@ -301,6 +302,7 @@ pub fn check_normalization(
         note: None,
         at: None,
         rel_error: None,
+            component: None,
     });
     if r.verdict == Verdict::Fails {
         r.enters = Some(1);

@@ -107,6 +107,7 @@ pub fn line_report(l: &Step, o: &Outcome, consistent: Option<bool>) -> LineRepor
         note,
         at: None,
         rel_error: None,
+            component: None,
     }
 }
 
@@ -166,6 +167,7 @@ pub fn finish(r: &mut EquationReport, unreadable: Vec<(usize, String, String)>) 
             note: Some(format!("not checkable: {why}")),
             at: None,
             rel_error: None,
+            component: None,
         });
     }
     r.lines.sort_by_key(|l| l.index);

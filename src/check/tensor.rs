@@ -51,7 +51,7 @@ pub fn check(r: &mut EquationReport, c: &Compiled, p: &Program, ctxs: &[TensorCt
         }
         let singles: Vec<Edit> = edits::candidates(l.rhs, &p.doc.text, &p.notation)
             .into_iter()
-            .filter(|e| matches!(e, Edit::FlipSign(_) | Edit::Drop(_)))
+            .filter(|e| matches!(e, Edit::FlipSign(_) | Edit::Drop(_) | Edit::FlipIndices(_)))
             .collect();
         for e in singles {
             let (edited, _) = edits::apply(l.rhs, std::slice::from_ref(&e));

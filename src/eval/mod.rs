@@ -495,6 +495,27 @@ impl<'a> Env<'a> {
     }
 }
 
+/// The names of the spatial indices printed in `fs` (the notation's `spatial` list).
+fn spatial_names(fs: &[Expr]) -> Vec<String> {
+    use crate::read::notation::IndexRange;
+    let mut out = Vec::new();
+    for f in fs {
+        f.walk(&mut |n| match &n.kind {
+            Kind::Partial { index, .. } | Kind::Covariant { index, .. } if index.range == IndexRange::Spatial => {
+                out.push(index.name.clone())
+            }
+            Kind::Def { indices, .. } => {
+                out.extend(indices.iter().filter(|i| i.range == IndexRange::Spatial).map(|i| i.name.clone()))
+            }
+            Kind::Tensor { indices, ranges, .. } => out.extend(
+                indices.iter().zip(ranges).filter(|(_, r)| **r == Some(IndexRange::Spatial)).map(|(i, _)| i.0.clone()),
+            ),
+            _ => {}
+        });
+    }
+    out
+}
+
 /// A product with a tensor among its factors: contracted by the indices (Einstein's
 /// convention); a 2-vector among them has no index to contract.
 fn contracted(vals: Vec<Val>, fs: &[Expr], span: Span) -> Result<Val, EvalError> {
@@ -507,6 +528,18 @@ fn contracted(vals: Vec<Val>, fs: &[Expr], span: Span) -> Result<Val, EvalError>
                 return Err(shape(f.span, "a 2-vector times a tensor: write the vector's components in index notation"));
             }
         });
+    }
+    // A spatial index twice in the same position (∂_i ∂_i across factors) is the plane's
+    // Euclidean sum: the second is moved by δ_ij (values unchanged on the projected slots).
+    let spatial = spatial_names(fs);
+    let mut seen: Vec<index::Index> = Vec::new();
+    for t in &mut factors {
+        for i in &mut t.idx {
+            if spatial.contains(&i.0) && seen.contains(i) {
+                i.1 = !i.1;
+            }
+        }
+        seen.extend(t.idx.iter().cloned());
     }
     let spans: Vec<Span> = fs.iter().map(|f| f.span).collect();
     Ok(index::Indexed::product(factors, &spans, span)?.into())

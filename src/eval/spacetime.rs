@@ -110,6 +110,11 @@ pub fn finish(mut t: FieldTensor, indices: &[FieldIndex], names: &[Index], span:
         if i.range == IndexRange::Spatial {
             if let Some(slot) = t.idx.iter().position(|x| x.0 == n.0) {
                 t = project_spatial(t, slot);
+                // ∂_i ∂_i X: a spatial index twice in one position is the plane's Euclidean
+                // sum (δ_ij), so the new slot is moved without a change of its values.
+                if t.idx.iter().enumerate().any(|(k, x)| k != slot && *x == t.idx[slot]) {
+                    t.idx[slot].1 = !t.idx[slot].1;
+                }
             }
         }
     }

@@ -24,7 +24,7 @@ fn equation(e: &EquationReport) -> Value {
         "lines": e.lines.iter().map(|l| json!({
             "index": l.index, "latex": l.latex, "verdict": if l.holds { "holds" } else { "fails" },
             "max_rel_residual": l.max_rel_residual, "consistent_with_previous": l.consistent_with_previous,
-            "at": l.at.map(|(line, column)| json!({"line": line, "column": column})), "rel_error": l.rel_error,
+            "at": l.at.map(|(line, column)| json!({"line": line, "column": column})), "rel_error": l.rel_error, "component": l.component,
         })).collect::<Vec<_>>(),
         "corrections": e.corrections.iter().map(|c| json!({
             "line": c.line, "edits": c.edits, "latex": c.latex, "holds_on_fresh_samples": c.holds_on_fresh_samples,

@@ -91,7 +91,8 @@ pub fn equation(e: &EquationReport) -> EquationView {
             latex: l.latex.clone(),
             note: l.note.clone(),
             error: l.rel_error.map(|x| {
-                format!("the printed side is off by {} of the truth at the worst sample", super::ci::percent(x))
+                let at = l.component.as_ref().map(|c| format!(", worst at the component {c}")).unwrap_or_default();
+                format!("the printed side is off by {} of the truth at the worst sample{at}", super::ci::percent(x))
             }),
         })
         .collect();
