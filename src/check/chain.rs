@@ -191,7 +191,9 @@ fn correction(l: &Line, p: &Program, c: &Compiled, set: &[Edit], fresh: &[&SphSa
 pub fn reread(latex: &str, p: &Program, c: &Compiled) -> Option<Expr> {
     let toks = crate::read::lex::lex(latex, 0).ok()?;
     let premise = c.premise.as_ref().and_then(|n| p.notation.premises.get(n));
-    crate::read::parse::parse_side(&toks, latex, &p.notation, premise, &c.point).ok().map(|(e, _)| e)
+    // With the document's symbols as the line sees them (a symbol the text defined above).
+    let cx = crate::read::parse::Context { nt: &p.notation, premise, point: &c.point, syms: &p.symbols, at: c.position };
+    crate::read::parse::parse_side_in(&toks, latex, &cx).ok().map(|(e, _)| e)
 }
 
 /// Whether the equation's lines also hold on `broken`, samples that break its premise: the

@@ -699,28 +699,30 @@ fn an_equation_under_a_premise_not_read_is_not_compiled() {
     assert!(c.chains.is_empty(), "{:?}", c.chains.len());
 }
 
-/// The README's own example (Checking your own derivation), pasted into a file and run
-/// through the binary, prints every line the README shows of its output.
+/// The README's own examples (Checking your own derivation; In index notation), each pasted
+/// into a file and run through the binary, print every line the README shows of their output.
 #[test]
 fn the_readme_example_prints_what_the_readme_says() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
-    let section = &readme[readme.find("## Checking your own derivation").unwrap()..];
-    let block = |fence: &str| {
-        let start = section.find(fence).unwrap() + fence.len();
-        &section[start..start + section[start..].find("\n```").unwrap()]
-    };
-    let dir = std::env::temp_dir().join(format!("derivcheck-readme-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let file = dir.join("mine.md");
-    std::fs::write(&file, block("```markdown\n")).unwrap();
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_derivcheck"))
-        .args(["verify", file.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(0));
-    let text = String::from_utf8_lossy(&out.stdout);
-    for line in block("```text\n").lines() {
-        assert!(text.lines().any(|l| l == line), "the README shows `{line}`, the run prints:\n{text}");
+    for heading in ["## Checking your own derivation", "## In index notation"] {
+        let section = &readme[readme.find(heading).unwrap()..];
+        let block = |fence: &str| {
+            let start = section.find(fence).unwrap() + fence.len();
+            &section[start..start + section[start..].find("\n```").unwrap()]
+        };
+        let dir = std::env::temp_dir().join(format!("derivcheck-readme-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let file = dir.join("mine.md");
+        std::fs::write(&file, block("```markdown\n")).unwrap();
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_derivcheck"))
+            .args(["verify", file.to_str().unwrap()])
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(0));
+        let text = String::from_utf8_lossy(&out.stdout);
+        for line in block("```text\n").lines() {
+            assert!(text.lines().any(|l| l == line), "{heading}: the README shows `{line}`, the run prints:\n{text}");
+        }
     }
 }

@@ -17,6 +17,7 @@ mod extrapolation;
 mod fidelity;
 mod fuzz;
 mod gubser;
+mod index_notation;
 mod kernel;
 mod latex;
 mod layout;

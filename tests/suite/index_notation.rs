@@ -1,0 +1,365 @@
+//! Index notation on the fields (issue 25): a document of right and planted-wrong steps
+//! (tests/documents/index.md) with its expected verdicts, lines, components and corrections;
+//! each construct against an independent value — the Milne Christoffel symbols by hand, the
+//! second derivatives of the model's generic field definitions on num-dual's hyper-dual
+//! numbers and, a third way, by Ridders' extrapolation of the dual gradients; the Laplacian of
+//! the kernel on both sides of its knots against the cubic spline's closed form; and the
+//! rounding scales of the second-order parts, tested both ways.
+
+use derivcheck::check::findings::{Report, Verdict};
+use derivcheck::check::program::Program;
+use derivcheck::check::samples::Samples;
+use derivcheck::check::tolerance::tolerance;
+use derivcheck::check::verify::{fresh_samples, verify_program};
+use derivcheck::eval::{Env, Num, Sample, Val};
+use derivcheck::model::random::{SceneOptions, random_points, random_scene, rng};
+use derivcheck::model::{FIELD_NAMES, Particle, Scene, fields};
+use derivcheck::read::document;
+use derivcheck::read::lex::lex;
+use derivcheck::read::parse::parse_side;
+use num_dual::{Dual64, DualNum, HyperDual64};
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::sync::{Arc, OnceLock};
+
+fn report() -> &'static Report {
+    static R: OnceLock<Report> = OnceLock::new();
+    R.get_or_init(|| {
+        let nt = crate::common::notation();
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/documents/index.md");
+        let p = Program::new(document::load(&path, &nt).unwrap(), nt);
+        verify_program(&p, &Samples::random(7, 16, 4), &fresh_samples(7, 16))
+    })
+}
+
+fn verdict(id: &str) -> (Verdict, Option<usize>) {
+    let e = report().equation(id).unwrap_or_else(|| panic!("no equation {id}"));
+    (e.verdict, e.enters)
+}
+
+fn corrections(id: &str) -> Vec<(String, String)> {
+    let e = report().equation(id).unwrap();
+    assert!(e.corrections.iter().all(|c| c.holds_on_fresh_samples && c.reread), "{id}: {:#?}", e.corrections);
+    e.corrections.iter().map(|c| (c.edits.join("; "), c.latex.clone())).collect()
+}
+
+const HOLDS: (Verdict, Option<usize>) = (Verdict::Holds, None);
+const FAILS_1: (Verdict, Option<usize>) = (Verdict::Fails, Some(1));
+
+#[test]
+fn the_metric_and_its_christoffel_symbols() {
+    for id in ["g1", "g2", "g4", "g6", "g7", "g8", "g9"] {
+        assert_eq!(verdict(id), HOLDS, "{id}");
+    }
+    assert_eq!(verdict("g3"), FAILS_1);
+    // A sign slip in the Christoffel formula: the component is named, the sign repaired.
+    assert_eq!(verdict("g5"), FAILS_1);
+    let g5 = report().equation("g5").unwrap();
+    assert_eq!(g5.lines[0].component.as_deref(), Some("\\lambda = \\tau, \\mu = \\eta, \\nu = \\eta"));
+    assert!(corrections("g5").iter().any(|(what, _)| what == "flip the sign of `\\partial_\\sigma g_{\\mu\\nu}`"));
+    // The metric is a field: its ∂_τ is not zero (g_ηη = −τ²), its covariant derivative is.
+    assert_eq!(verdict("g10"), FAILS_1);
+    assert_eq!(
+        report().equation("g10").unwrap().lines[0].component.as_deref(),
+        Some("\\lambda = \\tau, \\mu = \\eta, \\nu = \\eta")
+    );
+}
+
+#[test]
+fn derivatives_of_the_fields_and_the_unit_normal() {
+    for id in ["f1", "f2", "f4", "f5", "n2", "n4", "n7"] {
+        assert_eq!(verdict(id), HOLDS, "{id}");
+    }
+    for id in ["n1", "n3"] {
+        assert_eq!(verdict(id), (Verdict::Definition, None), "{id}");
+    }
+    // ∂^x = −∂_x in the metric (+,−,−,−): a sign, repaired.
+    assert_eq!(verdict("f3"), FAILS_1);
+    assert!(corrections("f3").iter().any(|(_, latex)| latex == "-\\frac{\\partial T}{\\partial x}"));
+    // Free indices that differ are named.
+    assert_eq!(verdict("f6"), FAILS_1);
+    let note = report().equation("f6").unwrap().lines[0].note.clone().unwrap_or_default();
+    assert!(note.contains("\\mu") && note.contains("\\nu"), "{note}");
+    // An index twice in the same position is not a contraction: named, not guessed.
+    assert_eq!(verdict("n5").0, Verdict::NotCheckable);
+    let why = report().equation("n5").unwrap().reason.clone().unwrap_or_default();
+    assert!(why.contains("\\mu appears twice as a lower index"), "{why}");
+    // Eq. 307's n_y as the excerpt prints it fails, and the correction is the sign.
+    assert_eq!(verdict("n6"), FAILS_1);
+    assert!(corrections("n6").iter().any(|(what, _)| what.starts_with("flip the sign")));
+}
+
+#[test]
+fn divergence_laplacian_and_covariant_derivatives() {
+    for id in ["l1", "l2", "l4", "l5", "l7", "c2", "c3", "c6", "p1"] {
+        assert_eq!(verdict(id), HOLDS, "{id}");
+    }
+    // ∂_i ∂^i = −∇² (a spatial index moved through the metric).
+    assert_eq!(verdict("l3"), FAILS_1);
+    assert_eq!(verdict("l6"), FAILS_1);
+    // A missing Christoffel term: the correction is the covariant derivative.
+    assert_eq!(verdict("c4"), FAILS_1);
+    assert!(corrections("c4").iter().any(|(_, latex)| latex == "D_{\\mu} V^\\mu"));
+    // The chain's line 1 holds; the sign of the Γ term enters at line 2.
+    assert_eq!(verdict("c5"), (Verdict::Fails, Some(2)));
+    assert!(report().equation("c5").unwrap().lines[0].holds);
+    // A lowered index where the metric wants it raised: both repairs are offered.
+    assert_eq!(verdict("p2"), FAILS_1);
+    let p2 = corrections("p2");
+    assert!(p2.iter().any(|(what, _)| what == "move the indices of `\\partial_x T` to the other position"), "{p2:?}");
+    assert!(p2.iter().any(|(what, _)| what.starts_with("flip the sign")), "{p2:?}");
+    // A factor 1/τ of √−g missing.
+    assert_eq!(verdict("p3"), FAILS_1);
+    assert!(corrections("p3").iter().any(|(what, _)| what.ends_with("by \\tau")));
+    // A third derivative: not checkable, the operator and its column named.
+    assert_eq!(verdict("c7").0, Verdict::NotCheckable);
+    let why = report().equation("c7").unwrap().reason.clone().unwrap_or_default();
+    assert!(why.contains("column 3") && why.contains("`\\partial_\\tau \\nabla^2 T` takes a third derivative"), "{why}");
+}
+
+/// Parse one side through the project's notation and evaluate it at `s`.
+fn eval(s: &Sample, src: &str) -> Val {
+    let nt = crate::common::notation();
+    let e = parse_side(&lex(src, 0).unwrap(), src, &nt, None, &[]).unwrap().0;
+    let defs = BTreeMap::new();
+    Env::new(s, &defs, false).eval(&e).unwrap_or_else(|err| panic!("{src}: {}", err.message()))
+}
+
+fn scalar(v: Val) -> Num {
+    match v {
+        Val::S(n) => n,
+        other => panic!("not a scalar: {}", other.described()),
+    }
+}
+
+/// Random relativistic scenes (|v| up to 0.95) at τ ≠ 1, and points beside their particles.
+fn relativistic(scenes: u64, bulk: bool) -> Vec<(Arc<Scene>, Vec<[f64; 3]>)> {
+    (0..scenes)
+        .map(|k| {
+            let mut r = rng(700 + k);
+            let scene = random_scene(&mut r, SceneOptions { max_particles: 6, bulk, max_speed: 0.95 });
+            let points = random_points(&scene, &mut r, 6);
+            (Arc::new(scene), points)
+        })
+        .collect()
+}
+
+/// Γ^λ_{μν} of the Milne metric, every component: Γ^τ_ηη = τ, Γ^η_τη = Γ^η_ητ = 1/τ, the
+/// rest zero (the textbook values, not the evaluator's formula).
+#[test]
+fn christoffel_symbols_are_the_milne_values() {
+    let scene = Arc::new(Scene::new(2.5, 0.8, crate::common::conformal(1.0), vec![Particle::new([0.0; 2], [0.3, 0.1], 1.0)]).unwrap());
+    for tau in [0.3, 1.0, 2.5, 7.0] {
+        let s = Sample::new(scene.clone(), [tau, 0.1, -0.2]).unwrap();
+        let Val::T(t) = eval(&s, "\\Gamma^\\lambda_{\\mu\\nu}") else { panic!("a tensor") };
+        for l in 0..4 {
+            for m in 0..4 {
+                for n in 0..4 {
+                    let want = match (l, m, n) {
+                        (0, 3, 3) => tau,
+                        (3, 0, 3) | (3, 3, 0) => 1.0 / tau,
+                        _ => 0.0,
+                    };
+                    let got = t.get(&[l, m, n]);
+                    assert!((got.v - want).abs() <= tolerance() * got.sv, "Γ[{l}{m}{n}] at τ = {tau}: {}", got.v);
+                }
+            }
+        }
+        // √−g = τ and ∂_τ √−g = 1 (the determinant is a field too).
+        let root = scalar(eval(&s, "\\sqrt{-g}"));
+        assert_eq!((root.v, root.d[0]), (tau, 1.0));
+    }
+}
+
+/// The second derivatives of field k of the model, along (a, b), on hyper-dual numbers: the
+/// generic field definitions with ε₁ along a and ε₂ along b.
+fn hyper(scene: &Scene, p: [f64; 3], k: usize, a: usize, b: usize) -> f64 {
+    let coord = |c: usize| {
+        let mut x = HyperDual64::from_re(p[c]);
+        if c == a {
+            x.eps1 = 1.0;
+        }
+        if c == b {
+            x.eps2 = 1.0;
+        }
+        x
+    };
+    fields(scene, coord(0), coord(1), coord(2)).unwrap().to_array()[k].eps1eps2
+}
+
+/// The gradient of field k by the dual path at p.
+fn dual_gradient(scene: &Scene, p: [f64; 3], k: usize) -> Option<[f64; 3]> {
+    let at = |c: usize| {
+        let x = Dual64::from_re(p[c]);
+        move |dir: usize| if dir == c { x.derivative() } else { x }
+    };
+    let mut g = [0.0; 3];
+    for dir in 0..3 {
+        let f = fields(scene, at(0)(dir), at(1)(dir), at(2)(dir)).ok()?;
+        g[dir] = f.to_array()[k].eps;
+    }
+    Some(g)
+}
+
+/// Every field's Hessian in (τ, x, y) as the evaluator carries it, against the hyper-dual
+/// numbers of the model's definitions (within the rounding scale the evaluator states), and
+/// against Ridders' extrapolation of the dual gradients (within its own error estimate).
+#[test]
+fn second_order_fields_are_the_models_second_derivatives() {
+    let (mut compared, mut by_fd) = (0, 0);
+    for bulk in [false, true] {
+        for (scene, points) in relativistic(6, bulk) {
+            for p in points {
+                let Ok(s) = Sample::new(scene.clone(), p) else { continue };
+                for k in 0..FIELD_NAMES.len() {
+                    let Ok(n) = s.field_at(k, 2) else { continue };
+                    assert_eq!(n.order, 2);
+                    for a in 0..3 {
+                        for b in 0..3 {
+                            let want = hyper(&scene, p, k, a, b);
+                            let diff = (n.h[a][b] - want).abs();
+                            // The scale bounds the rounding of the parts (f64 rounding of
+                            // each term): `tolerance()` relative to it, as a residual is.
+                            assert!(
+                                diff <= tolerance() * (n.sh[a][b] + want.abs()),
+                                "{}: ∂{a}∂{b} at {p:?}: {} vs {want} (scale {})",
+                                FIELD_NAMES[k],
+                                n.h[a][b],
+                                n.sh[a][b]
+                            );
+                            // Symmetric, to the rounding of the order the terms are summed in.
+                            assert!((n.h[a][b] - n.h[b][a]).abs() <= tolerance() * n.sh[a][b]);
+                            compared += 1;
+                        }
+                    }
+                    // A third way: central differences of the dual gradient along a,
+                    // extrapolated, with the tableau's error estimate.
+                    for a in 0..3 {
+                        let h0 = 1e-2 * (1.0 + p[a].abs());
+                        let central = |h: f64| -> Result<([f64; 3], [f64; 3]), ()> {
+                            let (mut up, mut down) = (p, p);
+                            up[a] += h;
+                            down[a] -= h;
+                            let (gu, gd) = (dual_gradient(&scene, up, k).ok_or(())?, dual_gradient(&scene, down, k).ok_or(())?);
+                            let rounding = std::array::from_fn(|b| 4.0 * f64::EPSILON * (gu[b].abs() + gd[b].abs()) / (2.0 * h));
+                            Ok((std::array::from_fn(|b| (gu[b] - gd[b]) / (2.0 * (up[a] - p[a]))), rounding))
+                        };
+                        let Ok(first) = central(h0) else { continue };
+                        let mut h = h0;
+                        let Ok((fd, err)) = derivcheck::diff::fd::ridders_extrapolate(first, || {
+                            h /= 2.0;
+                            central(h)
+                        }) else {
+                            continue;
+                        };
+                        for b in 0..3 {
+                            // A stencil across a knot (W''' jumps) leaves a wide estimate; the
+                            // comparison is taken where the tableau converged.
+                            if err[b] > 1e-6 * (1.0 + fd[b].abs()) {
+                                continue;
+                            }
+                            assert!(
+                                (n.h[a][b] - fd[b]).abs() <= err[b] + tolerance() * n.sh[a][b],
+                                "{}: ∂{a}∂{b} at {p:?}: {} vs fd {} ± {}",
+                                FIELD_NAMES[k],
+                                n.h[a][b],
+                                fd[b],
+                                err[b]
+                            );
+                            by_fd += 1;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    assert!(compared > 1000 && by_fd > compared / 6, "{compared} by hyper-duals, {by_fd} by fd");
+}
+
+/// ∇²σ* of one particle is ν (W_qq + W_q/q)/h² — the cubic spline's closed form — on both
+/// sides of each knot, where W''' jumps but W'' is continuous: the second parts are exact on
+/// either side.
+#[test]
+fn the_laplacian_of_the_kernel_is_exact_on_both_sides_of_its_knots() {
+    let h = 0.7;
+    let nu = 1.3;
+    let norm = 10.0 / (7.0 * std::f64::consts::PI * h * h);
+    let w_q = |q: f64| if q < 1.0 { norm * (-3.0 * q + 2.25 * q * q) } else { -norm * 0.75 * (2.0 - q).powi(2) };
+    let w_qq = |q: f64| if q < 1.0 { norm * (-3.0 + 4.5 * q) } else { norm * 1.5 * (2.0 - q) };
+    let scene = Arc::new(Scene::new(1.7, h, crate::common::conformal(1.0), vec![Particle { nu, ..Particle::new([0.0; 2], [0.0; 2], 1.0) }]).unwrap());
+    for q in [0.5, 1.0 - 1e-9, 1.0 + 1e-9, 1.5, 2.0 - 1e-9] {
+        let s = Sample::new(scene.clone(), [1.7, 0.6 * q * h, 0.8 * q * h]).unwrap();
+        let lap = scalar(eval(&s, "\\nabla^2 \\sigma^*"));
+        let want = nu * (w_qq(q) + w_q(q) / q) / (h * h);
+        assert!((lap.v - want).abs() <= tolerance() * (lap.sv + want.abs()), "q = {q}: {} vs {want}", lap.v);
+        // ∇·∇ and ∂_i ∂_i read the same.
+        assert_eq!(scalar(eval(&s, "\\partial_i \\partial_i \\sigma^*")).v, lap.v);
+    }
+}
+
+/// A particle's trajectory is quadratic in τ: the second τ-derivative of σ* at a point the
+/// particle passes is exact (against the hyper-dual numbers of the model), far from τ0.
+#[test]
+fn second_time_derivatives_follow_the_quadratic_trajectories() {
+    let mut p = Particle::new([0.1, -0.2], [0.8, 0.3], 1.1);
+    p.acceleration = [0.2, -0.25];
+    let scene = Arc::new(Scene::new(0.9, 0.6, crate::common::conformal(2.0), vec![p, Particle::new([0.4, 0.3], [-0.6, 0.5], 0.9)]).unwrap());
+    for tau in [0.5, 0.9, 1.2] {
+        let point = [tau, 0.3, 0.0];
+        let s = Sample::new(scene.clone(), point).unwrap();
+        let k = FIELD_NAMES.iter().position(|n| *n == "sigma_star").unwrap();
+        let got = scalar(eval(&s, "\\frac{\\partial}{\\partial \\tau} \\frac{\\partial \\sigma^*}{\\partial \\tau}"));
+        let want = hyper(&scene, point, k, 0, 0);
+        assert!((got.v - want).abs() <= tolerance() * (got.sv + want.abs()), "τ = {tau}: {} vs {want}", got.v);
+        assert!(want.abs() > 1e-3, "the point sees the trajectory's curvature: {want}");
+    }
+}
+
+fn planted(lhs: &str, rhs: &str, delta: f64) -> Report {
+    let text = format!("{delta:.30}").trim_end_matches('0').to_string();
+    let rhs = rhs.replace('D', &format!("\\left(1 + {text}\\right)"));
+    crate::common::verify_text(&format!("<!-- derivcheck: premise = bulk -->\n$${lhs} = {rhs} \\tag{{e}}$$\n"), 3, 8)
+}
+
+/// The second parts' rounding scales by the rules of eval::num, derived by hand:
+/// ∂τ∂τ τ³: the second part of f(τ) = τ³ has scale |f'''|·|τ| + 2|f''| = 18|τ| (τ's own parts
+/// exact), 6τD has 12|τ|(1 + δ) + 6|τ|(1 + δ); residual 6δ/(36 + 18δ). ∂τ∂τ(τ τ): the product
+/// of exact parts is exact (scale 0), 2D has 4(1 + δ): residual 2δ/(4 + 4δ). A contraction,
+/// ∂_μτ ∂^μτ = 1: the raised part g^{ττ}·1 has scale 1, the product 1; D has 1 + δ.
+const SECOND_ORDER: [(&str, &str, fn(f64) -> f64); 3] = [
+    ("\\frac{\\partial}{\\partial \\tau} \\frac{\\partial}{\\partial \\tau} \\tau^3", "6 \\tau D", |d| 6.0 * d / (36.0 + 18.0 * d)),
+    ("\\frac{\\partial}{\\partial \\tau} \\frac{\\partial}{\\partial \\tau} \\left(\\tau \\tau\\right)", "2 D", |d| 2.0 * d / (4.0 + 4.0 * d)),
+    ("\\partial_\\mu \\tau \\partial^\\mu \\tau", "D", |d| d / (2.0 + d)),
+];
+
+/// Each rule's residual is what the rules say (a scale inflated or deflated moves it off),
+/// and a planted error at twice the tolerance fails, at half of it holds.
+#[test]
+fn second_order_scales_follow_the_rules_and_decide_at_the_tolerance() {
+    for (lhs, rhs, rule) in SECOND_ORDER {
+        let delta = 1e-9;
+        let r = planted(lhs, rhs, delta);
+        let got = r.equation("e").unwrap().lines[0].max_rel_residual;
+        assert!((got - rule(delta)).abs() <= tolerance(), "{lhs} = {rhs}: {got:e} vs the rules' {:e}", rule(delta));
+        let k = delta / rule(delta);
+        for (factor, want) in [(2.0, Verdict::Fails), (0.5, Verdict::Holds)] {
+            let r = planted(lhs, rhs, factor * k * tolerance());
+            let e = r.equation("e").unwrap();
+            assert_eq!(e.verdict, want, "{lhs} = {rhs} at {factor} tolerances: {:e}", e.lines[0].max_rel_residual);
+        }
+    }
+}
+
+/// An equation with one derivative is evaluated at first order (the fast path): its values
+/// carry no second parts; one with two carries them.
+#[test]
+fn the_order_is_chosen_from_the_tree() {
+    let (scene, points) = relativistic(1, true).remove(0);
+    let s = Sample::new(scene, points[0]).unwrap();
+    assert_eq!(scalar(eval(&s, "\\frac{\\partial T}{\\partial x}")).order, 0);
+    assert_eq!(scalar(eval(&s, "T")).order, 1);
+    let second = scalar(eval(&s, "\\frac{\\partial}{\\partial x} \\frac{\\partial T}{\\partial x}"));
+    assert_eq!(second.order, 0);
+    let once = scalar(eval(&s, "\\partial_\\mu T \\partial^\\mu T + \\nabla^2 T"));
+    assert_eq!(once.order, 0);
+}
