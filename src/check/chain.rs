@@ -42,7 +42,27 @@ pub fn residual_at(s: &Sample, p: &Program, lhs: &Expr, rhs: &Expr, pg: bool) ->
 
 /// Over every sample (`stop_early`: at the first failing one).
 pub fn outcome(samples: &[&SphSample], p: &Program, lhs: &Expr, rhs: &Expr, pg: bool, stop_early: bool) -> Outcome {
-    steps::fold(samples.iter().map(|s| residual_at(&s.sample, p, lhs, rhs, pg)), stop_early)
+    steps::fold(samples.iter().map(|s| residual_at(&s.sample, p, lhs, rhs, pg).map_err(|e| located(e, p, lhs, rhs))), stop_early)
+}
+
+/// An evaluation error about a construct of the printed line, with its line and column in
+/// the document (an edited tree's spans are not the document's: left as it is).
+fn located(e: EvalError, p: &Program, lhs: &Expr, rhs: &Expr) -> EvalError {
+    let printed = |at: crate::read::Span| {
+        at != crate::read::Span::default()
+            && [lhs.span, rhs.span].iter().any(|side| side.start <= at.start && at.end <= side.end && side.end <= p.doc.text.len())
+    };
+    let place = |at: crate::read::Span| {
+        let (_, line, col) = p.doc.map.line_col(at.start);
+        format!(" (line {line}, column {col})")
+    };
+    match e {
+        EvalError::Shape { span, message } if printed(span) => EvalError::Shape { span, message: message + &place(span) },
+        EvalError::Unsupported { span, message } if printed(span) => {
+            EvalError::Unsupported { span, message: message + &place(span) }
+        }
+        other => other,
+    }
 }
 
 fn holds_on(samples: &[&SphSample], p: &Program, lhs: &Expr, rhs: &Expr, pg: bool) -> bool {

@@ -117,6 +117,28 @@ fn divergence_laplacian_and_covariant_derivatives() {
     assert!(why.contains("column 3") && why.contains("`\\partial_\\tau \\nabla^2 T` takes a third derivative"), "{why}");
 }
 
+/// Eqs. 309, 313 and 315 in index notation, right and with the excerpt's errors planted; and
+/// divergences, Laplacians and covariant Laplacians of expressions with known derivatives.
+#[test]
+fn the_excerpts_chains_in_index_notation_and_closed_forms() {
+    for id in ["x309", "x313", "x315", "k1", "k2", "k3", "k4"] {
+        assert_eq!(verdict(id), HOLDS, "{id}");
+    }
+    // 317's missing τ in 309's last line: every component but η is off; one is named.
+    assert_eq!(verdict("x309b"), (Verdict::Fails, Some(2)));
+    assert!(report().equation("x309b").unwrap().lines[0].holds);
+    let named = report().equation("x309b").unwrap().lines[1].component.clone().unwrap_or_default();
+    assert!(["\\mu = \\tau", "\\mu = x", "\\mu = y"].contains(&named.as_str()), "{named}");
+    // 313 as printed: the ∇γ term lacks 1/γ; the correction divides it by γ.
+    assert_eq!(verdict("x313b"), FAILS_1);
+    assert!(corrections("x313b").iter().any(|(what, _)| what == "divide `s \\partial_i \\gamma` by \\gamma"));
+    // 315 as printed: the sign of the ∂γ term, entering at line 2.
+    assert_eq!(verdict("x315b"), (Verdict::Fails, Some(2)));
+    assert!(corrections("x315b").iter().any(|(what, _)| what == "flip the sign of `\\frac{1}{\\gamma} \\partial_\\tau \\gamma`"));
+    // D_μ∂^μ τ² = ∂τ²τ² + (1/τ)∂ττ² = 2 + 2, not 2.
+    assert_eq!(verdict("k5"), FAILS_1);
+}
+
 /// Parse one side through the project's notation and evaluate it at `s`.
 fn eval(s: &Sample, src: &str) -> Val {
     let nt = crate::common::notation();
@@ -362,4 +384,147 @@ fn the_order_is_chosen_from_the_tree() {
     assert_eq!(second.order, 0);
     let once = scalar(eval(&s, "\\partial_\\mu T \\partial^\\mu T + \\nabla^2 T"));
     assert_eq!(once.order, 0);
+}
+
+/// Random scalar expressions over the bound fields and the coordinates, as printed.
+fn expression(depth: u32) -> proptest::strategy::BoxedStrategy<String> {
+    use proptest::prelude::*;
+    let leaf = prop_oneof![
+        Just("s".to_string()),
+        Just("T".to_string()),
+        Just("s^*".to_string()),
+        Just("\\sigma^*".to_string()),
+        Just("\\tilde{v}".to_string()),
+        Just("\\gamma".to_string()),
+        Just("\\tau".to_string()),
+        Just("x".to_string()),
+        Just("y".to_string()),
+        (1u32..9).prop_map(|k| k.to_string()),
+    ]
+    .boxed();
+    if depth == 0 {
+        return leaf;
+    }
+    let sub = expression(depth - 1);
+    prop_oneof![
+        leaf,
+        (sub.clone(), sub.clone()).prop_map(|(a, b)| format!("{a} + {b}")),
+        (sub.clone(), sub.clone()).prop_map(|(a, b)| format!("{a} - \\left({b}\\right)")),
+        (sub.clone(), sub.clone()).prop_map(|(a, b)| format!("\\left({a}\\right) \\left({b}\\right)")),
+        (sub.clone(), sub.clone()).prop_map(|(a, b)| format!("\\frac{{{a}}}{{\\left({b}\\right)^2 + 1}}")),
+        sub.clone().prop_map(|a| format!("\\left({a}\\right)^2")),
+        sub.clone().prop_map(|a| format!("\\ln\\left(\\left({a}\\right)^2 + 1\\right)")),
+        sub.clone().prop_map(|a| format!("\\exp\\left(\\frac{{{a}}}{{\\left({a}\\right)^2 + 4}}\\right)")),
+    ]
+    .boxed()
+}
+
+fn tensor(v: Val) -> derivcheck::eval::num::FieldTensor {
+    match v {
+        Val::T(t) => t,
+        other => panic!("not a tensor: {}", other.described()),
+    }
+}
+
+/// Ridders' extrapolation of central differences of `f` (a value and its rounding scale)
+/// along coordinate `a` at `p`, with the tableau's error estimate (the values' rounding is
+/// `tolerance()` of their scales, as a residual's is); None where a stencil leaves the
+/// fields' domain.
+fn ridders(p: [f64; 3], a: usize, f: &dyn Fn([f64; 3]) -> Option<(f64, f64)>) -> Option<(f64, f64)> {
+    let central = |h: f64| -> Result<([f64; 1], [f64; 1]), ()> {
+        let (mut up, mut down) = (p, p);
+        up[a] += h;
+        down[a] -= h;
+        let ((fu, su), (fd, sd)) = (f(up).ok_or(())?, f(down).ok_or(())?);
+        let step = up[a] - down[a];
+        Ok(([(fu - fd) / step], [tolerance() * (su + sd) / step]))
+    };
+    let mut h = 1e-2 * (1.0 + p[a].abs());
+    let first = central(h).ok()?;
+    let (g, e) = derivcheck::diff::fd::ridders_extrapolate(first, || {
+        h /= 2.0;
+        central(h)
+    })
+    .ok()?;
+    Some((g[0], e[0]))
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig {
+        cases: 128,
+        failure_persistence: Some(Box::new(proptest::test_runner::FileFailurePersistence::WithSource("proptest-regressions"))),
+        ..proptest::prelude::ProptestConfig::default()
+    })]
+
+    /// ∂_μ X is the jet's parts of X (∂_η X = 0, ∂^μ through the metric), each within
+    /// Ridders' estimate of the finite differences of X's values at shifted points; ∂_ν ∂_μ X
+    /// likewise of ∂_μ X's; and the printed tree reads back to itself.
+    #[test]
+    fn partial_derivatives_are_the_jets_parts(src in expression(3), pick in 0usize..64) {
+        use proptest::prelude::*;
+        static SCENES: OnceLock<Vec<(Arc<Scene>, Vec<[f64; 3]>)>> = OnceLock::new();
+        let scenes = SCENES.get_or_init(|| relativistic(4, true));
+        let (scene, points) = &scenes[pick % scenes.len()];
+        let p = points[pick % points.len()];
+        let Ok(s) = Sample::new(scene.clone(), p) else { return Ok(()) };
+        let nt = crate::common::notation();
+        for text in [format!("\\partial_\\mu \\left({src}\\right)"), format!("\\partial_\\nu \\partial^\\mu \\left({src}\\right)")] {
+            let e = parse_side(&lex(&text, 0).unwrap(), &text, &nt, None, &[]).unwrap().0;
+            let canon = e.canonical();
+            let again = parse_side(&lex(&canon, 0).unwrap(), &canon, &nt, None, &[]).unwrap().0;
+            prop_assert!(again.same_tree(&e), "{text} → {canon}");
+        }
+        let x = |q: [f64; 3]| -> Option<Num> {
+            let smp = Sample::new(scene.clone(), q).ok()?;
+            let defs = BTreeMap::new();
+            let e = parse_side(&lex(&src, 0).unwrap(), &src, &nt, None, &[]).unwrap().0;
+            match Env::new(&smp, &defs, false).at_order(2).eval(&e).ok()? {
+                Val::S(n) => Some(n),
+                _ => None,
+            }
+        };
+        let Some(at) = x(p) else { return Ok(()) };
+        let defs = BTreeMap::new();
+        let read = |t: &str| parse_side(&lex(t, 0).unwrap(), t, &nt, None, &[]).unwrap().0;
+        let Ok(low) = Env::new(&s, &defs, false).eval(&read(&format!("\\partial_\\mu \\left({src}\\right)"))) else { return Ok(()) };
+        let low = tensor(low);
+        let high = tensor(Env::new(&s, &defs, false).eval(&read(&format!("\\partial^\\mu \\left({src}\\right)"))).unwrap());
+        let second = tensor(Env::new(&s, &defs, false).eval(&read(&format!("\\partial_\\nu \\partial_\\mu \\left({src}\\right)"))).unwrap());
+        let sign = [1.0, -1.0, -1.0];
+        // Ridders' estimate assumes the fields smooth within its stencils; a kernel knot
+        // (W''' jumps at q = 1, 2) inside one is where that fails (the exact comparisons
+        // above hold there; the knots' own test is the Laplacian's closed form).
+        // The first (widest) step is 10⁻²(1 + |p_k|); along τ a particle moves less than it.
+        let reach = 1e-2 * (1.0 + p[0].abs().max(p[1].abs()).max(p[2].abs()));
+        let near_knot = scene.particles.iter().any(|q| {
+            let r = q.position_at(p[0] - scene.tau0);
+            let d = ((p[1] - r[0]).powi(2) + (p[2] - r[1]).powi(2)).sqrt() / scene.h;
+            [0.0, 1.0, 2.0].iter().any(|k| (d - k).abs() * scene.h < 2.0 * reach)
+        });
+        for k in 0..3 {
+            // The first-order path (one derivative) and the second-order one compute the same
+            // parts by different routes: equal to their rounding.
+            let (l1, h1) = (low.get(&[k]), high.get(&[k]));
+            prop_assert!((l1.v - at.d[k]).abs() <= tolerance() * (l1.sv + at.sd[k]), "{src}: ∂_{k}: {} vs {}", l1.v, at.d[k]);
+            prop_assert!((h1.v - sign[k] * at.d[k]).abs() <= tolerance() * (h1.sv + at.sd[k]), "{src}: ∂^{k}");
+            for l in 0..3 {
+                let h = second.get(&[l, k]);
+                prop_assert!((h.v - at.h[l][k]).abs() <= tolerance() * (h.sv + at.sh[l][k]), "{src}: ∂{l}∂{k}: {} vs {}", h.v, at.h[l][k]);
+            }
+            if near_knot {
+                continue;
+            }
+            // The independent value: finite differences of the values.
+            if let Some((fd, err)) = ridders(p, k, &|q| x(q).map(|n| (n.v, n.sv))) {
+                prop_assert!((at.d[k] - fd).abs() <= err + tolerance() * at.sd[k], "{src}: ∂{k}: {} vs fd {fd} ± {err}", at.d[k]);
+            }
+            for l in 0..3 {
+                if let Some((fd, err)) = ridders(p, l, &|q| x(q).map(|n| (n.d[k], n.sd[k]))) {
+                    prop_assert!((at.h[l][k] - fd).abs() <= err + tolerance() * at.sh[l][k], "{src}: ∂{l}∂{k}: {} vs fd {fd} ± {err}", at.h[l][k]);
+                }
+            }
+        }
+        prop_assert_eq!(low.get(&[3]).v, 0.0);
+        prop_assert_eq!(second.get(&[3, 3]).v, 0.0);
+    }
 }
