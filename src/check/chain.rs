@@ -165,9 +165,11 @@ fn needs_correction(l: &Line, o: &Outcome) -> bool {
 /// Edit sets under which the line holds: single edits first, pairs only where none works.
 fn search(l: &Line, p: &Program, samples: &[&SphSample]) -> Vec<Vec<Edit>> {
     let singles = edits::candidates(l.rhs, &p.doc.text, &p.notation);
+    // An edit that turns the line into its left side restates the claim: it holds, and says
+    // nothing about where the step went wrong.
     let works = |set: &[Edit]| {
         let (e, pg) = edits::apply(l.rhs, set);
-        holds_on(samples, p, l.lhs, &e, pg)
+        !e.same_tree(l.lhs) && holds_on(samples, p, l.lhs, &e, pg)
     };
     let found: Vec<Vec<Edit>> =
         singles.par_iter().filter(|e| works(std::slice::from_ref(e))).map(|e| vec![e.clone()]).collect();
@@ -248,7 +250,9 @@ pub fn relative_error(s: &Sample, p: &Program, lhs: &Expr, rhs: &Expr) -> Option
     }
     let size = t.iter().fold(0.0f64, |m, x| m.max(x.v.abs()));
     let diff = t.iter().zip(&v).fold(0.0f64, |m, (a, b)| m.max((a.v - b.v).abs()));
-    (size > 0.0).then_some(diff / size)
+    // A truth that is zero to its rounding has no size to measure an error against.
+    let rounding = t.iter().fold(0.0f64, |m, x| m.max(x.sv));
+    (size > tolerance() * rounding && size > 0.0).then_some(diff / size)
 }
 
 /// The component of an equation with free indices where the printed side is worst at one

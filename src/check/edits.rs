@@ -581,7 +581,17 @@ fn tensor_latex(symbol: &str, indices: &[(String, bool)]) -> String {
         let up = indices[k].1;
         let run: Vec<&str> = indices[k..].iter().take_while(|i| i.1 == up).map(|i| i.0.as_str()).collect();
         k += run.len();
-        s += &format!("{}{{{}}}", if up { "^" } else { "_" }, run.join(" "));
+        // `\mu\nu` as authors write it; a space only where a command meets a letter (`\mu x`).
+        let mut names = String::new();
+        let mut after_command = false;
+        for n in run {
+            if after_command && !n.starts_with('\\') {
+                names.push(' ');
+            }
+            names.push_str(n);
+            after_command = n.starts_with('\\');
+        }
+        s += &format!("{}{{{names}}}", if up { "^" } else { "_" });
     }
     s
 }

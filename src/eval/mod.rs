@@ -458,14 +458,23 @@ impl<'a> Env<'a> {
             Kind::MetricDet { .. } => Val::S(self.metric().determinant()),
             Kind::Partial { of, index } | Kind::Covariant { of, index, .. } => {
                 self.point_gradient_allowed(of, e.span)?;
-                let x = self.eval_inner(of)?;
+                let covariant = matches!(e.kind, Kind::Covariant { .. });
+                // D_μ V_η is (DV)_{μη}: the operand's components are taken after D.
+                let (x, names) = if covariant {
+                    let (lifted, names) = spacetime::lift_components(of)?;
+                    (self.eval_inner(&lifted)?, names)
+                } else {
+                    (self.eval_inner(of)?, Vec::new())
+                };
                 let work = spacetime::working(std::slice::from_ref(index));
                 let g = self.metric();
-                let t = match &e.kind {
-                    Kind::Partial { .. } => spacetime::partial(x, &work[0].0, e.span)?,
-                    _ => spacetime::covariant(x, &work[0].0, &g, e.span)?,
+                let t = if covariant {
+                    spacetime::covariant(x, &work[0].0, &g, e.span)?
+                } else {
+                    spacetime::partial(x, &work[0].0, e.span)?
                 };
                 let t = if index.up { spacetime::raise_first(t, &g) } else { t };
+                let t = spacetime::select_lifted(t, &names);
                 spacetime::finish(t, std::slice::from_ref(index), &work, e.span)?
             }
             Kind::Div { of, in_sum } => {

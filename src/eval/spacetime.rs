@@ -9,7 +9,8 @@ use super::index::{Index, Indexed};
 use super::num::{FieldTensor, Num};
 use super::{EvalError, Val};
 use crate::read::expr::{FieldIndex, IndexRange};
-use crate::read::{Span, TensorKind};
+use crate::read::{Expr, Kind, Span, TensorKind};
+use std::collections::BTreeMap;
 
 /// The coordinates' names in components' order, for messages.
 pub const COMPONENT_NAMES: [&str; 4] = ["τ", "x", "y", "η"];
@@ -82,6 +83,95 @@ impl Metric {
 
 fn unsupported(span: Span, m: impl Into<String>) -> EvalError {
     EvalError::Unsupported { span, message: m.into() }
+}
+
+/// The operand of a covariant derivative with its coordinate-named indices (`V_\eta`,
+/// `\partial_\eta T`, `B^{\mu\tau}`) made free under fresh names, and those names with their
+/// components: D_μ needs the whole tensor (its Γ terms mix components), so the components are
+/// selected after it. The names count each component's occurrences left to right through a
+/// product (V_η W^η is rank 2, not a trace) and alike in every term of a sum (V_η + W_η).
+pub fn lift_components(e: &Expr) -> Result<(Expr, Vec<(String, usize)>), EvalError> {
+    let mut e = e.clone();
+    let mut lifted = Vec::new();
+    lift(&mut e, &mut BTreeMap::new(), &mut lifted);
+    // A component left where an index cannot be free (inside a root, a function, a power, a
+    // denominator): its covariant derivative would need the tensor it came from.
+    let mut left = None;
+    e.walk(&mut |n| {
+        let component = match &n.kind {
+            Kind::Partial { index, .. } | Kind::Covariant { index, .. } => matches!(index.range, IndexRange::Component(_)),
+            Kind::Def { indices, .. } => indices.iter().any(|i| matches!(i.range, IndexRange::Component(_))),
+            Kind::Tensor { ranges, .. } => ranges.iter().any(|r| matches!(r, Some(IndexRange::Component(_)))),
+            _ => false,
+        };
+        if component && left.is_none() {
+            left = Some(n.span);
+        }
+    });
+    match left {
+        Some(span) => Err(unsupported(
+            span,
+            "a coordinate-named index inside a root, function, power or denominator under a covariant derivative: write the index free (V_\\nu) and name the component outside",
+        )),
+        None => Ok((e, lifted)),
+    }
+}
+
+fn lift(e: &mut Expr, seen: &mut BTreeMap<usize, usize>, out: &mut Vec<(String, usize)>) {
+    let mut rename = |i: &mut FieldIndex, seen: &mut BTreeMap<usize, usize>| {
+        if let IndexRange::Component(c) = i.range {
+            let k = seen.entry(c).or_insert(0);
+            let name = format!("#{c}.{k}");
+            *k += 1;
+            if !out.iter().any(|(n, _)| *n == name) {
+                out.push((name.clone(), c));
+            }
+            *i = FieldIndex { name, up: i.up, range: IndexRange::Spacetime };
+        }
+    };
+    match &mut e.kind {
+        Kind::Sum(ts) => {
+            let start = seen.clone();
+            let mut end = start.clone();
+            for (_, t) in ts.iter_mut() {
+                let mut here = start.clone();
+                lift(t, &mut here, out);
+                for (c, k) in here {
+                    let e = end.entry(c).or_insert(0);
+                    *e = (*e).max(k);
+                }
+            }
+            *seen = end;
+        }
+        Kind::Prod(fs) => fs.iter_mut().for_each(|f| lift(f, seen, out)),
+        Kind::Frac(num, _) | Kind::Underbrace(num, _) => lift(num, seen, out),
+        Kind::Partial { of, index } | Kind::Covariant { of, index, .. } => {
+            rename(index, seen);
+            lift(of, seen, out);
+        }
+        Kind::Def { indices, .. } => indices.iter_mut().for_each(|i| rename(i, seen)),
+        Kind::Tensor { indices, ranges, .. } => {
+            for (i, r) in indices.iter_mut().zip(ranges.iter_mut()) {
+                if let Some(IndexRange::Component(c)) = *r {
+                    let mut f = FieldIndex { name: i.0.clone(), up: i.1, range: IndexRange::Component(c) };
+                    rename(&mut f, seen);
+                    i.0 = f.name;
+                    *r = Some(IndexRange::Spacetime);
+                }
+            }
+        }
+        _ => {}
+    }
+}
+
+/// The slots of `t` named in `lifted` fixed at their components (`lift_components`).
+pub fn select_lifted(mut t: FieldTensor, lifted: &[(String, usize)]) -> FieldTensor {
+    for (name, c) in lifted {
+        if let Some(slot) = t.idx.iter().position(|x| x.0 == *name) {
+            t = select(&t, slot, *c);
+        }
+    }
+    t
 }
 
 /// The name a component index is carried under until it is selected.

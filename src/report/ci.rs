@@ -50,7 +50,7 @@ pub fn summary(e: &EquationReport) -> String {
             s += &format!(": residual {}", sci(l.max_rel_residual));
         }
         if let Some(x) = l.rel_error {
-            s += &format!(", the printed side off by {} of the truth", percent(x));
+            s += &format!(", the printed side off by {}", percent(x));
         }
     }
     if let Some(c) = e.corrections.iter().find(|c| Some(c.line) == e.enters && c.preferred) {
@@ -65,8 +65,10 @@ pub fn summary(e: &EquationReport) -> String {
 }
 
 /// A relative error in words a reader acts on: "3.2%", "2.0 times".
+/// The printed side's error relative to the truth, in words: "3.20% of the truth", or
+/// "12.5 times the truth" past ten.
 pub fn percent(x: f64) -> String {
-    if x < 10.0 { format!("{:.2}%", 100.0 * x) } else { format!("{x:.1} times") }
+    if x < 10.0 { format!("{:.2}% of the truth", 100.0 * x) } else { format!("{x:.1} times the truth") }
 }
 
 /// GitHub Actions escapes a command's data and its properties.

@@ -92,7 +92,7 @@ pub fn equation(e: &EquationReport) -> EquationView {
             note: l.note.clone(),
             error: l.rel_error.map(|x| {
                 let at = l.component.as_ref().map(|c| format!(", worst at the component {c}")).unwrap_or_default();
-                format!("the printed side is off by {} of the truth at the worst sample{at}", super::ci::percent(x))
+                format!("the printed side is off by {} at the worst sample{at}", super::ci::percent(x))
             }),
         })
         .collect();

@@ -97,9 +97,13 @@ fn divergence_laplacian_and_covariant_derivatives() {
     // ∂_i ∂^i = −∇² (a spatial index moved through the metric).
     assert_eq!(verdict("l3"), FAILS_1);
     assert_eq!(verdict("l6"), FAILS_1);
-    // A missing Christoffel term: the correction is the covariant derivative.
+    // A missing Christoffel term. Against D_μV^μ itself no correction is offered (turning the
+    // line into its left side would restate the claim); against the divergence written out,
+    // the correction is the covariant derivative.
     assert_eq!(verdict("c4"), FAILS_1);
-    assert!(corrections("c4").iter().any(|(_, latex)| latex == "D_{\\mu} V^\\mu"));
+    assert!(corrections("c4").is_empty(), "{:?}", corrections("c4"));
+    assert_eq!(verdict("c4b"), FAILS_1);
+    assert!(corrections("c4b").iter().any(|(_, latex)| latex == "D_{\\mu} V^\\mu"), "{:?}", corrections("c4b"));
     // The chain's line 1 holds; the sign of the Γ term enters at line 2.
     assert_eq!(verdict("c5"), (Verdict::Fails, Some(2)));
     assert!(report().equation("c5").unwrap().lines[0].holds);
@@ -137,6 +141,21 @@ fn the_excerpts_chains_in_index_notation_and_closed_forms() {
     assert!(corrections("x315b").iter().any(|(what, _)| what == "flip the sign of `\\frac{1}{\\gamma} \\partial_\\tau \\gamma`"));
     // D_μ∂^μ τ² = ∂τ²τ² + (1/τ)∂ττ² = 2 + 2, not 2.
     assert_eq!(verdict("k5"), FAILS_1);
+}
+
+/// A covariant derivative of a component (D_η V_η, D_μ B^{μτ}) is that component of the
+/// covariant derivative of the whole tensor: its Γ terms come from the named components too.
+/// (A new user found them dropped: q1, q2, q4–q7 failed and q3 held.)
+#[test]
+fn a_covariant_derivative_of_a_component_keeps_its_christoffel_terms() {
+    for id in ["q1", "q2", "q4", "q5", "q6", "q7"] {
+        assert_eq!(verdict(id), HOLDS, "{id}");
+    }
+    assert_eq!(verdict("q3"), FAILS_1);
+    // The chain's first line is right (Γ^τ_ηη B^ηη = −s/τ); the planted τ enters at line 2.
+    assert_eq!(verdict("q9"), (Verdict::Fails, Some(2)));
+    let q9 = report().equation("q9").unwrap();
+    assert!(q9.lines[0].holds && !q9.lines[1].holds && q9.lines[2].holds);
 }
 
 /// Parse one side through the project's notation and evaluate it at `s`.
