@@ -368,6 +368,37 @@ fn top_level(toks: &[Token], pred: impl Fn(&Tok) -> bool) -> Vec<usize> {
     out
 }
 
+/// The first group left open in `toks` (a `{`, a bracket, a `\left`), where a relation sits
+/// inside the row: the reason its `=` is not at the top level.
+fn unclosed(toks: &[Token]) -> Option<Span> {
+    if !toks.iter().any(|t| is_relation(&t.tok)) {
+        return None;
+    }
+    let mut open: Vec<Span> = Vec::new();
+    let mut k = 0;
+    while k < toks.len() {
+        match &toks[k].tok {
+            Tok::LBrace | Tok::LParen | Tok::LBrack | Tok::LCurly => open.push(toks[k].span),
+            Tok::RBrace | Tok::RParen | Tok::RBrack | Tok::RCurly => {
+                open.pop();
+            }
+            Tok::Cmd(c) if c == "left" => {
+                open.push(toks[k].span);
+                k += 2;
+                continue;
+            }
+            Tok::Cmd(c) if c == "right" => {
+                open.pop();
+                k += 2;
+                continue;
+            }
+            _ => {}
+        }
+        k += 1;
+    }
+    open.first().copied()
+}
+
 fn split_at(toks: &[Token], cuts: &[usize]) -> Vec<Vec<Token>> {
     let mut out = Vec::new();
     let mut from = 0;
@@ -463,6 +494,13 @@ fn claims(toks: Vec<Token>) -> Result<(Vec<Token>, Vec<Claim>), ReadError> {
                         last.side = side(std::mem::take(&mut last.side.tokens));
                         continue;
                     }
+                }
+                // An `=` inside a group left open is not at the top level: name the group.
+                if let Some(open) = unclosed(&clause) {
+                    return Err(ReadError::new(
+                        open,
+                        "a group opened here is not closed in this row (a `{` or `\\left` without its `}` or `\\right`), so its `=` is not a relation",
+                    ));
                 }
                 return Err(ReadError::new(
                     clause[0].span.join(clause[clause.len() - 1].span),

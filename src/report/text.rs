@@ -13,7 +13,15 @@ pub fn summary_table(report: &Report) -> String {
         // A line that fails by its shapes (a scalar dotted into a vector) has no residual.
         let by_shape =
             e.enters.and_then(|k| e.lines.iter().find(|l| l.index == k)).is_some_and(|l| l.max_rel_residual.is_nan());
-        let residual = if by_shape { "shape".into() } else { e.max_rel_residual.map_or("-".into(), sci) };
+        // A not-checkable equation has no residual of its own (the lines that were checked
+        // show theirs below).
+        let residual = if by_shape {
+            "shape".into()
+        } else if e.verdict == Verdict::NotCheckable {
+            "-".into()
+        } else {
+            e.max_rel_residual.map_or("-".into(), sci)
+        };
         let place = match (e.verdict, e.enters) {
             (Verdict::Fails, Some(k)) => super::view::line_name(e, k),
             (Verdict::NotCheckable, _) => "see reason".into(),

@@ -664,3 +664,17 @@ fn fields_are_homogeneous_in_the_unit_of_length_across_f64s_range() {
     assert_eq!(dual_compared, 6 * 4 * 11);
     assert!(analytic_compared >= 6 * 4 * 5, "{analytic_compared}");
 }
+
+/// A row whose `=` sits inside a group left open is named by the group's column, not called
+/// a row without `=` (a new user's report).
+#[test]
+fn an_unclosed_group_is_named_where_it_opens() {
+    for (row, column) in [("\\frac{T}{\\tau = 0", 9), ("\\partial_{\\mu T = 0", 10), ("\\left( T = 0", 1)] {
+        let r = crate::common::verify_text(&format!("$${row} \\tag{{u}}$$\n"), 1, 2);
+        let why = r.equation("u").unwrap().reason.clone().unwrap_or_default();
+        assert!(why.contains("is not closed in this row") && why.contains(&format!("column {}", column + 2)), "{row}: {why}");
+    }
+    // A row with no `=` at all keeps its own message.
+    let r = crate::common::verify_text("$$T + s \\tag{u}$$\n", 1, 2);
+    assert!(r.equation("u").unwrap().reason.clone().unwrap_or_default().contains("a row with no `=`"));
+}

@@ -119,6 +119,17 @@ fn divergence_laplacian_and_covariant_derivatives() {
     assert_eq!(verdict("c7").0, Verdict::NotCheckable);
     let why = report().equation("c7").unwrap().reason.clone().unwrap_or_default();
     assert!(why.contains("column 3") && why.contains("`\\partial_\\tau \\nabla^2 T` takes a third derivative"), "{why}");
+    // A not-checkable equation has no residual in the table, even where some lines of it were
+    // checked (c7 has none; the chain below has two that hold before an unreadable third).
+    let r = crate::common::verify_text(
+        "$$\\begin{aligned} \\partial_\\mu T &= \\frac{\\partial T}{\\partial s} \\partial_\\mu s \\\\ &= \\partial^\\mu T \\partial^\\mu T \\end{aligned} \\tag{nc}$$\n",
+        1,
+        2,
+    );
+    assert_eq!(r.equation("nc").unwrap().verdict, Verdict::NotCheckable);
+    assert!(r.equation("nc").unwrap().lines[0].holds);
+    let row = derivcheck::report::text::summary_table(&r);
+    assert!(row.lines().any(|l| l.split_whitespace().collect::<Vec<_>>() == ["nc", "not-checkable", "-", "see", "reason"]), "{row}");
 }
 
 /// Eqs. 309, 313 and 315 in index notation, right and with the excerpt's errors planted; and
