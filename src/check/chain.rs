@@ -169,7 +169,7 @@ fn search(l: &Line, p: &Program, samples: &[&SphSample]) -> Vec<Vec<Edit>> {
     // nothing about where the step went wrong.
     let works = |set: &[Edit]| {
         let (e, pg) = edits::apply(l.rhs, set);
-        !e.same_tree(l.lhs) && holds_on(samples, p, l.lhs, &e, pg)
+        !restates(&e, l.lhs) && holds_on(samples, p, l.lhs, &e, pg)
     };
     let found: Vec<Vec<Edit>> =
         singles.par_iter().filter(|e| works(std::slice::from_ref(e))).map(|e| vec![e.clone()]).collect();
@@ -184,6 +184,80 @@ fn search(l: &Line, p: &Program, samples: &[&SphSample]) -> Vec<Vec<Edit>> {
         .map(|(a, b)| vec![singles[*a].clone(), singles[*b].clone()])
         .filter(|set| works(set))
         .collect()
+}
+
+/// Whether `e` is `lhs` written again: the same tree once sums and products are taken as such
+/// (in any order, factors of 1 left out, a factor over itself cancelled) and D_μ of an
+/// expression without indices read as ∂_μ (the same operator there).
+pub fn restates(e: &Expr, lhs: &Expr) -> bool {
+    normal_form(e).same_tree(&normal_form(lhs))
+}
+
+fn normal_form(e: &Expr) -> Expr {
+    let mut out = e.clone();
+    for c in out.children_mut() {
+        *c = normal_form(c);
+    }
+    match out.kind {
+        Kind::Prod(_) | Kind::Frac(..) => {
+            let (mut num, mut den) = (Vec::new(), Vec::new());
+            factors_of(&out, false, &mut num, &mut den);
+            let mut kept = Vec::new();
+            for n in num {
+                match den.iter().position(|d: &Expr| d.same_tree(&n)) {
+                    Some(k) => {
+                        den.remove(k);
+                    }
+                    None => kept.push(n),
+                }
+            }
+            let product = |mut fs: Vec<Expr>, span| {
+                fs.sort_by_key(|f| f.canonical());
+                match fs.len() {
+                    0 => Expr::new(Kind::Num(1.0), span),
+                    1 => fs.remove(0),
+                    _ => Expr::new(Kind::Prod(fs), span),
+                }
+            };
+            let span = out.span;
+            let top = product(kept, span);
+            if den.is_empty() { top } else { Expr::new(Kind::Frac(Box::new(top), Box::new(product(den, span))), span) }
+        }
+        Kind::Sum(ref mut ts) => {
+            ts.sort_by_key(|(neg, t)| (*neg, t.canonical()));
+            out
+        }
+        Kind::Covariant { ref of, ref index, .. } if !has_indices(of) => {
+            Expr::new(Kind::Partial { of: of.clone(), index: index.clone() }, out.span)
+        }
+        _ => out,
+    }
+}
+
+/// The factors of a product or quotient, numerator and denominator, without factors of 1.
+fn factors_of(e: &Expr, below: bool, num: &mut Vec<Expr>, den: &mut Vec<Expr>) {
+    match &e.kind {
+        Kind::Prod(fs) => fs.iter().for_each(|f| factors_of(f, below, num, den)),
+        Kind::Frac(a, b) => {
+            factors_of(a, below, num, den);
+            factors_of(b, !below, num, den);
+        }
+        Kind::Num(x) if *x == 1.0 => {}
+        _ => (if below { den } else { num }).push(e.clone()),
+    }
+}
+
+/// Whether an expression carries an index anywhere (so D_μ of it may differ from ∂_μ).
+fn has_indices(e: &Expr) -> bool {
+    let mut found = false;
+    e.walk(&mut |n| {
+        found |= match &n.kind {
+            Kind::Partial { .. } | Kind::Covariant { .. } | Kind::Tensor { .. } => true,
+            Kind::Def { indices, .. } => !indices.is_empty(),
+            _ => false,
+        }
+    });
+    found
 }
 
 /// The correction as printed text, re-read through the notation and re-checked on fresh
@@ -252,7 +326,7 @@ pub fn relative_error(s: &Sample, p: &Program, lhs: &Expr, rhs: &Expr) -> Option
     let diff = t.iter().zip(&v).fold(0.0f64, |m, (a, b)| m.max((a.v - b.v).abs()));
     // A truth that is zero to its rounding has no size to measure an error against.
     let rounding = t.iter().fold(0.0f64, |m, x| m.max(x.sv));
-    (size > tolerance() * rounding && size > 0.0).then_some(diff / size)
+    (size > tolerance() * rounding).then_some(diff / size)
 }
 
 /// The component of an equation with free indices where the printed side is worst at one

@@ -22,6 +22,8 @@ pub struct Parsed {
 pub struct ChainRead {
     /// A definition's right side (`X ≡ A = B`: A; the chain is then X = B, with A for X).
     pub definition: Option<Result<Parsed, ReadError>>,
+    /// The key of the symbol a definition's chain defines.
+    pub defines_key: Option<String>,
     pub lhs: Result<Parsed, ReadError>,
     pub lhs_span: Span,
     /// (1-based line, the side).
@@ -60,8 +62,9 @@ pub struct Compiled {
     pub point: Vec<String>,
     /// The position of the equation in its document (for the symbols defined before it).
     pub position: usize,
-    /// The symbol this equation defines (`X \equiv …`), as printed, with its definition's key.
-    pub defines: Option<(String, String)>,
+    /// The symbols this equation defines (`X \equiv …`, one per claim), as printed, with
+    /// their definitions' keys.
+    pub defines: Vec<(String, String)>,
     /// The particle indices bound by no sum: the equation is a claim for every particle.
     pub particles: Vec<char>,
     /// Each index the reader renamed: (the subscript's span, `j read as i`).
@@ -123,8 +126,9 @@ impl Program {
                 c.chains.clear();
             }
             // A text definition: its right side, or why it does not read, for the equations after it.
-            if let Some((_, key)) = &c.defines {
-                let body = c.chains.iter().find_map(|ch| ch.definition.clone());
+            for ch in &c.chains {
+                let (Some(key), Some(body)) = (&ch.defines_key, &ch.definition) else { continue };
+                let body = Some(body.clone());
                 let thermo = matches!(&body, Some(Ok(p)) if crate::read::tree::is_thermo(&p.expr, &notation, &symbols));
                 let entry = symbols.entries.iter_mut().find(|x| &x.key == key).expect("entered above");
                 match body {
@@ -300,7 +304,7 @@ fn compile(e: &crate::read::Equation, position: usize, doc: &Document, nt: &Nota
         error: e.error.clone(),
         point: Vec::new(),
         position,
-        defines: None,
+        defines: Vec::new(),
         particles: Vec::new(),
         renamed: Vec::new(),
         definitions_used: Vec::new(),
@@ -313,7 +317,7 @@ fn compile(e: &crate::read::Equation, position: usize, doc: &Document, nt: &Nota
     let cx = Context { nt, premise, point: &point, syms, at: position };
     let mut acc = Reading::default();
     let normal = matches!(c.kind, ClaimKind::Normal { .. });
-    let mut defines = None;
+    let mut defines = Vec::new();
     c.chains = read_claims(e, doc, &cx, normal, &mut acc, &mut defines);
     c.defines = defines;
     // Read again without what the premise sets, to evaluate where the premise breaks
@@ -321,7 +325,7 @@ fn compile(e: &crate::read::Equation, position: usize, doc: &Document, nt: &Nota
     if acc.rules.contains("premise-sets") {
         let bare = Context { premise: None, ..cx };
         let mut unset = Reading::default();
-        let chains = read_claims(e, doc, &bare, normal, &mut unset, &mut None);
+        let chains = read_claims(e, doc, &bare, normal, &mut unset, &mut Vec::new());
         c.unset_chains = Some((chains, unset.particles.iter().copied().collect()));
     }
     c.point = point;
@@ -346,23 +350,24 @@ fn read_claims(
     cx: &Context,
     normal: bool,
     acc: &mut Reading,
-    defines: &mut Option<(String, String)>,
+    defines: &mut Vec<(String, String)>,
 ) -> Vec<ChainRead> {
     let (syms, position) = (cx.syms, cx.at);
     let mut chains = Vec::new();
     for claim in &e.claims {
         if claim.defines {
             // X ≡ A = B …: A defines X (not a claim); B … are claims about X, checked against A.
+            let mut key = None;
             if let Some(entry) = syms.entries.iter().find(|x| {
                 x.at == Some(position)
                     && x.span.is_some_and(|s| claim.lhs.span.start <= s.start && s.end <= claim.lhs.span.end)
             }) {
-                *defines = Some((doc.source(claim.lhs.span).trim().to_string(), entry.key.clone()));
+                defines.push((doc.source(claim.lhs.span).trim().to_string(), entry.key.clone()));
+                key = Some(entry.key.clone());
             }
             let mut steps = claim.steps.iter();
             let first = steps.next().expect("a definition has a right side");
-            let sub =
-                syms.entries.iter().find(|x| Some(&x.key) == defines.as_ref().map(|d| &d.1)).map(|x| x.sub.clone());
+            let sub = syms.entries.iter().find(|x| Some(&x.key) == key.as_ref()).map(|x| x.sub.clone());
             let body = parse_side_reading(&first.side, doc, cx, acc).and_then(|(b, particles)| {
                 let reading = Reading { particles, ..Reading::default() };
                 match &sub {
@@ -377,7 +382,13 @@ fn read_claims(
                 acc.particles.retain(|c| !ps.contains(c));
             }
             let rest = steps.map(|s| (s.line, s.side.span, parse_side(&s.side, doc, cx, acc))).collect();
-            chains.push(ChainRead { definition: Some(body.clone()), lhs: body, lhs_span: claim.lhs.span, steps: rest });
+            chains.push(ChainRead {
+                definition: Some(body.clone()),
+                defines_key: key,
+                lhs: body,
+                lhs_span: claim.lhs.span,
+                steps: rest,
+            });
             continue;
         }
         // A normal's components are named, not evaluated, on the left.
@@ -387,7 +398,7 @@ fn read_claims(
             parse_side(&claim.lhs, doc, cx, acc)
         };
         let steps = claim.steps.iter().map(|s| (s.line, s.side.span, parse_side(&s.side, doc, cx, acc))).collect();
-        chains.push(ChainRead { definition: None, lhs, lhs_span: claim.lhs.span, steps });
+        chains.push(ChainRead { definition: None, defines_key: None, lhs, lhs_span: claim.lhs.span, steps });
     }
     chains
 }

@@ -93,15 +93,22 @@ fn decide(c: &Compiled, p: &Program, samples: &Samples, fresh: &Samples) -> Equa
         r.reason = Some(p.located(e));
         return r;
     }
-    if let Some((symbol, _)) = &c.defines {
-        if let Some(Some(Err(e))) = c.chains.iter().map(|ch| ch.definition.as_ref()).find(|d| matches!(d, Some(Err(_))))
-        {
-            r.reason = Some(format!("the definition of `{symbol}` does not read: {}", p.located(e)));
-            return r;
+    if !c.defines.is_empty() {
+        for ch in &c.chains {
+            if let Some(Err(e)) = &ch.definition {
+                let symbol = c
+                    .defines
+                    .iter()
+                    .find(|d| Some(&d.1) == ch.defines_key.as_ref())
+                    .map_or_else(|| p.source(ch.lhs_span).trim(), |d| d.0.as_str());
+                r.reason = Some(format!("the definition of `{symbol}` does not read: {}", p.located(e)));
+                return r;
+            }
         }
-        let claims = c.chains.iter().any(|ch| !ch.steps.is_empty());
-        r.notes.push(format!("defines `{symbol}` for the equations after it (a definition is not a claim)"));
-        if !claims {
+        for (symbol, _) in &c.defines {
+            r.notes.push(format!("defines `{symbol}` for the equations after it (a definition is not a claim)"));
+        }
+        if !c.chains.iter().any(|ch| !ch.steps.is_empty()) {
             r.verdict = Verdict::Definition;
             return r;
         }

@@ -111,7 +111,13 @@ pub fn plan(p: &Program, report: &Report, only: Option<&[String]>, tex: bool) ->
                 match r.corrections.iter().find(|x| x.line == l.index && usable(x)) {
                     Some(x) => chosen.push(x),
                     None => {
-                        d.leave(format!("no correction of line {} holds on fresh scenes", l.index));
+                        // Say which: no edit found at all, or one found that fresh scenes refuted.
+                        let tried = r.corrections.iter().any(|x| x.line == l.index);
+                        d.leave(if tried {
+                            format!("no correction of line {} holds on fresh scenes", l.index)
+                        } else {
+                            format!("no single edit or pair of edits of line {} makes it hold", l.index)
+                        });
                         break;
                     }
                 }

@@ -370,3 +370,42 @@ fn a_line_fails_at_any_sample_and_stops_only_at_a_failure() {
     assert!(matches!(fold([Ok(bad), Ok(worse)].into_iter(), true), Outcome::Residual(x, 0) if x == bad));
     assert!(matches!(fold([Ok(bad), Ok(worse)].into_iter(), false), Outcome::Residual(x, 1) if x == worse));
 }
+
+/// Findings of the mutation pass over issues 23 and 24, each a behaviour of its own.
+mod pass_8 {
+    use crate::common::verify_text;
+    use derivcheck::check::findings::Verdict;
+
+    /// Only a bare 0 is the zero of the other side's shape: a vector set equal to 2 fails by
+    /// its shapes, not by a residual against the zero vector.
+    #[test]
+    fn only_zero_takes_the_other_sides_shape() {
+        let r = verify_text("<!-- derivcheck: premise = bulk -->\n$$\\nabla \\sigma^* = 2 \\tag{z}$$\n", 1, 4);
+        let e = r.equation("z").unwrap();
+        assert_eq!(e.verdict, Verdict::Fails);
+        assert!(e.lines[0].max_rel_residual.is_nan(), "{:?}", e.lines[0]);
+        assert!(e.lines[0].note.as_deref().unwrap_or_default().contains("set equal to"), "{:?}", e.lines[0].note);
+    }
+
+    /// A truth that is exactly 0 (∂_η T) has no size: the line fails, with no relative error
+    /// (0/0 would print NaN).
+    #[test]
+    fn a_zero_truth_has_no_relative_error() {
+        let r = verify_text("<!-- derivcheck: premise = bulk -->\n$$\\partial_\\eta T = 1 \\tag{z}$$\n", 1, 4);
+        let e = r.equation("z").unwrap();
+        assert_eq!(e.verdict, Verdict::Fails);
+        assert_eq!(e.lines[0].rel_error, None);
+    }
+
+    /// Two definitions side by side in one display (`X ≡ …, \quad Y ≡ …`): each claim finds
+    /// its own symbol's entry, and later equations read both through their own definitions.
+    #[test]
+    fn two_definitions_in_one_display_keep_their_own_bodies() {
+        let text = "<!-- derivcheck: premise = bulk -->\n$$X \\equiv \\tau, \\quad Y \\equiv 2 \\tau \\tag{d}$$\n\n$$Y = 2 X \\tag{e}$$\n\n$$Y = X \\tag{f}$$\n\n$$X = \\tau \\tag{g}$$\n";
+        let r = verify_text(text, 1, 4);
+        assert_eq!(r.equation("d").unwrap().verdict, Verdict::Definition);
+        assert_eq!(r.equation("e").unwrap().verdict, Verdict::Holds, "{:?}", r.equation("e").unwrap().reason);
+        assert_eq!(r.equation("f").unwrap().verdict, Verdict::Fails);
+        assert_eq!(r.equation("g").unwrap().verdict, Verdict::Holds);
+    }
+}

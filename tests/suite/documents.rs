@@ -499,16 +499,17 @@ fn multiplying_a_fraction_lowers_the_power_in_its_denominator() {
 /// later summand's minus becomes a plus, at the top of a side and in a numerator alike.
 #[test]
 fn a_flipped_leading_minus_goes_away() {
-    // Each left side is the truth in another order: an edit that turns the right side into
-    // the left side's very tree restates the claim and is never proposed.
+    // Each left side is the truth written otherwise: an edit that turns the right side into
+    // the left side again (up to the order of terms and factors) restates the claim and is
+    // never proposed.
     for (printed, want) in [
-        ("\\gamma + 1 = 1 - \\gamma", "1 + \\gamma"),
-        ("\\frac{\\gamma + 1}{\\tau} = \\frac{1 - \\gamma}{\\tau}", "\\frac{1 + \\gamma}{\\tau}"),
-        ("-\\gamma + 1 = -1 - \\gamma", "1 - \\gamma"),
-        ("-\\gamma \\frac{1}{\\tau} + \\frac{1}{\\tau} = \\frac{-1 - \\gamma}{\\tau}", "\\frac{1 - \\gamma}{\\tau}"),
-        ("\\left(1 - \\gamma\\right) \\tau = \\tau \\left(-1 - \\gamma\\right)", "\\tau \\left(1 - \\gamma\\right)"),
+        ("2 + \\gamma - 1 = 1 - \\gamma", "1 + \\gamma"),
+        ("\\frac{2 + \\gamma - 1}{\\tau} = \\frac{1 - \\gamma}{\\tau}", "\\frac{1 + \\gamma}{\\tau}"),
+        ("-\\gamma + 2 - 1 = -1 - \\gamma", "1 - \\gamma"),
+        ("\\frac{2 - \\gamma - 1}{\\tau} = \\frac{-1 - \\gamma}{\\tau}", "\\frac{1 - \\gamma}{\\tau}"),
+        ("\\tau - \\tau \\gamma = \\tau \\left(-1 - \\gamma\\right)", "\\tau \\left(1 - \\gamma\\right)"),
         (
-            "\\left(1 - \\gamma\\right) \\tau = \\tau \\left( - 1 - \\gamma\\right)",
+            "\\tau - \\tau \\gamma = \\tau \\left( - 1 - \\gamma\\right)",
             "\\tau \\left( 1 - \\gamma\\right)",
         ),
     ] {

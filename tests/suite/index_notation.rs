@@ -102,6 +102,18 @@ fn divergence_laplacian_and_covariant_derivatives() {
     // the correction is the covariant derivative.
     assert_eq!(verdict("c4"), FAILS_1);
     assert!(corrections("c4").is_empty(), "{:?}", corrections("c4"));
+    // Nor once products are taken as products (τ·(1/τ) cancels) or D_μ of a scalar as ∂_μ:
+    // both edits below would restate the left side (a new user's report).
+    let r = crate::common::verify_text(
+        "<!-- derivcheck: premise = bulk -->\n$$V^\\mu \\equiv \\partial^\\mu T \\tag{V}$$\n\n$$D_\\mu V^\\mu = \\frac{1}{\\tau} \\partial_\\mu V^\\mu \\tag{a}$$\n\n$$D_\\mu D^\\mu T = \\partial_\\mu \\partial^\\mu T \\tag{b}$$\n",
+        7,
+        8,
+    );
+    for id in ["a", "b"] {
+        let e = r.equation(id).unwrap();
+        assert_eq!(e.verdict, Verdict::Fails, "{id}");
+        assert!(e.corrections.is_empty(), "{id}: {:?}", e.corrections);
+    }
     assert_eq!(verdict("c4b"), FAILS_1);
     assert!(corrections("c4b").iter().any(|(_, latex)| latex == "D_{\\mu} V^\\mu"), "{:?}", corrections("c4b"));
     // The chain's line 1 holds; the sign of the Γ term enters at line 2.
