@@ -20,9 +20,10 @@ pub fn rounding_bound(scale: f64) -> f64 {
 
 /// How far an fd error estimate is trusted: the project's stated accuracy target for
 /// Richardson is "actual error within 10× of its own estimate" (docs/performance.md, "Against the targets", measured by
-/// `tests/suite/stability.rs`: over ~36,000 sampled components the largest ratio was 7.0, at
-/// points just inside the support edge, where W ∝ (2 − q)³ rounds far worse than the fd
-/// rounding model assumes; elsewhere 1.4).
+/// `tests/suite/stability.rs`: over ~36,000 sampled components the largest ratio is 1.5,
+/// just inside the support edge. There W ∝ (2 − q)³ rounds far worse than the fd rounding
+/// model assumes, and the tableau measures that rounding; before it did, the same sample
+/// reached 50 there).
 pub const FD_ESTIMATE_TRUST: f64 = 10.0;
 
 pub const COMPONENTS: [&str; 3] = ["d_tau", "d_x", "d_y"];

@@ -121,6 +121,9 @@ const RIDDERS_SHRINK: f64 = 2.0;
 const RIDDERS_DEPTH: usize = 20;
 /// Initial step as a fraction of L: large enough for the tableau to have room to shrink.
 const RIDDERS_FIRST_STEP: f64 = 0.1;
+/// The finest rows, whose first extrapolations measure the values' rounding (see
+/// `ridders_extrapolate`).
+const NOISE_ROWS: usize = 6;
 
 /// A sequence converging at least like h² (central differences of a C² function with a
 /// bounded third derivative) has a remaining error ≤ |last change| / (1 − shrink⁻²).
@@ -153,6 +156,12 @@ fn central_at(
 /// at the next larger and the next smaller step. The whole tableau is built (down to
 /// ~10⁻⁶ L) before choosing, so that the rows whose stencils no longer reach the knot take
 /// part.
+///
+/// The rounding is not always the model's VALUE_ROUNDING_ULPS ε|f|: just inside the support
+/// edge W ∝ (2 − q)³ is a cancellation, and a point alone in one particle's support there has
+/// fields rounded ~ε/(2 − q) relative (5·10³ times the model at 2 − q = 2.5·10⁻⁶, where the
+/// first step that stays in the support is 1.5·10⁻⁶). Its noise can happen to agree between
+/// rows, so the tableau measures it in its finest rows and scales the model up to it.
 pub fn richardson(scene: &Scene, point: [f64; 3]) -> Result<Estimated, FieldError> {
     estimate(scene, point, Stencil::Richardson, None)
 }
@@ -192,7 +201,8 @@ fn ridders(scene: &Scene, point: [f64; 3], cache: Option<&OwnDensities>) -> Resu
 /// is the difference (and its rounding) at the first step, `next` gives those at each
 /// following step. Per component, the entry with the smallest error estimate and that
 /// estimate: its largest difference from its neighbours in the tableau times `TAIL`, plus
-/// the rounding at its step amplified by the extrapolation weights.
+/// the rounding at its step amplified by the extrapolation weights — the given rounding, or
+/// where the finest rows show more, scaled up to what they show.
 pub fn ridders_extrapolate<const N: usize, E>(
     first: ([f64; N], [f64; N]),
     mut next: impl FnMut() -> Result<([f64; N], [f64; N]), E>,
@@ -215,6 +225,23 @@ pub fn ridders_extrapolate<const N: usize, E>(
             fac *= shrink2;
         }
     }
+    // How far the values' real rounding exceeds the model, measured where nothing else is
+    // left: in the finest rows' first extrapolations T[i][1] = (4 d_i − d_{i−1})/3 the h² term
+    // is gone and the h⁴ one is below 10⁻²⁰ of the field's scale (steps ≤ 6·10⁻⁶ L), so a
+    // change T[i][1] − T[i−1][1] is rounding: at most (4ρ_i + 5ρ_{i−1} + ρ_{i−2})/3 times
+    // the factor by which the model falls short. The largest ratio is thus a lower bound on
+    // that factor; the model's roundings are scaled by it where it exceeds 1. (A component
+    // given no rounding, ρ = 0, has no model to scale.)
+    let mut measured = [1.0f64; N];
+    for i in RIDDERS_DEPTH - NOISE_ROWS..RIDDERS_DEPTH {
+        for f in 0..N {
+            let model = (shrink2 * rounding[i][f] + (shrink2 + 1.0) * rounding[i - 1][f] + rounding[i - 2][f])
+                / (shrink2 - 1.0);
+            if model > 0.0 {
+                measured[f] = measured[f].max((table[i][1][f] - table[i - 1][1][f]).abs() / model);
+            }
+        }
+    }
     let (mut best, mut error) = ([0.0; N], [f64::INFINITY; N]);
     for i in 2..RIDDERS_DEPTH - 1 {
         let mut fac = shrink2;
@@ -231,7 +258,7 @@ pub fn ridders_extrapolate<const N: usize, E>(
                     .iter()
                     .map(|n| (t - n).abs())
                     .fold(0.0, f64::max);
-                let total = e * TAIL + rounding[i][f] * amplification;
+                let total = e * TAIL + rounding[i][f] * measured[f] * amplification;
                 if total < error[f] {
                     error[f] = total;
                     best[f] = t;

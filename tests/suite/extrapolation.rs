@@ -81,3 +81,20 @@ fn a_second_order_term_is_removed_by_the_second_extrapolation() {
     let want = 16.0 * R * A1 * (17.0 / 15.0) * (65.0 / 63.0);
     assert!(close(error, want), "{error:e} against {want:e}");
 }
+
+/// Rounding that the model understates and the coarse rows do not show (d = 0 for steps
+/// 0–13, then (−1)^i c R 2^i with c = 8 against the model's ρ_i = R 2^i: noise c times the
+/// model's, seen only where the steps are smallest, as beside the support's edge). From row 16
+/// on, where T[i][1] and T[i−1][1] are both noise, their difference is exactly c times its
+/// bound from the model, (4ρ_i + 5ρ_{i−1} + ρ_{i−2})/3 = (9/4) R 2^i; rows 14–15 give less.
+/// So the roundings are scaled by c: the chosen entry (2, 1) = 0, whose neighbours all agree,
+/// has the estimate 4R · c · A1, not the model's 4R · A1.
+#[test]
+fn rounding_above_the_model_is_measured_in_the_finest_rows() {
+    let c = 8.0;
+    let sign = |i: usize| if i % 2 == 0 { 1.0 } else { -1.0 };
+    let (best, error) =
+        extrapolate(|i| if i < 14 { 0.0 } else { sign(i) * c * R * 2f64.powi(i as i32) }, |i| R * 2f64.powi(i as i32));
+    assert_eq!(best, 0.0);
+    assert!(close(error, 4.0 * R * c * A1), "{error:e} against {:e}", 4.0 * R * c * A1);
+}

@@ -318,7 +318,7 @@ fn one_particles_value_scales_are_its_kernel_and_the_separations_sensitivity() {
 
 /// Richardson's estimate both ways: the actual error exceeds the trust factor the checks
 /// allow it (FD_ESTIMATE_TRUST, 10×) nowhere, and at the 99th percentile reaches a quarter of
-/// the estimate (measured 0.47). A quarter is what a cleanly converging component gives: for
+/// the estimate (measured 0.29). A quarter is what a cleanly converging component gives: for
 /// an h² sequence shrinking by 2 the remaining error is a third of the last change, the
 /// estimate TAIL = 4/3 of it. An estimate grown threefold fails.
 #[test]
@@ -540,4 +540,49 @@ fn rounding_of_a_long_history_is_in_the_analytic_scales() {
         }
     }
     assert!(beyond_near > 0, "no difference of {checked} exceeds the re-anchored scales: the history did not round");
+}
+
+/// The case `agreement::analytic_dual_fd_agree_bulk` found (tests/suite/agreement.proptest-
+/// regressions): a point alone in one particle's support, 2.5·10⁻⁶ inside its edge q = 2 (the
+/// knot reached at τ − 2.53·10⁻⁶, where the support ends, so Richardson's first step that fits
+/// is 1.5·10⁻⁶ and no stencil reaches the knot). There T ∝ W^{1/3} ∝ 2 − q is a cancellation:
+/// T ≈ 2.9·10⁻⁶ rounds by ~5·10⁻¹⁶, 10⁴ times the fd model's 32 ε|T|. Its noise happened to
+/// agree between three fine rows, and with the model's rounding the estimate was 3.8·10⁻¹⁰
+/// against an actual error of 2.0·10⁻⁷. The tableau now measures the rounding in its finest
+/// rows: the estimate of ∂τT bounds its error (measured 1.23·10⁻⁹ against 2.6·10⁻¹⁰), and is
+/// within FD_ESTIMATE_TRUST of it the other way too — the factor the checks trust an estimate
+/// to, so an estimate grown past it would hide fd errors of the size it claims to cover.
+#[test]
+fn richardson_beside_the_support_edge_bounds_its_rounding() {
+    use derivcheck::model::{Particle, fields};
+    let at_rest = Particle { s_over_sigma: 0.5, ..Particle::new([0.0, 0.0], [0.0, 0.0], 0.3) };
+    let moving = Particle {
+        acceleration: [-0.04317703247033141, -0.05623405000233367],
+        s_over_sigma: 0.5,
+        ..Particle::new([-0.14160330627234805, -0.07102179912740798], [-0.3382567850559189, 0.3127518379417811], 0.3)
+    };
+    let scene = Scene::new(0.2, 0.3, common::conformal(0.5), vec![at_rest, moving]).unwrap();
+    let p = [0.24646968809410974, -0.7522272687448448, -0.13492171883559814];
+    let t = |tau: f64| fields(&scene, tau, p[1], p[2]).map(|f| f.T);
+    // The cause: past the knot the point leaves every support, and T's rounding is far above
+    // the model (its largest deviation from the tangent over 64 points within ±10⁻⁹).
+    assert!(t(p[0] - 2.6e-6).is_err() && t(p[0] - 2.5e-6).is_ok());
+    let d = dual::gradients(&scene, p).unwrap();
+    let t0 = t(p[0]).unwrap();
+    let noise = (0..64)
+        .map(|j| {
+            let tau = p[0] + (j as f64 - 31.5) * 3.1e-11;
+            (t(tau).unwrap() - t0 - d.grads[0][0] * (tau - p[0])).abs()
+        })
+        .fold(0.0, f64::max);
+    assert!(noise > 1e3 * 32.0 * EPS * t0, "noise {noise:e}, T = {t0:e}");
+    let x = fd::richardson(&scene, p).unwrap();
+    for f in 0..6 {
+        for k in 0..3 {
+            let err = (x.result.grads[f][k] - d.grads[f][k]).abs();
+            assert!(err <= x.error[f][k], "{} {k}: error {err:e} > estimate {:e}", FIELD_NAMES[f], x.error[f][k]);
+        }
+    }
+    let (err, est) = ((x.result.grads[0][0] - d.grads[0][0]).abs(), x.error[0][0]);
+    assert!(est <= FD_ESTIMATE_TRUST * err, "∂τT: estimate {est:e} against an error of {err:e}");
 }
