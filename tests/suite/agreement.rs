@@ -29,7 +29,7 @@ fn agree(scene: &Scene, p: [f64; 3]) -> Result<(), TestCaseError> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 1000, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 1000, failure_persistence: persistence(), ..ProptestConfig::default() })]
 
     #[test]
     fn analytic_dual_fd_agree_ideal(scene in scene(40, false), spec in point_spec()) {

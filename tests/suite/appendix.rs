@@ -247,6 +247,7 @@ fn exact_sides_that_differ_have_the_largest_finite_residual() {
 }
 
 proptest! {
+    #![proptest_config(ProptestConfig { failure_persistence: crate::common::persistence(), ..ProptestConfig::default() })]
     #[test]
     fn the_projector_identities_hold_to_the_scale_of_their_terms((gamma, dir, tau) in velocity()) {
         for c in [TensorCtx::minkowski(gamma, dir), TensorCtx::milne(gamma, dir, tau)] {

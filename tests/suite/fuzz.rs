@@ -8,6 +8,7 @@
 //! `FUZZ_CASES=100000 cargo test --release --test suite -- --ignored fuzz::`.
 //! Failures proptest finds are shrunk and kept in `tests/suite/fuzz.proptest-regressions`.
 
+use crate::common::persistence;
 use derivcheck::diff::{analytic, dual, fd};
 use derivcheck::model::Scene;
 use proptest::prelude::*;
@@ -211,10 +212,8 @@ fn offsets() -> impl Strategy<Value = Vec<(f64, f64, f64)>> {
     )
 }
 
-/// Shrunk failures are kept beside this file, in tests/suite/fuzz.proptest-regressions.
-fn persistence() -> Option<Box<dyn proptest::test_runner::FailurePersistence>> {
-    Some(Box::new(proptest::test_runner::FileFailurePersistence::WithSource("proptest-regressions")))
-}
+// Shrunk failures are kept beside this file, in tests/suite/fuzz.proptest-regressions
+// (`common::persistence`).
 
 /// The same file for the runners built by hand (they know no source file).
 fn persistence_direct() -> Option<Box<dyn proptest::test_runner::FailurePersistence>> {
@@ -339,7 +338,7 @@ fn check_on_hostile_scenes_prints_no_non_finite_number() {
 fn long_run() {
     let mut runner = proptest::test_runner::TestRunner::new(ProptestConfig {
         cases: cases(),
-        failure_persistence: persistence(),
+        failure_persistence: persistence_direct(),
         ..ProptestConfig::default()
     });
     let strategy = (

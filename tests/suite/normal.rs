@@ -13,6 +13,7 @@ use proptest::prelude::*;
 const EPS: f64 = f64::EPSILON;
 
 proptest! {
+    #![proptest_config(ProptestConfig { failure_persistence: persistence(), ..ProptestConfig::default() })]
     #[test]
     fn both_forms_are_unit_where_defined(scene in scene(20, true), spec in point_spec()) {
         let p = point(&scene, spec);

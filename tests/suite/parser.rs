@@ -393,7 +393,7 @@ fn scalar(depth: u32) -> BoxedStrategy<String> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(200))]
+    #![proptest_config(ProptestConfig { cases: 200, failure_persistence: crate::common::persistence(), ..ProptestConfig::default() })]
     #[test]
     fn printed_and_read_again_evaluates_the_same(src in scalar(3)) {
         let e = match read_with(&src, None) {

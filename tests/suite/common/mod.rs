@@ -86,6 +86,13 @@ pub fn conformal(kappa: f64) -> Eos {
     Eos::Conformal(Conformal { kappa })
 }
 
+/// Where a `proptest!` keeps the failures it shrinks, and reads them back first: beside its
+/// source file, tests/suite/<module>.proptest-regressions. (Proptest's default, a parallel
+/// tests/proptest-regressions/<module>.txt, would never read the files kept here.)
+pub fn persistence() -> Option<Box<dyn proptest::test_runner::FailurePersistence>> {
+    Some(Box::new(proptest::test_runner::FileFailurePersistence::WithSource("proptest-regressions")))
+}
+
 /// A Markdown text's report over `scenes` random scenes of each kind (4 points each) from
 /// `seed`, read through the project's notation.
 pub fn verify_text(text: &str, seed: u64, scenes: usize) -> derivcheck::check::findings::Report {
