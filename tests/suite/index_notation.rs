@@ -17,7 +17,7 @@ use derivcheck::model::{FIELD_NAMES, Particle, Scene, fields};
 use derivcheck::read::document;
 use derivcheck::read::lex::lex;
 use derivcheck::read::parse::parse_side;
-use num_dual::{Dual64, DualNum, HyperDual64};
+use num_dual::{Dual64, HyperDual64};
 use std::collections::BTreeMap;
 use std::path::Path;
 use std::sync::{Arc, OnceLock};
@@ -114,6 +114,14 @@ fn divergence_laplacian_and_covariant_derivatives() {
         assert_eq!(e.verdict, Verdict::Fails, "{id}");
         assert!(e.corrections.is_empty(), "{id}: {:?}", e.corrections);
     }
+    // The other way: a D_μ where ∂_μ belongs (the Γ term written out beside it as well).
+    assert_eq!(verdict("c4c"), FAILS_1);
+    assert!(
+        corrections("c4c").iter().any(|(what, latex)| what.contains("by the partial derivative")
+            && latex == "\\partial_{\\mu} V^\\mu + \\frac{1}{\\tau} V^\\tau"),
+        "{:?}",
+        corrections("c4c")
+    );
     assert_eq!(verdict("c4b"), FAILS_1);
     assert!(corrections("c4b").iter().any(|(_, latex)| latex == "D_{\\mu} V^\\mu"), "{:?}", corrections("c4b"));
     // The chain's line 1 holds; the sign of the Γ term enters at line 2.
@@ -494,7 +502,7 @@ fn ridders(p: [f64; 3], a: usize, f: &dyn Fn([f64; 3]) -> Option<(f64, f64)>) ->
 proptest::proptest! {
     #![proptest_config(proptest::prelude::ProptestConfig {
         cases: 128,
-        failure_persistence: Some(Box::new(proptest::test_runner::FileFailurePersistence::WithSource("proptest-regressions"))),
+        failure_persistence: crate::common::persistence(),
         ..proptest::prelude::ProptestConfig::default()
     })]
 
