@@ -1011,11 +1011,91 @@ impl<'a> Parser<'a> {
         Ok(Expr::new(Kind::Frac(Box::new(num), Box::new(den)), span))
     }
 
+    /// `\frac{\partial^2 X}{\partial x \partial y}` and `\frac{\partial^2 X}{\partial \tau^2}`
+    /// (or with X after the fraction): two partial derivatives in the coordinates, the
+    /// denominator's second variable applied first (they commute).
+    fn second_derivative(&mut self, start: Span, total: bool, den_len: usize) -> Result<Expr, ReadError> {
+        const ONLY: &str = "only second partial derivatives in the coordinates are read: \\frac{\\partial^2 X}{\\partial x \\partial y}, \\frac{\\partial^2 X}{\\partial \\tau^2}";
+        let caret = self.here();
+        self.bump(); // ^
+        let braced = self.is(&Tok::LBrace);
+        if braced {
+            self.bump();
+        }
+        if total || !matches!(self.toks.get(self.pos).map(|t| &t.tok), Some(Tok::Num(x)) if *x == 2.0) {
+            return Err(ReadError::new(caret, ONLY));
+        }
+        self.bump();
+        if braced {
+            self.expect(Tok::RBrace, "to close the derivative's order")?;
+        }
+        let of = if self.is(&Tok::RBrace) { None } else { Some(self.expr()?) };
+        self.expect(Tok::RBrace, "to close the derivative's numerator")?;
+        self.bump(); // {
+        self.pos += den_len;
+        // A coordinate, and whether it is squared (`\tau^2`, read as its power).
+        let coordinate = |p: &mut Self| -> Result<(usize, Span, bool), ReadError> {
+            let at = p.here();
+            let var = p.presentation(true)?.ok_or_else(|| ReadError::new(at, "a derivative with respect to nothing"))?;
+            let squared = match &var.power {
+                None => false,
+                Some(e) if matches!(e.kind, Kind::Num(x) if x == 2.0) => true,
+                Some(e) => return Err(ReadError::new(e.span, "the numerator says ∂²: the denominator is ∂v² or ∂v ∂w")),
+            };
+            match p.nt.coordinate(&var.key) {
+                Some(k) if var.sub.is_none() => Ok((k, var.span, squared)),
+                _ => Err(ReadError::new(var.span, ONLY)),
+            }
+        };
+        let (first, first_span, squared) = coordinate(self)?;
+        let second = if squared {
+            first
+        } else if self.is(&Tok::Caret) {
+            let at = self.here();
+            self.bump();
+            let braced = self.is(&Tok::LBrace);
+            if braced {
+                self.bump();
+            }
+            if !matches!(self.toks.get(self.pos).map(|t| &t.tok), Some(Tok::Num(x)) if *x == 2.0) {
+                return Err(ReadError::new(at, "the numerator says ∂²: the denominator is ∂v² or ∂v ∂w"));
+            }
+            self.bump();
+            if braced {
+                self.expect(Tok::RBrace, "to close the power")?;
+            }
+            first
+        } else if self.op_at(self.pos).is_some_and(|(d, _)| !d) {
+            self.pos += 1;
+            let (k, at, squared) = coordinate(self)?;
+            if squared {
+                return Err(ReadError::new(at, "the numerator says ∂²: the denominator is ∂v² or ∂v ∂w"));
+            }
+            k
+        } else {
+            return Err(ReadError::new(first_span, "the numerator says ∂²: the denominator is ∂v² or ∂v ∂w"));
+        };
+        self.expect(Tok::RBrace, "after the variables of differentiation")?;
+        let frac_span = start.join(Span { start: start.start, end: self.prev_end() });
+        let of = match of {
+            Some(e) => e,
+            None => {
+                if self.at_terminator() {
+                    return Err(ReadError::new(frac_span, "a derivative operator with nothing to act on"));
+                }
+                self.factor()?
+            }
+        };
+        let span = frac_span.join(of.span);
+        let inner = Expr::new(Kind::Deriv { wrt: second, of: Box::new(of), total: false }, span);
+        Ok(Expr::new(Kind::Deriv { wrt: first, of: Box::new(inner), total: false }, span))
+    }
+
     fn derivative(&mut self, start: Span, (total, num_len): (bool, usize), den_len: usize) -> Result<Expr, ReadError> {
         self.bump(); // {
         self.pos += num_len; // \partial, d or \mathrm{d}
         if self.is(&Tok::Caret) {
-            return Err(ReadError::new(self.here(), "higher derivatives are outside the subset"));
+            return self.second_derivative(start, total, den_len);
         }
         let of = if self.is(&Tok::RBrace) { None } else { Some(self.expr()?) };
         self.expect(Tok::RBrace, "to close the derivative's numerator")?;

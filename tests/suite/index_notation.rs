@@ -189,6 +189,21 @@ fn a_covariant_derivative_of_a_component_keeps_its_christoffel_terms() {
     assert!(q9.lines[0].holds && !q9.lines[1].holds && q9.lines[2].holds);
 }
 
+/// `\frac{\partial^2 X}{\partial x \partial y}` and `\frac{\partial^2 X}{\partial \tau^2}` are two
+/// partial derivatives; other orders, and a denominator that does not match, are named.
+#[test]
+fn second_derivatives_as_fractions() {
+    for id in ["s1", "s2", "s3"] {
+        assert_eq!(verdict(id), HOLDS, "{id}");
+    }
+    assert_eq!(verdict("s4"), FAILS_1);
+    for (id, says, column) in [("s5", "only second partial derivatives", 17), ("s6", "the denominator is ∂v² or ∂v ∂w", 32)] {
+        assert_eq!(verdict(id).0, Verdict::NotCheckable, "{id}");
+        let why = report().equation(id).unwrap().reason.clone().unwrap_or_default();
+        assert!(why.contains(says) && why.contains(&format!("column {column}")), "{id}: {why}");
+    }
+}
+
 /// Parse one side through the project's notation and evaluate it at `s`.
 fn eval(s: &Sample, src: &str) -> Val {
     let nt = crate::common::notation();
