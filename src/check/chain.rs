@@ -223,6 +223,8 @@ fn normal_form(e: &Expr) -> Expr {
             let top = product(kept, span);
             if den.is_empty() { top } else { Expr::new(Kind::Frac(Box::new(top), Box::new(product(den, span))), span) }
         }
+        // A sum of one positive term is that term (a sign flipped back: −(−X) is X).
+        Kind::Sum(ref mut ts) if ts.len() == 1 && !ts[0].0 => ts.remove(0).1,
         Kind::Sum(ref mut ts) => {
             ts.sort_by_key(|(neg, t)| (*neg, t.canonical()));
             out

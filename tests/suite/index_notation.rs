@@ -183,6 +183,12 @@ fn a_covariant_derivative_of_a_component_keeps_its_christoffel_terms() {
         assert_eq!(verdict(id), HOLDS, "{id}");
     }
     assert_eq!(verdict("q3"), FAILS_1);
+    for id in ["q10", "q11", "q12", "q15"] {
+        assert_eq!(verdict(id), HOLDS, "{id}: {:?}", report().equation(id).unwrap().reason);
+    }
+    // D_μ of a defined vector is not ∂_μ of it, even where their values agree.
+    assert_eq!(verdict("q14"), FAILS_1);
+    assert!(corrections("q14").iter().any(|(_, latex)| latex == "\\partial_\\mu U^\\mu"), "{:?}", corrections("q14"));
     // The chain's first line is right (Γ^τ_ηη B^ηη = −s/τ); the planted τ enters at line 2.
     assert_eq!(verdict("q9"), (Verdict::Fails, Some(2)));
     let q9 = report().equation("q9").unwrap();
