@@ -76,6 +76,12 @@ fn derivatives_of_the_fields_and_the_unit_normal() {
     // ∂^x = −∂_x in the metric (+,−,−,−): a sign, repaired.
     assert_eq!(verdict("f3"), FAILS_1);
     assert!(corrections("f3").iter().any(|(_, latex)| latex == "-\\frac{\\partial T}{\\partial x}"));
+    // The error relative to the truth, for small quantities too (∂^x = −∂_x: off by 200%).
+    for id in ["f3", "f7"] {
+        assert_eq!(verdict(id), FAILS_1, "{id}");
+        let rel = report().equation(id).unwrap().lines[0].rel_error;
+        assert!(rel.is_some_and(|x| (x - 2.0).abs() < 1e-9), "{id}: {rel:?}");
+    }
     // Free indices that differ are named.
     assert_eq!(verdict("f6"), FAILS_1);
     let note = report().equation("f6").unwrap().lines[0].note.clone().unwrap_or_default();
@@ -139,6 +145,9 @@ fn divergence_laplacian_and_covariant_derivatives() {
     assert_eq!(verdict("c7").0, Verdict::NotCheckable);
     let why = report().equation("c7").unwrap().reason.clone().unwrap_or_default();
     assert!(why.contains("column 3") && why.contains("`\\partial_\\tau \\nabla^2 T` takes a third derivative"), "{why}");
+    // Nested deeper, the operator named is the one that takes the third derivative.
+    let why = report().equation("c8").unwrap().reason.clone().unwrap_or_default();
+    assert!(why.contains("`\\partial_\\tau \\nabla^2 T` takes a third derivative"), "{why}");
     // A not-checkable equation has no residual in the table, even where some lines of it were
     // checked (c7 has none; the chain below has two that hold before an unreadable third).
     let r = crate::common::verify_text(
@@ -183,9 +192,13 @@ fn a_covariant_derivative_of_a_component_keeps_its_christoffel_terms() {
         assert_eq!(verdict(id), HOLDS, "{id}");
     }
     assert_eq!(verdict("q3"), FAILS_1);
-    for id in ["q10", "q11", "q12", "q15"] {
+    for id in ["q10", "q11", "q12", "q15", "q16"] {
         assert_eq!(verdict(id), HOLDS, "{id}: {:?}", report().equation(id).unwrap().reason);
     }
+    // A coordinate-named index inside a root under D_μ: named, not read as a scalar.
+    assert_eq!(verdict("q17").0, Verdict::NotCheckable);
+    let why = report().equation("q17").unwrap().reason.clone().unwrap_or_default();
+    assert!(why.contains("inside a root, function, power or denominator"), "{why}");
     // D_μ of a defined vector is not ∂_μ of it, even where their values agree.
     assert_eq!(verdict("q14"), FAILS_1);
     assert!(corrections("q14").iter().any(|(_, latex)| latex == "\\partial_\\mu U^\\mu"), "{:?}", corrections("q14"));
@@ -207,6 +220,36 @@ fn second_derivatives_as_fractions() {
         assert_eq!(verdict(id).0, Verdict::NotCheckable, "{id}");
         let why = report().equation(id).unwrap().reason.clone().unwrap_or_default();
         assert!(why.contains(says) && why.contains(&format!("column {column}")), "{id}: {why}");
+    }
+}
+
+/// What counts as restating the left side: the same tree up to the order of terms and
+/// factors, factors of 1, a factor over itself, a sum of one positive term, and D_μ of an
+/// expression without indices; nothing else.
+#[test]
+fn a_restatement_is_the_left_side_up_to_order_and_units() {
+    use derivcheck::check::chain::restates;
+    let nt = crate::common::notation();
+    let read = |t: &str| parse_side(&lex(t, 0).unwrap(), t, &nt, None, &[]).unwrap().0;
+    for (e, lhs) in [
+        ("\\gamma + 1", "1 + \\gamma"),
+        ("\\tau \\gamma", "\\gamma \\tau"),
+        ("\\tau \\frac{1}{\\tau} s", "s"),
+        ("\\tau \\frac{1}{\\tau}", "1"),
+        ("\\frac{s}{1}", "s"),
+        ("1 s", "s"),
+        ("D_\\mu T", "\\partial_\\mu T"),
+    ] {
+        assert!(restates(&read(e), &read(lhs)), "{e} restates {lhs}");
+    }
+    for (e, lhs) in [
+        ("2 \\tau", "\\tau"),
+        ("\\gamma - 1", "1 + \\gamma"),
+        ("\\partial_\\mu \\partial_\\nu T", "D_\\mu \\partial_\\nu T"),
+        ("\\partial_\\mu g_{\\nu\\lambda}", "D_\\mu g_{\\nu\\lambda}"),
+        ("\\frac{s}{\\tau}", "s \\tau"),
+    ] {
+        assert!(!restates(&read(e), &read(lhs)), "{e} does not restate {lhs}");
     }
 }
 
