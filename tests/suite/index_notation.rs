@@ -192,13 +192,16 @@ fn a_covariant_derivative_of_a_component_keeps_its_christoffel_terms() {
         assert_eq!(verdict(id), HOLDS, "{id}");
     }
     assert_eq!(verdict("q3"), FAILS_1);
-    for id in ["q10", "q11", "q12", "q15", "q16"] {
+    for id in ["q10", "q11", "q12", "q15", "q16", "q18"] {
         assert_eq!(verdict(id), HOLDS, "{id}: {:?}", report().equation(id).unwrap().reason);
     }
-    // A coordinate-named index inside a root under D_μ: named, not read as a scalar.
-    assert_eq!(verdict("q17").0, Verdict::NotCheckable);
-    let why = report().equation("q17").unwrap().reason.clone().unwrap_or_default();
-    assert!(why.contains("inside a root, function, power or denominator"), "{why}");
+    // A coordinate-named index inside a root under D_μ (of a defined tensor, a derivative,
+    // a declared tensor): named, not read as a scalar.
+    for id in ["q17", "q19", "q20"] {
+        assert_eq!(verdict(id).0, Verdict::NotCheckable, "{id}");
+        let why = report().equation(id).unwrap().reason.clone().unwrap_or_default();
+        assert!(why.contains("inside a root, function, power or denominator"), "{id}: {why}");
+    }
     // D_μ of a defined vector is not ∂_μ of it, even where their values agree.
     assert_eq!(verdict("q14"), FAILS_1);
     assert!(corrections("q14").iter().any(|(_, latex)| latex == "\\partial_\\mu U^\\mu"), "{:?}", corrections("q14"));
