@@ -783,3 +783,16 @@ fn mutated_latex_sources_read_without_panicking() {
     }
     assert!(read > 50 && refused > 10, "{read} read, {refused} refused");
 }
+
+/// The text a LaTeX document is read into keeps what lies outside its displays as written
+/// (the prose, a macro's call site after its expansion), so that positions outside displays
+/// and the document's own words stay where the author put them.
+#[test]
+fn the_text_outside_displays_is_kept_as_written() {
+    let src = "Some prose, \\emph{emphasis} and $x$ inline.\n\\begin{equation}\ns = s\n\\end{equation}\nMore words after.\n";
+    let d = tex(src);
+    assert!(d.text.starts_with("Some prose, \\emph{emphasis} and $x$ inline."), "{}", d.text);
+    assert!(d.text.contains("More words after."), "{}", d.text);
+    let body = d.equations[0].span;
+    assert!(d.text[..body.start].contains("inline.") && d.text[body.end..].contains("More words"), "{}", d.text);
+}
