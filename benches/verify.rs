@@ -30,7 +30,12 @@ fn verify(c: &mut Criterion) {
     for (name, ps) in programs() {
         group.bench_function(name, |b| {
             b.iter_batched(
-                || (Samples::random(DEFAULT_SEED, DEFAULT_SCENES, POINTS_PER_SCENE), fresh_samples(DEFAULT_SEED, DEFAULT_SCENES)),
+                || {
+                    (
+                        Samples::random(DEFAULT_SEED, DEFAULT_SCENES, POINTS_PER_SCENE),
+                        fresh_samples(DEFAULT_SEED, DEFAULT_SCENES),
+                    )
+                },
                 |(samples, fresh)| {
                     for p in &ps {
                         black_box(verify_program(p, &samples, &fresh).equations.len());

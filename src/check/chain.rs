@@ -42,7 +42,10 @@ pub fn residual_at(s: &Sample, p: &Program, lhs: &Expr, rhs: &Expr, pg: bool) ->
 
 /// Over every sample (`stop_early`: at the first failing one).
 pub fn outcome(samples: &[&SphSample], p: &Program, lhs: &Expr, rhs: &Expr, pg: bool, stop_early: bool) -> Outcome {
-    steps::fold(samples.iter().map(|s| residual_at(&s.sample, p, lhs, rhs, pg).map_err(|e| located(e, p, lhs, rhs))), stop_early)
+    steps::fold(
+        samples.iter().map(|s| residual_at(&s.sample, p, lhs, rhs, pg).map_err(|e| located(e, p, lhs, rhs))),
+        stop_early,
+    )
 }
 
 /// An evaluation error about a construct of the printed line, with its line and column in
@@ -50,14 +53,18 @@ pub fn outcome(samples: &[&SphSample], p: &Program, lhs: &Expr, rhs: &Expr, pg: 
 fn located(e: EvalError, p: &Program, lhs: &Expr, rhs: &Expr) -> EvalError {
     let printed = |at: crate::read::Span| {
         at != crate::read::Span::default()
-            && [lhs.span, rhs.span].iter().any(|side| side.start <= at.start && at.end <= side.end && side.end <= p.doc.text.len())
+            && [lhs.span, rhs.span]
+                .iter()
+                .any(|side| side.start <= at.start && at.end <= side.end && side.end <= p.doc.text.len())
     };
     let place = |at: crate::read::Span| {
         let (_, line, col) = p.doc.map.line_col(at.start);
         format!(" (line {line}, column {col})")
     };
     match e {
-        EvalError::Shape { span, message } if printed(span) => EvalError::Shape { span, message: message + &place(span) },
+        EvalError::Shape { span, message } if printed(span) => {
+            EvalError::Shape { span, message: message + &place(span) }
+        }
         EvalError::Unsupported { span, message } if printed(span) => {
             EvalError::Unsupported { span, message: message + &place(span) }
         }
@@ -290,7 +297,8 @@ pub fn reread(latex: &str, p: &Program, c: &Compiled) -> Option<Expr> {
     let toks = crate::read::lex::lex(latex, 0).ok()?;
     let premise = c.premise.as_ref().and_then(|n| p.notation.premises.get(n));
     // With the document's symbols as the line sees them (a symbol the text defined above).
-    let cx = crate::read::parse::Context { nt: &p.notation, premise, point: &c.point, syms: &p.symbols, at: c.position };
+    let cx =
+        crate::read::parse::Context { nt: &p.notation, premise, point: &c.point, syms: &p.symbols, at: c.position };
     crate::read::parse::parse_side_in(&toks, latex, &cx).ok().map(|(e, _)| e)
 }
 

@@ -401,7 +401,11 @@ pub fn describe(line: &Expr, text: &str, ed: &Edit) -> String {
         }
         Edit::SwapCovariant(p, op) => {
             let n = node(line, p);
-            let what = if matches!(n.kind, Kind::Partial { .. }) { "the covariant derivative" } else { "the partial derivative" };
+            let what = if matches!(n.kind, Kind::Partial { .. }) {
+                "the covariant derivative"
+            } else {
+                "the partial derivative"
+            };
             format!("replace the operator of {} by {what} `{op}`", at(p))
         }
         Edit::FlipIndices(p) => format!("move the indices of {} to the other position", at(p)),

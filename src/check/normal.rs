@@ -302,7 +302,7 @@ pub fn check_normalization(
         note: None,
         at: None,
         rel_error: None,
-            component: None,
+        component: None,
     });
     if r.verdict == Verdict::Fails {
         r.enters = Some(1);

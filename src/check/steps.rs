@@ -107,7 +107,7 @@ pub fn line_report(l: &Step, o: &Outcome, consistent: Option<bool>) -> LineRepor
         note,
         at: None,
         rel_error: None,
-            component: None,
+        component: None,
     }
 }
 

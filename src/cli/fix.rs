@@ -6,8 +6,8 @@
 //! (`sec.tex` → `sec.fixed.tex`, the copy's `\input` pointing there).
 
 use super::{Failure, FixArgs};
-use crate::check::samples::Samples;
 use crate::check::findings::Verdict;
+use crate::check::samples::Samples;
 use crate::check::verify::{POINTS_PER_SCENE, fresh_samples, verify_program};
 use crate::fix::{self, SourceEdit, diff};
 use std::path::{Path, PathBuf};

@@ -36,7 +36,10 @@ pub fn run(args: &VerifyArgs) -> Result<(), Failure> {
     let programs = crate::check::program::Program::load(&args.files, args.notation.as_deref(), manifest.as_ref())?;
     for p in programs.iter().filter(|p| p.equations.is_empty()) {
         // Inline `$…$` math is prose: a document of it alone has nothing to check.
-        eprintln!("derivcheck: note: {} has no displayed equation ($$…$$, \\[…\\], or an equation environment)", p.doc.file);
+        eprintln!(
+            "derivcheck: note: {} has no displayed equation ($$…$$, \\[…\\], or an equation environment)",
+            p.doc.file
+        );
     }
     // A long run (many scenes) shows that it runs, on a terminal's stderr.
     let spinner = (args.scenes > LONG_RUN_SCENES)

@@ -58,10 +58,7 @@ fn ill_formed(span: Span, message: String) -> EvalError {
 }
 
 fn twice_in_one_position(span: Span, name: &str, up: bool) -> EvalError {
-    ill_formed(
-        span,
-        format!("the index {name} appears twice as {} index", if up { "an upper" } else { "a lower" }),
-    )
+    ill_formed(span, format!("the index {name} appears twice as {} index", if up { "an upper" } else { "a lower" }))
 }
 
 impl<C: Component> Indexed<C> {
@@ -262,7 +259,13 @@ impl<C: Component> Indexed<C> {
 
     /// The indices renamed to `names` (same count), with each moved to the position `names`
     /// gives it through the metric; a name repeated among them is a trace.
-    pub fn as_used(&self, names: &[Index], up: &[[C; 4]; 4], down: &[[C; 4]; 4], span: Span) -> Result<Self, EvalError> {
+    pub fn as_used(
+        &self,
+        names: &[Index],
+        up: &[[C; 4]; 4],
+        down: &[[C; 4]; 4],
+        span: Span,
+    ) -> Result<Self, EvalError> {
         let mut t = self.clone();
         for (k, (_, want_up)) in names.iter().enumerate() {
             if t.idx[k].1 != *want_up {

@@ -186,7 +186,8 @@ impl<'a> Env<'a> {
     }
 
     pub fn eval(&mut self, e: &Expr) -> Result<Val, EvalError> {
-        self.current = self.order.unwrap_or_else(|| derivative_depth(e, self.defs).clamp(1, num::MAX_ORDER as usize) as u8);
+        self.current =
+            self.order.unwrap_or_else(|| derivative_depth(e, self.defs).clamp(1, num::MAX_ORDER as usize) as u8);
         let v = self.eval_inner(e)?;
         if !v.is_finite() {
             return Err(EvalError::Undefined {
@@ -276,11 +277,7 @@ impl<'a> Env<'a> {
                 self.vars = saved;
                 self.def_depth -= 1;
                 let v = v?;
-                if def.indices.is_empty() {
-                    v
-                } else {
-                    self.defined_tensor(v, &def.indices, indices, symbol, e.span)?
-                }
+                if def.indices.is_empty() { v } else { self.defined_tensor(v, &def.indices, indices, symbol, e.span)? }
             }
             Kind::Sum(ts) => {
                 let mut acc: Option<Val> = None;
@@ -534,7 +531,10 @@ fn contracted(vals: Vec<Val>, fs: &[Expr], span: Span) -> Result<Val, EvalError>
             Val::S(n) => index::Indexed::scalar(n),
             Val::T(t) => t,
             Val::V(_) => {
-                return Err(shape(f.span, "a 2-vector times a tensor: write the vector's components in index notation"));
+                return Err(shape(
+                    f.span,
+                    "a 2-vector times a tensor: write the vector's components in index notation",
+                ));
             }
         });
     }
@@ -563,9 +563,11 @@ pub fn derivative_depth(e: &Expr, defs: &BTreeMap<String, Definition>) -> usize 
 fn derivative_depth_in(e: &Expr, defs: &BTreeMap<String, Definition>, guard: usize) -> usize {
     let inner = |x: &Expr| derivative_depth_in(x, defs, guard);
     match &e.kind {
-        Kind::Grad { of, .. } | Kind::Deriv { of, .. } | Kind::Partial { of, .. } | Kind::Covariant { of, .. } | Kind::Div { of, .. } => {
-            1 + inner(of)
-        }
+        Kind::Grad { of, .. }
+        | Kind::Deriv { of, .. }
+        | Kind::Partial { of, .. }
+        | Kind::Covariant { of, .. }
+        | Kind::Div { of, .. } => 1 + inner(of),
         Kind::EosDeriv | Kind::ThermoDeriv { .. } => 1,
         Kind::Def { key, .. } if guard < 8 => defs
             .get(key)

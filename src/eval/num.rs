@@ -109,7 +109,8 @@ impl Num {
             v: a.v * b.v,
             d: [0, 1, 2].map(|k| a.d[k] * b.v + a.v * b.d[k]),
             sv: a.sv * b.v.abs() + a.v.abs() * b.sv,
-            sd: [0, 1, 2].map(|k| a.sd[k] * b.v.abs() + a.d[k].abs() * b.sv + a.sv * b.d[k].abs() + a.v.abs() * b.sd[k]),
+            sd: [0, 1, 2]
+                .map(|k| a.sd[k] * b.v.abs() + a.d[k].abs() * b.sv + a.sv * b.d[k].abs() + a.v.abs() * b.sd[k]),
             h,
             sh,
             order,
@@ -349,7 +350,13 @@ pub fn worst_component(a: &Val, b: &Val) -> Option<String> {
     for (k, (x, y)) in p.c.iter().zip(&q.c).enumerate() {
         let diff = (x.v - y.v).abs();
         let scale = x.sv + y.sv;
-        let r = if diff == 0.0 { 0.0 } else if scale > 0.0 { diff / scale } else { f64::MAX };
+        let r = if diff == 0.0 {
+            0.0
+        } else if scale > 0.0 {
+            diff / scale
+        } else {
+            f64::MAX
+        };
         if r > worst.0 {
             worst = (r, Some(k));
         }

@@ -91,8 +91,9 @@ pub fn fields(scene: &Scene, point: [f64; 3], particles: &[(usize, ParticleVals)
         let nu_w = kernel_of_d2(scene, &d2).mul(&Num::constant(q.nu));
         sigma_star = sigma_star.add(&nu_w);
         s_star = s_star.add(&nu_w.mul(&q.s_over_sigma));
-        let speed = Num::norm(&q.velocity)
-            .ok_or_else(|| format!("particle {i} is at rest with an acceleration at τ = {tau}: its speed has a kink"))?;
+        let speed = Num::norm(&q.velocity).ok_or_else(|| {
+            format!("particle {i} is at rest with an acceleration at τ = {tau}: its speed has a kink")
+        })?;
         // A particle at rest for good adds exactly nothing to ṽ.
         if speed.v != 0.0 || speed.d != [0.0; 3] {
             vtilde = vtilde.add(&nu_w.mul(&speed).mul(&q.sigma.recip()));
@@ -105,10 +106,7 @@ pub fn fields(scene: &Scene, point: [f64; 3], particles: &[(usize, ParticleVals)
         return Err(format!("ṽ = {} ≥ 1 at {at}", vtilde.v));
     }
     let one = Num::constant(1.0);
-    let gamma = one
-        .add(&vtilde.mul(&vtilde).neg())
-        .powf(-0.5)
-        .ok_or_else(|| format!("γ is undefined at {at}"))?;
+    let gamma = one.add(&vtilde.mul(&vtilde).neg()).powf(-0.5).ok_or_else(|| format!("γ is undefined at {at}"))?;
     let s = s_star.mul(&taun.mul(&gamma).recip());
     if !(s.v > 0.0) {
         return Err(format!("s = {} is not positive at {at}", s.v));

@@ -17,11 +17,7 @@ pub const COMPONENT_NAMES: [&str; 4] = ["τ", "x", "y", "η"];
 
 /// Derivative part `k` of `n` in (τ, x, y, η): η's is zero (boost invariance).
 pub fn d(n: &Num, k: usize) -> Num {
-    if k < 3 {
-        n.part(k)
-    } else {
-        Num::constant(0.0).capped(n.order.saturating_sub(1))
-    }
+    if k < 3 { n.part(k) } else { Num::constant(0.0).capped(n.order.saturating_sub(1)) }
 }
 
 /// The Milne metric at proper time `tau` (a coordinate, with its derivatives): g_{μν} and
@@ -99,7 +95,9 @@ pub fn lift_components(e: &Expr) -> Result<(Expr, Vec<(String, usize)>), EvalErr
     let mut left = None;
     e.walk(&mut |n| {
         let component = match &n.kind {
-            Kind::Partial { index, .. } | Kind::Covariant { index, .. } => matches!(index.range, IndexRange::Component(_)),
+            Kind::Partial { index, .. } | Kind::Covariant { index, .. } => {
+                matches!(index.range, IndexRange::Component(_))
+            }
             Kind::Def { indices, .. } => indices.iter().any(|i| matches!(i.range, IndexRange::Component(_))),
             Kind::Tensor { ranges, .. } => ranges.iter().any(|r| matches!(r, Some(IndexRange::Component(_)))),
             _ => false,
@@ -284,11 +282,8 @@ pub fn covariant(x: Val, name: &str, g: &Metric, span: Span) -> Result<FieldTens
                 at_x.copy_from_slice(&at[1..]);
                 at_x[s] = l;
                 let x = t.get(&at_x);
-                let term = if *up {
-                    gamma.get(&[at[1 + s], m, l]).mul(x)
-                } else {
-                    gamma.get(&[l, m, at[1 + s]]).mul(x).neg()
-                };
+                let term =
+                    if *up { gamma.get(&[at[1 + s], m, l]).mul(x) } else { gamma.get(&[l, m, at[1 + s]]).mul(x).neg() };
                 *c = c.add(&term);
             }
         }
@@ -315,7 +310,9 @@ pub fn symbol(
         let Some(range) = range else {
             return Err(unsupported(
                 span,
-                format!("`{name}` in `{symbol}` is not an index the notation's index notation declares (on the fields)"),
+                format!(
+                    "`{name}` in `{symbol}` is not an index the notation's index notation declares (on the fields)"
+                ),
             ));
         };
         fi.push(FieldIndex { name: name.clone(), up: *up, range: *range });
@@ -327,7 +324,10 @@ pub fn symbol(
             if work[0].1 == work[1].1 {
                 return Err(unsupported(
                     span,
-                    format!("`{symbol}` with both indices {}: the Kronecker delta is δ^μ_ν (g_{{μν}} lowers both)", if work[0].1 { "upper" } else { "lower" }),
+                    format!(
+                        "`{symbol}` with both indices {}: the Kronecker delta is δ^μ_ν (g_{{μν}} lowers both)",
+                        if work[0].1 { "upper" } else { "lower" }
+                    ),
                 ));
             }
             Indexed::from_fn(work.clone(), |at| Num::constant(f64::from(u8::from(at[0] == at[1]))))

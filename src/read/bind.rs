@@ -173,10 +173,8 @@ impl<'a> Parser<'a> {
             }
             let ranges = indices.iter().map(|(n, _)| self.nt.index_notation.range(n)).collect();
             let kind = self.nt.tensors[&pres.key].kind;
-            let e = Expr::new(
-                Kind::Tensor { symbol: pres.key.clone(), indices: indices.clone(), ranges, kind },
-                pres.span,
-            );
+            let e =
+                Expr::new(Kind::Tensor { symbol: pres.key.clone(), indices: indices.clone(), ranges, kind }, pres.span);
             return Ok((e, false));
         }
         if let Some(inner) = pres.key.strip_prefix("\\dot{").and_then(|k| k.strip_suffix('}')) {
@@ -285,7 +283,11 @@ impl<'a> Parser<'a> {
         if self.at_terminator() || self.is_cmd("cdot") {
             return Err(ReadError::new(pres.span, format!("the function `{}` needs an argument", pres.key)));
         }
-        let arg = if self.is(&Tok::LParen) || self.is_cmd("left") { self.group(self.is_cmd("left"))? } else { self.factor()? };
+        let arg = if self.is(&Tok::LParen) || self.is_cmd("left") {
+            self.group(self.is_cmd("left"))?
+        } else {
+            self.factor()?
+        };
         let span = pres.span.join(arg.span);
         self.bind(pres.span, format!("the function {}", pres.key));
         Ok(Expr::new(Kind::Func { f, name: pres.key.clone(), arg: Box::new(arg) }, span))
@@ -345,14 +347,17 @@ impl<'a> Parser<'a> {
             return Ok(None);
         }
         let tensor_use = pres.indices.is_some();
-        let fits = |e: &Entry| (!e.indices.is_empty()) == tensor_use && match (&e.sub, &sub) {
-            (SubPattern::Plain, None) => true,
-            (SubPattern::Plain, Some((s, _))) => {
-                self.point.contains(s) || self.nt.indices.particle.contains(s) || self.lookup_var(s).is_some()
-            }
-            (SubPattern::Literal(l), Some((s, _))) => l == s,
-            (SubPattern::Params(ps), Some((s, _))) => split_indices(s).len() == ps.len(),
-            _ => false,
+        let fits = |e: &Entry| {
+            (!e.indices.is_empty()) == tensor_use
+                && match (&e.sub, &sub) {
+                    (SubPattern::Plain, None) => true,
+                    (SubPattern::Plain, Some((s, _))) => {
+                        self.point.contains(s) || self.nt.indices.particle.contains(s) || self.lookup_var(s).is_some()
+                    }
+                    (SubPattern::Literal(l), Some((s, _))) => l == s,
+                    (SubPattern::Params(ps), Some((s, _))) => split_indices(s).len() == ps.len(),
+                    _ => false,
+                }
         };
         let Some(entry) = candidates.iter().find(|e| fits(e)).cloned() else {
             // W without subscripts is the function, W_{ab} its shorthand; c_α is Eq. 308's.

@@ -131,7 +131,10 @@ pub fn notation_symbols(
             }
             Some(_) => return Err(format!("`{}`: `{spelled}` is defined twice in the notation", d.latex)),
             None => {
-                defs.insert(entry.key.clone(), Definition { symbol: spelled, params, bodies: vec![(kind, rhs)], indices: dd.indices.clone() });
+                defs.insert(
+                    entry.key.clone(),
+                    Definition { symbol: spelled, params, bodies: vec![(kind, rhs)], indices: dd.indices.clone() },
+                );
                 syms.entries.push(entry);
             }
         }

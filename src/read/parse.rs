@@ -698,7 +698,8 @@ impl<'a> Parser<'a> {
         let start = self.here();
         let Some(key) = self.base_key()? else { return Ok(None) };
         // A tensor the text defines takes index scripts (V^\mu), not a subscript and a power.
-        let defined_tensor = self.syms.with_base(&key).any(|e| !e.indices.is_empty()) && self.index_scripts_ahead(false);
+        let defined_tensor =
+            self.syms.with_base(&key).any(|e| !e.indices.is_empty()) && self.index_scripts_ahead(false);
         if defined_tensor {
             let indices = self.field_indices()?.into_iter().map(|i| (i.name, i.up)).collect();
             let span = start.join(Span { start: start.start, end: self.prev_end() });
@@ -925,11 +926,7 @@ impl<'a> Parser<'a> {
             self.rule("vector-calculus");
             let of = self.factor()?;
             let span = start.join(of.span);
-            let of = if laplacian {
-                Expr::new(Kind::Grad { of: Box::new(of), in_sum, wrt: None }, span)
-            } else {
-                of
-            };
+            let of = if laplacian { Expr::new(Kind::Grad { of: Box::new(of), in_sum, wrt: None }, span) } else { of };
             return Ok(Expr::new(Kind::Div { of: Box::new(of), in_sum }, span));
         }
         if self.at_terminator() || self.is_cmd("cdot") {
@@ -1036,11 +1033,14 @@ impl<'a> Parser<'a> {
         // A coordinate, and whether it is squared (`\tau^2`, read as its power).
         let coordinate = |p: &mut Self| -> Result<(usize, Span, bool), ReadError> {
             let at = p.here();
-            let var = p.presentation(true)?.ok_or_else(|| ReadError::new(at, "a derivative with respect to nothing"))?;
+            let var =
+                p.presentation(true)?.ok_or_else(|| ReadError::new(at, "a derivative with respect to nothing"))?;
             let squared = match &var.power {
                 None => false,
                 Some(e) if matches!(e.kind, Kind::Num(x) if x == 2.0) => true,
-                Some(e) => return Err(ReadError::new(e.span, "the numerator says ∂²: the denominator is ∂v² or ∂v ∂w")),
+                Some(e) => {
+                    return Err(ReadError::new(e.span, "the numerator says ∂²: the denominator is ∂v² or ∂v ∂w"));
+                }
             };
             match p.nt.coordinate(&var.key) {
                 Some(k) if var.sub.is_none() => Ok((k, var.span, squared)),

@@ -137,7 +137,11 @@ fn a_quotient_scales_values_and_rounding_by_its_denominator() {
     assert_eq!(quarter.idx, whole.idx);
     assert!(whole.c.iter().any(|x| x.s > 0.0));
     for k in 0..16 {
-        assert_eq!((quarter.c[k].v, quarter.c[k].s), (whole.c[k].v / 4.0, (whole.c[k].s + whole.c[k].v.abs()) / 4.0), "{k}");
+        assert_eq!(
+            (quarter.c[k].v, quarter.c[k].s),
+            (whole.c[k].v / 4.0, (whole.c[k].s + whole.c[k].v.abs()) / 4.0),
+            "{k}"
+        );
     }
     // A denominator that cancels, 8 − 4 (scale 12): its relative rounding is 3, not 1, so the
     // |x| term is weighted by it: (s + 3|x|)/4.

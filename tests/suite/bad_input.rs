@@ -672,7 +672,10 @@ fn an_unclosed_group_is_named_where_it_opens() {
     for (row, column) in [("\\frac{T}{\\tau = 0", 9), ("\\partial_{\\mu T = 0", 10), ("\\left( T = 0", 1)] {
         let r = crate::common::verify_text(&format!("$${row} \\tag{{u}}$$\n"), 1, 2);
         let why = r.equation("u").unwrap().reason.clone().unwrap_or_default();
-        assert!(why.contains("is not closed in this row") && why.contains(&format!("column {}", column + 2)), "{row}: {why}");
+        assert!(
+            why.contains("is not closed in this row") && why.contains(&format!("column {}", column + 2)),
+            "{row}: {why}"
+        );
     }
     // A row with no `=` at all keeps its own message.
     let r = crate::common::verify_text("$$T + s \\tag{u}$$\n", 1, 2);

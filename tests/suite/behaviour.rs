@@ -317,7 +317,9 @@ mod num_rules {
         // The flat zero is exact only if both components are.
         let inexact = zero_flat.capped(0);
         assert!(Num::norm(&[zero_flat, zero_flat]).unwrap().exact());
-        assert!(!Num::norm(&[zero_flat, inexact]).unwrap().exact() && !Num::norm(&[inexact, zero_flat]).unwrap().exact());
+        assert!(
+            !Num::norm(&[zero_flat, inexact]).unwrap().exact() && !Num::norm(&[inexact, zero_flat]).unwrap().exact()
+        );
         let v = Num::norm(&[n(3.0, [1.0, 0.0, 0.0], 3.0, [0.0; 3]), n(4.0, [0.0; 3], 4.0, [0.0; 3])]).unwrap();
         assert!((v.v - 5.0).abs() < 1e-15 && (v.d[0] - 0.6).abs() < 1e-15);
     }

@@ -508,10 +508,7 @@ fn a_flipped_leading_minus_goes_away() {
         ("-\\gamma + 2 - 1 = -1 - \\gamma", "1 - \\gamma"),
         ("\\frac{2 - \\gamma - 1}{\\tau} = \\frac{-1 - \\gamma}{\\tau}", "\\frac{1 - \\gamma}{\\tau}"),
         ("\\tau - \\tau \\gamma = \\tau \\left(-1 - \\gamma\\right)", "\\tau \\left(1 - \\gamma\\right)"),
-        (
-            "\\tau - \\tau \\gamma = \\tau \\left( - 1 - \\gamma\\right)",
-            "\\tau \\left( 1 - \\gamma\\right)",
-        ),
+        ("\\tau - \\tau \\gamma = \\tau \\left( - 1 - \\gamma\\right)", "\\tau \\left( 1 - \\gamma\\right)"),
     ] {
         let r = verify_text(&format!("$${printed} \\tag{{p}}$$\n"), 4, 8);
         let e = r.equation("p").unwrap();

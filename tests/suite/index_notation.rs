@@ -144,7 +144,10 @@ fn divergence_laplacian_and_covariant_derivatives() {
     // A third derivative: not checkable, the operator and its column named.
     assert_eq!(verdict("c7").0, Verdict::NotCheckable);
     let why = report().equation("c7").unwrap().reason.clone().unwrap_or_default();
-    assert!(why.contains("column 3") && why.contains("`\\partial_\\tau \\nabla^2 T` takes a third derivative"), "{why}");
+    assert!(
+        why.contains("column 3") && why.contains("`\\partial_\\tau \\nabla^2 T` takes a third derivative"),
+        "{why}"
+    );
     // Nested deeper, the operator named is the one that takes the third derivative.
     let why = report().equation("c8").unwrap().reason.clone().unwrap_or_default();
     assert!(why.contains("`\\partial_\\tau \\nabla^2 T` takes a third derivative"), "{why}");
@@ -158,7 +161,10 @@ fn divergence_laplacian_and_covariant_derivatives() {
     assert_eq!(r.equation("nc").unwrap().verdict, Verdict::NotCheckable);
     assert!(r.equation("nc").unwrap().lines[0].holds);
     let row = derivcheck::report::text::summary_table(&r);
-    assert!(row.lines().any(|l| l.split_whitespace().collect::<Vec<_>>() == ["nc", "not-checkable", "-", "see", "reason"]), "{row}");
+    assert!(
+        row.lines().any(|l| l.split_whitespace().collect::<Vec<_>>() == ["nc", "not-checkable", "-", "see", "reason"]),
+        "{row}"
+    );
 }
 
 /// Eqs. 309, 313 and 315 in index notation, right and with the excerpt's errors planted; and
@@ -178,7 +184,11 @@ fn the_excerpts_chains_in_index_notation_and_closed_forms() {
     assert!(corrections("x313b").iter().any(|(what, _)| what == "divide `s \\partial_i \\gamma` by \\gamma"));
     // 315 as printed: the sign of the ∂γ term, entering at line 2.
     assert_eq!(verdict("x315b"), (Verdict::Fails, Some(2)));
-    assert!(corrections("x315b").iter().any(|(what, _)| what == "flip the sign of `\\frac{1}{\\gamma} \\partial_\\tau \\gamma`"));
+    assert!(
+        corrections("x315b")
+            .iter()
+            .any(|(what, _)| what == "flip the sign of `\\frac{1}{\\gamma} \\partial_\\tau \\gamma`")
+    );
     // D_μ∂^μ τ² = ∂τ²τ² + (1/τ)∂ττ² = 2 + 2, not 2.
     assert_eq!(verdict("k5"), FAILS_1);
 }
@@ -219,7 +229,9 @@ fn second_derivatives_as_fractions() {
         assert_eq!(verdict(id), HOLDS, "{id}");
     }
     assert_eq!(verdict("s4"), FAILS_1);
-    for (id, says, column) in [("s5", "only second partial derivatives", 17), ("s6", "the denominator is ∂v² or ∂v ∂w", 32)] {
+    for (id, says, column) in
+        [("s5", "only second partial derivatives", 17), ("s6", "the denominator is ∂v² or ∂v ∂w", 32)]
+    {
         assert_eq!(verdict(id).0, Verdict::NotCheckable, "{id}");
         let why = report().equation(id).unwrap().reason.clone().unwrap_or_default();
         assert!(why.contains(says) && why.contains(&format!("column {column}")), "{id}: {why}");
@@ -287,7 +299,9 @@ fn relativistic(scenes: u64, bulk: bool) -> Vec<(Arc<Scene>, Vec<[f64; 3]>)> {
 /// rest zero (the textbook values, not the evaluator's formula).
 #[test]
 fn christoffel_symbols_are_the_milne_values() {
-    let scene = Arc::new(Scene::new(2.5, 0.8, crate::common::conformal(1.0), vec![Particle::new([0.0; 2], [0.3, 0.1], 1.0)]).unwrap());
+    let scene = Arc::new(
+        Scene::new(2.5, 0.8, crate::common::conformal(1.0), vec![Particle::new([0.0; 2], [0.3, 0.1], 1.0)]).unwrap(),
+    );
     for tau in [0.3, 1.0, 2.5, 7.0] {
         let s = Sample::new(scene.clone(), [tau, 0.1, -0.2]).unwrap();
         let Val::T(t) = eval(&s, "\\Gamma^\\lambda_{\\mu\\nu}") else { panic!("a tensor") };
@@ -379,8 +393,10 @@ fn second_order_fields_are_the_models_second_derivatives() {
                             let (mut up, mut down) = (p, p);
                             up[a] += h;
                             down[a] -= h;
-                            let (gu, gd) = (dual_gradient(&scene, up, k).ok_or(())?, dual_gradient(&scene, down, k).ok_or(())?);
-                            let rounding = std::array::from_fn(|b| 4.0 * f64::EPSILON * (gu[b].abs() + gd[b].abs()) / (2.0 * h));
+                            let (gu, gd) =
+                                (dual_gradient(&scene, up, k).ok_or(())?, dual_gradient(&scene, down, k).ok_or(())?);
+                            let rounding =
+                                std::array::from_fn(|b| 4.0 * f64::EPSILON * (gu[b].abs() + gd[b].abs()) / (2.0 * h));
                             Ok((std::array::from_fn(|b| (gu[b] - gd[b]) / (2.0 * (up[a] - p[a]))), rounding))
                         };
                         let Ok(first) = central(h0) else { continue };
@@ -425,7 +441,15 @@ fn the_laplacian_of_the_kernel_is_exact_on_both_sides_of_its_knots() {
     let norm = 10.0 / (7.0 * std::f64::consts::PI * h * h);
     let w_q = |q: f64| if q < 1.0 { norm * (-3.0 * q + 2.25 * q * q) } else { -norm * 0.75 * (2.0 - q).powi(2) };
     let w_qq = |q: f64| if q < 1.0 { norm * (-3.0 + 4.5 * q) } else { norm * 1.5 * (2.0 - q) };
-    let scene = Arc::new(Scene::new(1.7, h, crate::common::conformal(1.0), vec![Particle { nu, ..Particle::new([0.0; 2], [0.0; 2], 1.0) }]).unwrap());
+    let scene = Arc::new(
+        Scene::new(
+            1.7,
+            h,
+            crate::common::conformal(1.0),
+            vec![Particle { nu, ..Particle::new([0.0; 2], [0.0; 2], 1.0) }],
+        )
+        .unwrap(),
+    );
     for q in [0.5, 1.0 - 1e-9, 1.0 + 1e-9, 1.5, 2.0 - 1e-9] {
         let s = Sample::new(scene.clone(), [1.7, 0.6 * q * h, 0.8 * q * h]).unwrap();
         let lap = scalar(eval(&s, "\\nabla^2 \\sigma^*"));
@@ -442,7 +466,10 @@ fn the_laplacian_of_the_kernel_is_exact_on_both_sides_of_its_knots() {
 fn second_time_derivatives_follow_the_quadratic_trajectories() {
     let mut p = Particle::new([0.1, -0.2], [0.8, 0.3], 1.1);
     p.acceleration = [0.2, -0.25];
-    let scene = Arc::new(Scene::new(0.9, 0.6, crate::common::conformal(2.0), vec![p, Particle::new([0.4, 0.3], [-0.6, 0.5], 0.9)]).unwrap());
+    let scene = Arc::new(
+        Scene::new(0.9, 0.6, crate::common::conformal(2.0), vec![p, Particle::new([0.4, 0.3], [-0.6, 0.5], 0.9)])
+            .unwrap(),
+    );
     for tau in [0.5, 0.9, 1.2] {
         let point = [tau, 0.3, 0.0];
         let s = Sample::new(scene.clone(), point).unwrap();
@@ -466,8 +493,12 @@ fn planted(lhs: &str, rhs: &str, delta: f64) -> Report {
 /// of exact parts is exact (scale 0), 2D has 4(1 + δ): residual 2δ/(4 + 4δ). A contraction,
 /// ∂_μτ ∂^μτ = 1: the raised part g^{ττ}·1 has scale 1, the product 1; D has 1 + δ.
 const SECOND_ORDER: [(&str, &str, fn(f64) -> f64); 3] = [
-    ("\\frac{\\partial}{\\partial \\tau} \\frac{\\partial}{\\partial \\tau} \\tau^3", "6 \\tau D", |d| 6.0 * d / (36.0 + 18.0 * d)),
-    ("\\frac{\\partial}{\\partial \\tau} \\frac{\\partial}{\\partial \\tau} \\left(\\tau \\tau\\right)", "2 D", |d| 2.0 * d / (4.0 + 4.0 * d)),
+    ("\\frac{\\partial}{\\partial \\tau} \\frac{\\partial}{\\partial \\tau} \\tau^3", "6 \\tau D", |d| {
+        6.0 * d / (36.0 + 18.0 * d)
+    }),
+    ("\\frac{\\partial}{\\partial \\tau} \\frac{\\partial}{\\partial \\tau} \\left(\\tau \\tau\\right)", "2 D", |d| {
+        2.0 * d / (4.0 + 4.0 * d)
+    }),
     ("\\partial_\\mu \\tau \\partial^\\mu \\tau", "D", |d| d / (2.0 + d)),
 ];
 

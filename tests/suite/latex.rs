@@ -3,9 +3,9 @@
 //! refusal named), LaTeX's equation numbering (checked against a list written by hand from
 //! amsmath's rules), several files, and `derivcheck fix`.
 
+use derivcheck::check::findings::{Report, Verdict};
 use derivcheck::check::program::Program;
 use derivcheck::check::samples::Samples;
-use derivcheck::check::findings::{Report, Verdict};
 use derivcheck::check::verify::{DEFAULT_SCENES, DEFAULT_SEED, POINTS_PER_SCENE, fresh_samples, verify_program};
 use derivcheck::read::document::{self, Document};
 use derivcheck::read::{Notation, Span};
@@ -461,8 +461,9 @@ fn default_report(path: &Path) -> (Program, Report) {
 
 /// Whether every failing line has a correction that holds on fresh scenes (a normal: one).
 fn correctable(p: &Program, e: &derivcheck::check::findings::EquationReport) -> bool {
-    let usable =
-        |c: &derivcheck::check::findings::Correction| c.holds_on_fresh_samples && !derivcheck::check::source::is_reading(c);
+    let usable = |c: &derivcheck::check::findings::Correction| {
+        c.holds_on_fresh_samples && !derivcheck::check::source::is_reading(c)
+    };
     let normal = p
         .equations
         .iter()
@@ -789,7 +790,8 @@ fn mutated_latex_sources_read_without_panicking() {
 /// and the document's own words stay where the author put them.
 #[test]
 fn the_text_outside_displays_is_kept_as_written() {
-    let src = "Some prose, \\emph{emphasis} and $x$ inline.\n\\begin{equation}\ns = s\n\\end{equation}\nMore words after.\n";
+    let src =
+        "Some prose, \\emph{emphasis} and $x$ inline.\n\\begin{equation}\ns = s\n\\end{equation}\nMore words after.\n";
     let d = tex(src);
     assert!(d.text.starts_with("Some prose, \\emph{emphasis} and $x$ inline."), "{}", d.text);
     assert!(d.text.contains("More words after."), "{}", d.text);

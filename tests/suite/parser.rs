@@ -457,7 +457,10 @@ fn evaluation_errors_say_what_is_wrong() {
     let defs = BTreeMap::new();
     for (src, says) in [
         // A third derivative (values carry two): the check refuses it before, by its column.
-        ("\\frac{\\partial}{\\partial \\tau} \\frac{\\partial}{\\partial x} \\frac{\\partial s}{\\partial x}", "a third derivative"),
+        (
+            "\\frac{\\partial}{\\partial \\tau} \\frac{\\partial}{\\partial x} \\frac{\\partial s}{\\partial x}",
+            "a third derivative",
+        ),
         ("\\nabla s \\cdot s", "a dot product needs two vectors"),
         ("\\frac{s}{\\nabla s}", "a vector in a denominator"),
         // Undefined at a point: the message names the point.

@@ -12,8 +12,8 @@ use derivcheck::check::program::{ClaimKind, Program};
 use derivcheck::check::samples::{Samples, SphSample, per_particle};
 use derivcheck::check::verify::{fresh_samples, verify_program};
 use derivcheck::eval::{Env, Sample, Val};
-use derivcheck::read::expr::particle_var;
 use derivcheck::read::document;
+use derivcheck::read::expr::particle_var;
 use std::path::Path;
 use std::sync::{Arc, OnceLock};
 
