@@ -346,26 +346,30 @@ impl Val {
 pub fn worst_component(a: &Val, b: &Val) -> Option<String> {
     let (Val::T(p), Val::T(q)) = (a, b) else { return None };
     let q = (super::index::index_set(&p.idx) == super::index::index_set(&q.idx)).then(|| q.permuted(&p.idx))?;
-    let mut worst = (0.0f64, None);
-    for (k, (x, y)) in p.c.iter().zip(&q.c).enumerate() {
-        let diff = (x.v - y.v).abs();
-        let scale = x.sv + y.sv;
-        let r = if diff == 0.0 {
-            0.0
-        } else if scale > 0.0 {
-            diff / scale
-        } else {
-            f64::MAX
-        };
-        if r > worst.0 {
-            worst = (r, Some(k));
-        }
-    }
-    let k = worst.1?;
+    let k = worst_of(&p.c, &q.c).1?;
     let mut at = vec![0; p.rank()];
     super::index::unflatten(k, &mut at);
     const NAMES: [&str; 4] = ["\\tau", "x", "y", "\\eta"];
     Some(p.idx.iter().zip(&at).map(|((n, _), c)| format!("{n} = {}", NAMES[*c])).collect::<Vec<_>>().join(", "))
+}
+
+/// The largest |x − y| relative to both rounding scales over paired components, and where
+/// (None where every pair is equal).
+fn worst_of(x: &[Num], y: &[Num]) -> (f64, Option<usize>) {
+    let mut worst = (0.0f64, None);
+    for (k, (p, q)) in x.iter().zip(y).enumerate() {
+        let diff = (p.v - q.v).abs();
+        if diff == 0.0 {
+            continue;
+        }
+        let scale = p.sv + q.sv;
+        // Both sides exactly representable yet different: as far from holding as can be.
+        let r = if scale > 0.0 { diff / scale } else { f64::MAX };
+        if r > worst.0 {
+            worst = (r, Some(k));
+        }
+    }
+    worst
 }
 
 /// |a − b| relative to the rounding scales of both, the largest over components; Err when
@@ -382,15 +386,5 @@ pub fn relative_residual(a: &Val, b: &Val) -> Result<f64, String> {
         }
         _ => return Err(format!("a {} set equal to a {}", b.described(), a.described())),
     };
-    let mut worst = 0.0f64;
-    for (p, q) in x.iter().zip(&y) {
-        let diff = (p.v - q.v).abs();
-        if diff == 0.0 {
-            continue;
-        }
-        let scale = p.sv + q.sv;
-        // Both sides exactly representable yet different: as far from holding as can be.
-        worst = worst.max(if scale > 0.0 { diff / scale } else { f64::MAX });
-    }
-    Ok(worst)
+    Ok(worst_of(&x, &y).0)
 }
