@@ -676,3 +676,18 @@ proptest::proptest! {
         prop_assert_eq!(second.get(&[3, 3]).v, 0.0);
     }
 }
+
+/// The same document under the ideal premise (decided on ideal scenes only): every verdict
+/// and every line where an error enters is the same — nothing here uses (s/σ) = 1.
+#[test]
+fn the_document_under_the_ideal_premise_gets_the_same_verdicts() {
+    let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/documents/index.md")).unwrap();
+    assert!(text.contains("premise = bulk"));
+    let nt = crate::common::notation();
+    let doc = document::read(&text.replace("premise = bulk", "premise = ideal"), "index.md", false, &nt).unwrap();
+    let ideal = verify_program(&Program::new(doc, nt), &Samples::random(7, 16, 4), &fresh_samples(7, 16));
+    assert_eq!(ideal.equations.len(), report().equations.len());
+    for (a, b) in report().equations.iter().zip(&ideal.equations) {
+        assert_eq!((a.id.as_str(), a.verdict, a.enters), (b.id.as_str(), b.verdict, b.enters));
+    }
+}
