@@ -261,7 +261,7 @@ fn has_indices(e: &Expr) -> bool {
     let mut found = false;
     e.walk(&mut |n| {
         found |= match &n.kind {
-            Kind::Partial { .. } | Kind::Covariant { .. } | Kind::Tensor { .. } => true,
+            Kind::Partial { .. } | Kind::Covariant { .. } | Kind::Tensor { .. } | Kind::IndexSum { .. } => true,
             Kind::Def { indices, .. } => !indices.is_empty(),
             _ => false,
         }

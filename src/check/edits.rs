@@ -74,6 +74,7 @@ fn sites(e: &Expr, path: &mut Path, out: &mut Vec<Path>) {
         Kind::Prod(fs) | Kind::Tuple(fs) => (0..fs.len()).collect(),
         Kind::Frac(..) => vec![0],
         Kind::SphSum { .. }
+        | Kind::IndexSum { .. }
         | Kind::Deriv { .. }
         | Kind::Grad { .. }
         | Kind::Partial { .. }

@@ -177,24 +177,34 @@ impl Program {
         Program { doc, notation, equations, defs, symbols }
     }
 
-    /// The programs of the documents `files` (default: the manifest's), read through the
-    /// notation `notation` (default: the manifest's).
+    /// The programs of the documents `files` (default: the manifest's), each read through the
+    /// notation `notation` where one is named; else a document the manifest lists through the
+    /// manifest's notation, and any other through the base notation alone.
     pub fn load(
         files: &[std::path::PathBuf],
         notation: Option<&std::path::Path>,
         manifest: Option<&Manifest>,
     ) -> Result<Vec<Program>, LoadError> {
-        let nt = match (notation, manifest) {
-            (Some(p), _) => Notation::load(p)?,
-            (None, Some(m)) => Notation::load(&m.path(&m.notation))?,
-            (None, None) => return Err(LoadError::NoManifest("no notation given (--notation FILE)")),
-        };
+        let named = notation.map(Notation::load).transpose()?;
         let files: Vec<std::path::PathBuf> = match (files.is_empty(), manifest) {
             (false, _) => files.to_vec(),
             (true, Some(m)) => m.documents.iter().map(|d| m.path(d)).collect(),
             (true, None) => return Err(LoadError::NoManifest("no document given (FILE)")),
         };
-        files.iter().map(|f| Ok(Program::new(crate::read::document::load(f, &nt)?, nt.clone()))).collect()
+        let mut of_manifest = None;
+        let mut out = Vec::with_capacity(files.len());
+        for f in &files {
+            let nt = match (&named, manifest) {
+                (Some(n), _) => n.clone(),
+                (None, Some(m)) if m.lists(f) => match &of_manifest {
+                    Some(n) => Clone::clone(n),
+                    None => of_manifest.insert(Notation::load(&m.path(&m.notation))?).clone(),
+                },
+                (None, _) => Notation::base(),
+            };
+            out.push(Program::new(crate::read::document::load(f, &nt)?, nt));
+        }
+        Ok(out)
     }
 
     pub fn source(&self, s: Span) -> &str {

@@ -474,6 +474,27 @@ impl<'a> Env<'a> {
                 let t = spacetime::select_lifted(t, &names);
                 spacetime::finish(t, std::slice::from_ref(index), &work, e.span)?
             }
+            Kind::IndexSum { index, body } => {
+                use crate::read::notation::IndexRange;
+                let comps = if index.range == IndexRange::Spatial { 1..3 } else { 0..4 };
+                match self.eval_inner(body)? {
+                    // Free in the summand: its components summed.
+                    Val::T(t) if t.idx.iter().any(|i| i.0 == index.name) => {
+                        let slot = t.idx.iter().position(|i| i.0 == index.name).expect("found");
+                        spacetime::sum_slot(&t, slot, comps).into()
+                    }
+                    // Contracted in the summand already: the sum is that contraction, written out.
+                    v if spacetime::mentions(body, &index.name) => v,
+                    // Not in the summand: each component adds the same value.
+                    v => {
+                        let mut acc = v.clone();
+                        for _ in 1..comps.len() {
+                            acc = acc.add(&v).map_err(|m| shape(e.span, m))?;
+                        }
+                        acc
+                    }
+                }
+            }
             Kind::Div { of, in_sum } => {
                 self.point_gradient_allowed(of, e.span)?;
                 let Val::V([a, b]) = self.eval_inner(of)? else {
@@ -507,7 +528,9 @@ fn spatial_names(fs: &[Expr]) -> Vec<String> {
     let mut out = Vec::new();
     for f in fs {
         f.walk(&mut |n| match &n.kind {
-            Kind::Partial { index, .. } | Kind::Covariant { index, .. } if index.range == IndexRange::Spatial => {
+            Kind::Partial { index, .. } | Kind::Covariant { index, .. } | Kind::IndexSum { index, .. }
+                if index.range == IndexRange::Spatial =>
+            {
                 out.push(index.name.clone())
             }
             Kind::Def { indices, .. } => {

@@ -142,6 +142,7 @@ fn lift(e: &mut Expr, seen: &mut BTreeMap<usize, usize>, out: &mut Vec<(String, 
             *seen = end;
         }
         Kind::Prod(fs) => fs.iter_mut().for_each(|f| lift(f, seen, out)),
+        Kind::IndexSum { body, .. } => lift(body, seen, out),
         Kind::Frac(num, _) | Kind::Underbrace(num, _) => lift(num, seen, out),
         Kind::Partial { of, index } | Kind::Covariant { of, index, .. } => {
             rename(index, seen);
@@ -214,6 +215,36 @@ pub fn finish(mut t: FieldTensor, indices: &[FieldIndex], names: &[Index], span:
         }
     }
     Ok(t.traced(span)?.into())
+}
+
+/// Whether an index named `name` is printed anywhere in `e` (an operator's, a tensor's, a
+/// defined tensor's, a sum's).
+pub fn mentions(e: &Expr, name: &str) -> bool {
+    let mut found = false;
+    e.walk(&mut |n| {
+        found |= match &n.kind {
+            Kind::Partial { index, .. } | Kind::Covariant { index, .. } | Kind::IndexSum { index, .. } => {
+                index.name == name
+            }
+            Kind::Def { indices, .. } => indices.iter().any(|i| i.name == name),
+            Kind::Tensor { indices, .. } => indices.iter().any(|i| i.0 == name),
+            _ => false,
+        }
+    });
+    found
+}
+
+/// Σ over the free index in `slot`, over the components `comps` (one index fewer).
+pub fn sum_slot(t: &FieldTensor, slot: usize, comps: std::ops::Range<usize>) -> FieldTensor {
+    let mut acc: Option<FieldTensor> = None;
+    for c in comps {
+        let part = select(t, slot, c);
+        acc = Some(match acc {
+            None => part,
+            Some(a) => Indexed { idx: a.idx.clone(), c: a.c.iter().zip(&part.c).map(|(x, y)| x.add(y)).collect() },
+        });
+    }
+    acc.expect("a range of components is not empty")
 }
 
 /// The components with `slot` = τ or η set to zero (a spatial index runs over x, y).

@@ -204,7 +204,8 @@ impl<'a> Parser<'a> {
                     self.bind(pres.span, format!("field {} at the position of particle {s}", f.field));
                     return Ok((Expr::new(Kind::At { of: Box::new(field), var }, pres.span), false));
                 }
-                // One index names the field point (T_α, ṽ_j); anything else is no reading.
+                // One index names the field point (T_α, ṽ_j) where the notation says so;
+                // anything else is no reading: a field is a scalar and takes no index.
                 if split_indices(s).len() != 1 {
                     return Err(ReadError::new(
                         *sp,
@@ -212,6 +213,9 @@ impl<'a> Parser<'a> {
                             "`{text}`: a field's subscript is one index (the field point's, or a particle's); `{s}` is not"
                         ),
                     ));
+                }
+                if !self.point.contains(s) {
+                    return Err(ReadError::new(*sp, self.field_takes_no_index(&pres.key, &f.field, s)));
                 }
                 self.rule("field-subscript");
             }
@@ -295,6 +299,20 @@ impl<'a> Parser<'a> {
 
     /// A subscript naming a particle: a sum's index, or a particle index the notation declares
     /// (then the equation is about every particle). None for any other subscript.
+    /// Why a field's subscript or superscript `s` has no reading: the field is a scalar.
+    pub(super) fn field_takes_no_index(&self, key: &str, field: &str, s: &str) -> String {
+        let what = match self.nt.index_notation.range(s) {
+            Some(_) => format!(
+                "`{s}` is an index of index notation, and a field has no components: its derivative is \\partial_{{{s}}} {key}"
+            ),
+            None => format!(
+                "`{s}` is not a particle index ({}) or a point index the notation declares",
+                self.nt.indices.particle.join(", ")
+            ),
+        };
+        format!("`{key}` is a scalar field ({field}) and takes no index: {what}")
+    }
+
     pub(super) fn particle_subscript(&mut self, s: &str, span: Span) -> Result<Option<usize>, ReadError> {
         if let Some(v) = self.lookup_var(s) {
             self.rule("particle-field");
@@ -537,10 +555,10 @@ impl<'a> Parser<'a> {
 
     /// `(t)` or `(τ)` next: the time argument.
     fn time_argument_follows(&self) -> bool {
-        let t = &self.nt.indices.time_argument;
+        let t = self.nt.indices.time_argument.as_deref();
         let arg = self.toks.get(self.pos + 1).map(|t| &t.tok);
         let is_time = match arg {
-            Some(Tok::Letter(c)) => c.to_string() == *t,
+            Some(Tok::Letter(c)) => t.is_some_and(|t| c.to_string() == t),
             Some(Tok::Cmd(c)) => self.nt.coordinate(&format!("\\{c}")) == Some(0),
             _ => false,
         };

@@ -121,6 +121,13 @@ pub enum Kind {
         body: Box<Expr>,
         kernel_weighted: bool,
     },
+    /// Σ_μ X over a coordinate index (spacetime or spatial): over the index's components
+    /// where it is free in X, X itself where X contracts it, X times the range's size where
+    /// it does not appear.
+    IndexSum {
+        index: FieldIndex,
+        body: Box<Expr>,
+    },
     /// The SPH kernel W of its argument (a separation's norm).
     Kernel(Box<Expr>),
     /// ∇: the gradient with respect to the field point at fixed τ; `in_sum` marks a ∇
@@ -205,7 +212,7 @@ impl Expr {
             Kind::Dot(a, b) | Kind::Frac(a, b) | Kind::Pow(a, b) | Kind::Underbrace(a, b) => vec![a, b],
             Kind::ThermoDeriv { of, wrt } => vec![of, wrt],
             Kind::Sqrt(a) | Kind::Abs(a) | Kind::Kernel(a) => vec![a],
-            Kind::SphSum { body, .. } => vec![body],
+            Kind::SphSum { body, .. } | Kind::IndexSum { body, .. } => vec![body],
             Kind::Grad { of, .. } | Kind::Deriv { of, .. } | Kind::At { of, .. } => vec![of],
             Kind::Partial { of, .. } | Kind::Covariant { of, .. } | Kind::Div { of, .. } => vec![of],
             Kind::Func { arg, .. } => vec![arg],
@@ -221,7 +228,7 @@ impl Expr {
             Kind::Dot(a, b) | Kind::Frac(a, b) | Kind::Pow(a, b) | Kind::Underbrace(a, b) => vec![a, b],
             Kind::ThermoDeriv { of, wrt } => vec![of, wrt],
             Kind::Sqrt(a) | Kind::Abs(a) | Kind::Kernel(a) => vec![a],
-            Kind::SphSum { body, .. } => vec![body],
+            Kind::SphSum { body, .. } | Kind::IndexSum { body, .. } => vec![body],
             Kind::Grad { of, .. } | Kind::Deriv { of, .. } | Kind::At { of, .. } => vec![of],
             Kind::Partial { of, .. } | Kind::Covariant { of, .. } | Kind::Div { of, .. } => vec![of],
             Kind::Func { arg, .. } => vec![arg],
@@ -368,6 +375,10 @@ impl Expr {
             }
             Kind::SphSum { var, body, .. } => {
                 s.push_str(&format!(r"\sum_{{{}}} ", var_name(*var)));
+                wrap(s, body);
+            }
+            Kind::IndexSum { index, body } => {
+                s.push_str(&format!(r"\sum_{{{}}} ", index.name));
                 wrap(s, body);
             }
             Kind::Kernel(a) => {

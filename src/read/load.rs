@@ -6,14 +6,46 @@ use super::lex::{Tok, Token, lex};
 use super::notation::{Notation, NotationError, TensorDef};
 use super::{Kind, parse};
 
+/// The base notation of the field (derivations/base.toml), shipped inside the binary: what
+/// every document is read through, and what an overlay (`extends = "base"`) adds to.
+pub const BASE: &str = include_str!("../../derivations/base.toml");
+
 impl Notation {
+    /// A notation file: a whole notation, or an overlay on the base (`extends = "base"`),
+    /// which only adds to it (`overlay`).
     pub fn parse(text: &str, file: &str) -> Result<Notation, NotationError> {
         let malformed = |message: String| NotationError::Malformed { file: file.into(), message };
-        let mut n: Notation = toml::from_str(text).map_err(|e| malformed(e.to_string()))?;
+        let mut table: toml::Table = toml::from_str(text).map_err(|e| malformed(e.to_string()))?;
+        let mut layers = Vec::new();
+        match table.remove("extends") {
+            None => {}
+            Some(toml::Value::String(b)) if b == "base" => {
+                let mut base: toml::Table = toml::from_str(BASE).expect("the base notation is TOML");
+                overlay(&mut base, table, "").map_err(malformed)?;
+                table = base;
+                layers.push("base".to_string());
+            }
+            Some(v) => return Err(malformed(format!("extends = {v}: only \"base\" (the base notation) can be extended"))),
+        }
+        layers.push(file.to_string());
+        let mut n: Notation = table.try_into().map_err(|e: toml::de::Error| malformed(e.to_string()))?;
+        n.layers = layers;
         n.validate().map_err(malformed)?;
         read_tensor_defs(&mut n).map_err(malformed)?;
         super::define::notation_symbols(&n).map_err(|m| malformed(format!("definitions: {m}")))?;
         Ok(n)
+    }
+
+    /// The base notation alone (for documents no notation is named for).
+    pub fn base() -> Notation {
+        static BASE_READ: std::sync::OnceLock<Notation> = std::sync::OnceLock::new();
+        BASE_READ
+            .get_or_init(|| {
+                let mut n = Notation::parse(BASE, "base").expect("the base notation reads");
+                n.layers = vec!["base".to_string()];
+                n
+            })
+            .clone()
     }
 
     pub fn load(path: &std::path::Path) -> Result<Notation, NotationError> {
@@ -22,6 +54,40 @@ impl Notation {
             .map_err(|e| NotationError::Unreadable { file: file.clone(), message: e.to_string() })?;
         Notation::parse(&text, &file)
     }
+}
+
+/// An overlay's table laid over the base's: a new key is added, a table merged key by key, a
+/// list extended by the entries it lacks, a switch turned on (false → true: a lenient reading
+/// enabled), and prose (a `prose` key, a rule's entry under `[rules]`) replaced by the
+/// overlay's words. Anything else the base declares cannot be changed: an error naming it.
+fn overlay(base: &mut toml::Table, over: toml::Table, path: &str) -> Result<(), String> {
+    for (key, v) in over {
+        let at = if path.is_empty() { key.clone() } else { format!("{path}.{key}") };
+        let Some(old) = base.get_mut(&key) else {
+            base.insert(key, v);
+            continue;
+        };
+        let prose = key == "prose" || path == "rules";
+        match (old, v) {
+            (toml::Value::Table(a), toml::Value::Table(b)) => overlay(a, b, &at)?,
+            (toml::Value::Array(a), toml::Value::Array(b)) => {
+                for x in b {
+                    if !a.contains(&x) {
+                        a.push(x);
+                    }
+                }
+            }
+            (toml::Value::Boolean(a), toml::Value::Boolean(true)) => *a = true,
+            (toml::Value::String(a), toml::Value::String(b)) if prose => *a = b,
+            (a, b) if *a == b => {}
+            (a, b) => {
+                return Err(format!(
+                    "{at}: the base notation declares {a}; an overlay only adds to it (it cannot make it {b})"
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 fn read_tensor_defs(n: &mut Notation) -> Result<(), String> {

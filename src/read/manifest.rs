@@ -86,6 +86,12 @@ impl Manifest {
         self.dir.join(relative)
     }
 
+    /// Whether `file` is one of the manifest's documents (the same file, however named).
+    pub fn lists(&self, file: &Path) -> bool {
+        let Ok(f) = file.canonicalize() else { return false };
+        self.documents.iter().any(|d| self.path(d).canonicalize().is_ok_and(|p| p == f))
+    }
+
     /// The record an equation under `premise` and `section` goes to: the first that names its
     /// section, else the first that names its premise.
     pub fn record_of(&self, premise: Option<&str>, section: Option<&str>) -> Option<&Record> {

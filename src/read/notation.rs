@@ -56,6 +56,9 @@ pub struct Notation {
     /// defined tensors' values is keyed by it, so one notation's never serves another's.
     #[serde(skip)]
     pub tensor_defs_id: u64,
+    /// The layers it was read from, base first (`base`, then the overlay's file).
+    #[serde(skip)]
+    pub layers: Vec<String>,
 }
 
 /// Index notation on the fields (∂_μ T, g_{μν}, Γ^λ_{μν}, D_μ V^μ): the coordinates are
@@ -270,25 +273,46 @@ pub struct ParticleSymbol {
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Indices {
-    /// Subscripts that name the field point wherever they appear (α).
+    /// Subscripts that name the field point wherever they appear (α). The base declares none.
+    #[serde(default)]
     pub point: Vec<String>,
     /// A subscript carried by a field symbol names the field point for the whole equation
-    /// (ṽ_j in Eq. 310 makes r_j the field point there).
+    /// (ṽ_j in Eq. 310 makes r_j the field point there). Lenient: off in the base.
+    #[serde(default)]
     pub field_subscript_is_point: bool,
     /// Inside a sum, an index bound nowhere is read as the innermost sum's index (the j of
-    /// W(|r − r_j|) under Σ_i).
+    /// W(|r − r_j|) under Σ_i). Lenient: off in the base.
+    #[serde(default)]
     pub free_index_in_sum: bool,
-    /// A nested sum re-using the outer index is a separate index (Eq. 314).
+    /// A nested sum re-using the outer index is a separate index (Eq. 314). Lenient.
+    #[serde(default)]
     pub nested_sum_shadows: bool,
-    /// Upper limits of a sum that mean "every particle" (N_{SPH}).
+    /// A bare sum over a letter that is no spacetime index is over the particles, even where
+    /// the letter is also a spatial index (Σ_i). Lenient: off in the base, where such a sum is
+    /// refused, naming both readings.
+    #[serde(default)]
+    pub bare_sum_particles: bool,
+    /// Upper limits of a sum that mean "every particle" (N, N_{SPH}).
+    #[serde(default)]
     pub sum_upper: Vec<String>,
     /// Particle indices (single letters, a and b): bound by no sum, such an index makes the
     /// equation a claim for every particle.
     #[serde(default)]
     pub particle: Vec<String>,
+    /// Letters a sum may bind to the particles, besides `particle`'s.
+    #[serde(default)]
+    pub summed: Vec<String>,
     /// Printed text of the time argument (`t`): `(t)`, or `(τ)`, after a particle quantity
-    /// is the quantity at the current time.
-    pub time_argument: String,
+    /// is the quantity at the current time. Lenient: none in the base.
+    #[serde(default)]
+    pub time_argument: Option<String>,
+}
+
+impl Indices {
+    /// Whether a sum may bind `name` to the particles.
+    pub fn sums_particles(&self, name: &str) -> bool {
+        self.particle.iter().chain(&self.summed).any(|p| p == name)
+    }
 }
 
 #[derive(Clone, Debug, Deserialize)]
@@ -412,7 +436,7 @@ impl Notation {
                 return Err(format!("eos.state: unknown field `{f}`"));
             }
         }
-        for p in &self.indices.particle {
+        for p in self.indices.particle.iter().chain(&self.indices.summed) {
             if p.chars().count() != 1 || !p.chars().all(|c| c.is_ascii_alphabetic()) {
                 return Err(format!("indices.particle: `{p}` is not one letter"));
             }

@@ -248,8 +248,13 @@ pub fn point_indices(toks: &[Token], src: &str, nt: &Notation) -> Vec<String> {
         let at = p.pos;
         if let Ok(Some(pres)) = p.presentation(false) {
             if let (true, Some((sub, _))) = (nt.fields.contains_key(&pres.key), pres.sub) {
-                // A particle index names its particle, not the field point (T_a).
-                if !point.contains(&sub) && !nt.indices.particle.contains(&sub) {
+                // A particle index names its particle, not the field point (T_a); a spacetime
+                // index or a coordinate's name is an index, never the point (T_μ, ṽ_x).
+                let index = matches!(
+                    nt.index_notation.range(&sub),
+                    Some(super::notation::IndexRange::Spacetime | super::notation::IndexRange::Component(_))
+                );
+                if !index && !point.contains(&sub) && !nt.indices.particle.contains(&sub) {
                     point.push(sub);
                 }
             }
@@ -718,6 +723,17 @@ impl<'a> Parser<'a> {
                 self.bump();
                 sub = Some(self.index()?);
             } else if self.is(&Tok::Caret) && power.is_none() {
+                // T^μ: a field takes no index (a power is a number or an expression of symbols).
+                if let Some(f) = self.nt.fields.get(&key).filter(|_| self.index_scripts_ahead(true)) {
+                    let name = self.toks.get(self.pos + 1).map(|t| describe(&t.tok)).unwrap_or_default();
+                    let name = if name == "{" {
+                        self.toks.get(self.pos + 2).map(|t| describe(&t.tok)).unwrap_or_default()
+                    } else {
+                        name
+                    };
+                    let at = self.toks[self.pos].span;
+                    return Err(ReadError::new(at, self.field_takes_no_index(&key, &f.field, &name)));
+                }
                 let caret = self.bump().span;
                 let star = matches!(self.peek(), Some(Tok::Letter('*')))
                     || (self.is(&Tok::LBrace)
@@ -839,29 +855,98 @@ impl<'a> Parser<'a> {
     }
 
     fn sum(&mut self) -> Result<Expr, ReadError> {
+        use super::notation::IndexRange;
         let start = self.bump().span;
         if !self.is(&Tok::Under) {
-            return Err(ReadError::new(start, "a sum needs its index: \\sum_i"));
+            return Err(ReadError::new(start, "a sum needs its index: \\sum_b"));
         }
         self.bump();
         let (index_text, index_span) = self.index()?;
-        // `\alpha=1` as lower limit: the index and 1.
-        let name = match index_text.split_once('=') {
-            Some((n, lo)) => {
-                if lo != "1" {
-                    return Err(ReadError::new(index_span, format!("a sum from {lo}: only sums from 1 are read")));
-                }
-                n.to_string()
-            }
-            None => index_text,
+        // `\alpha=1` as lower limit: the index and its lower limit.
+        let (name, lower) = match index_text.split_once('=') {
+            Some((n, lo)) => (n.to_string(), Some(lo.to_string())),
+            None => (index_text, None),
         };
-        if self.is(&Tok::Caret) {
+        let upper = if self.is(&Tok::Caret) {
             self.bump();
-            let (upper, upper_span) = self.index()?;
-            if !self.nt.indices.sum_upper.contains(&upper) {
+            Some(self.index()?)
+        } else {
+            None
+        };
+        let range = self.nt.index_notation.range(&name);
+        let particles = self.nt.indices.sums_particles(&name);
+        let every_particle = upper.as_ref().is_some_and(|(u, _)| self.nt.indices.sum_upper.contains(u));
+        let numeric = |t: &Option<String>| t.as_deref().and_then(|t| t.parse::<u32>().ok());
+        // A sum over coordinates: a spacetime index from 0 to 3, a spatial one from 1 to 2, or
+        // bare; and a letter that is also a particle index only with those limits.
+        let over_coordinates = match range {
+            Some(IndexRange::Spacetime) => !every_particle,
+            Some(IndexRange::Spatial) if every_particle => false,
+            Some(IndexRange::Spatial) if upper.is_some() => true,
+            Some(IndexRange::Spatial) => {
+                if particles {
+                    return Err(ReadError::new(
+                        index_span,
+                        format!(
+                            "`\\sum_{name}`: `{name}` is both a spatial index (a sum over x, y) and a particle index (a sum over the particles) in this notation: write \\sum_{{{name}=1}}^{{2}} or \\sum_{{{name}=1}}^{{N}}"
+                        ),
+                    ));
+                }
+                !self.nt.indices.bare_sum_particles
+            }
+            Some(IndexRange::Component(_)) => {
                 return Err(ReadError::new(
-                    upper_span,
-                    format!("upper limit `{upper}`: the notation does not declare it as every particle"),
+                    index_span,
+                    format!("`\\sum_{name}`: `{name}` names one coordinate, not an index to sum over"),
+                ));
+            }
+            None => false,
+        };
+        if over_coordinates {
+            let (lo, hi) = if range == Some(IndexRange::Spatial) { (1, 2) } else { (0, 3) };
+            let limits_ok = match (&lower, &upper) {
+                (None, None) => true,
+                (Some(_), Some((u, _))) => numeric(&lower) == Some(lo) && u.parse::<u32>().ok() == Some(hi),
+                _ => false,
+            };
+            if !limits_ok {
+                return Err(ReadError::new(
+                    index_span.join(upper.as_ref().map_or(index_span, |u| u.1)),
+                    format!(
+                        "`\\sum_{name}`: a sum over {} runs from {lo} to {hi} (\\sum_{{{name}={lo}}}^{{{hi}}}, or bare \\sum_{name})",
+                        if lo == 1 { "a spatial index (x, y)" } else { "a spacetime index (τ, x, y, η)" }
+                    ),
+                ));
+            }
+            return self.index_sum(start, &name, index_span, range.expect("an index"));
+        }
+        if range.is_none() && !particles && !self.nt.indices.bare_sum_particles {
+            return Err(ReadError::new(
+                index_span,
+                format!(
+                    "`\\sum_{name}`: `{name}` is neither a particle index ({}) nor an index of index notation in this notation",
+                    self.nt.indices.particle.iter().chain(&self.nt.indices.summed).cloned().collect::<Vec<_>>().join(", ")
+                ),
+            ));
+        }
+        if range.is_some() {
+            // A lenient reading, shown by `read` at its position (not among the report's rules,
+            // so the excerpt's records keep their prose).
+            self.bind(
+                index_span,
+                format!("a sum over the particles (lenient reading bare-sum-particles: `{name}` is also a spatial index)"),
+            );
+        }
+        if let Some(lo) = &lower {
+            if lo != "1" {
+                return Err(ReadError::new(index_span, format!("a sum from {lo}: only sums from 1 are read")));
+            }
+        }
+        if let Some((u, upper_span)) = &upper {
+            if !every_particle {
+                return Err(ReadError::new(
+                    *upper_span,
+                    format!("upper limit `{u}`: the notation does not declare it as every particle"),
                 ));
             }
             self.rule("sum-upper");
@@ -886,6 +971,28 @@ impl<'a> Parser<'a> {
         Ok(Expr::new(Kind::SphSum { var, body: Box::new(body), kernel_weighted }, span))
     }
 
+    /// Σ_μ X over a coordinate index: the sum made explicit (`Kind::IndexSum`).
+    fn index_sum(
+        &mut self,
+        start: Span,
+        name: &str,
+        span: Span,
+        range: super::notation::IndexRange,
+    ) -> Result<Expr, ReadError> {
+        if self.lookup_var(name).is_some() {
+            return Err(ReadError::new(span, format!("`{name}` is also the index of a sum around this one")));
+        }
+        if self.at_terminator() {
+            return Err(ReadError::new(self.here(), "a sum with no summand"));
+        }
+        self.rule("index-sum");
+        self.rule("index-notation");
+        let body = self.term()?;
+        let span = start.join(body.span);
+        let index = super::expr::FieldIndex { name: name.to_string(), up: false, range };
+        Ok(Expr::new(Kind::IndexSum { index, body: Box::new(body) }, span))
+    }
+
     fn nabla(&mut self) -> Result<Expr, ReadError> {
         let start = self.bump().span;
         // ∇_a names its particle's position: no other reading of it is checked. ∇_i of a
@@ -893,6 +1000,14 @@ impl<'a> Parser<'a> {
         let mut explicit = false;
         let mut wrt = None;
         let subscripted = self.is(&Tok::Under);
+        // ∇^μ: ∇ is the spatial gradient at fixed τ, with no upper index (∇² is the Laplacian).
+        let squared = matches!(self.toks.get(self.pos + 1).map(|t| &t.tok), Some(Tok::Num(x)) if *x == 2.0);
+        if self.is(&Tok::Caret) && !squared {
+            return Err(ReadError::new(
+                start.join(self.here()),
+                "`\\nabla^…`: ∇ is the spatial gradient ∂/∂r at fixed τ and takes no upper index; write \\partial^\\mu X for the vector of derivatives",
+            ));
+        }
         if subscripted {
             self.bump();
             let (sub, span) = self.index()?;
@@ -905,7 +1020,8 @@ impl<'a> Parser<'a> {
                     self.rule("particle-index");
                     Some(super::expr::particle_var(c))
                 }
-                None => None,
+                None if self.point.contains(&sub) => None,
+                None => return self.nabla_component(start, &sub, span),
             };
             self.reading.nabla_subscripts.push((sub, span));
         }
@@ -936,6 +1052,48 @@ impl<'a> Parser<'a> {
         let of = self.factor()?;
         let span = start.join(of.span);
         Ok(Expr::new(Kind::Grad { of: Box::new(of), in_sum: !self.scopes.is_empty() && !explicit, wrt }, span))
+    }
+
+    /// `∇_x X`, `∇_i X` (a subscript that names no particle and no point): a component of
+    /// the spatial gradient, ∂_x X (∂_i X); a time-like or spacetime subscript has no reading.
+    fn nabla_component(&mut self, start: Span, sub: &str, span: Span) -> Result<Expr, ReadError> {
+        use super::notation::IndexRange;
+        let range = match self.nt.index_notation.range(sub) {
+            Some(r @ (IndexRange::Component(1 | 2) | IndexRange::Spatial)) => r,
+            Some(IndexRange::Component(_)) => {
+                return Err(ReadError::new(
+                    span,
+                    format!("`\\nabla_{sub}`: ∇ is the spatial gradient (x, y) at fixed τ; write \\partial_{{{sub}}} X for this component"),
+                ));
+            }
+            Some(_) => {
+                return Err(ReadError::new(
+                    span,
+                    format!("`\\nabla_{sub}`: ∇ is the spatial gradient (x, y) at fixed τ, and `{sub}` a spacetime index; write \\partial_{{{sub}}} X (or a spatial index: \\nabla_i X)"),
+                ));
+            }
+            None => {
+                return Err(ReadError::new(
+                    span,
+                    format!(
+                        "`\\nabla_{sub}`: `{sub}` names no particle ({}), no point, no coordinate and no index the notation declares",
+                        self.nt.indices.particle.join(", ")
+                    ),
+                ));
+            }
+        };
+        if range == IndexRange::Spatial && self.lookup_var(sub).is_some() {
+            return Err(ReadError::new(span, format!("`{sub}` is both a spatial index and the index of a sum around it: rename one")));
+        }
+        if self.at_terminator() || self.is_cmd("cdot") {
+            return Err(ReadError::new(start, "`\\nabla` with nothing to act on"));
+        }
+        self.rule("nabla-component");
+        self.rule("index-notation");
+        let index = super::expr::FieldIndex { name: sub.to_string(), up: false, range };
+        let of = self.factor()?;
+        let span = start.join(of.span);
+        Ok(Expr::new(Kind::Partial { of: Box::new(of), index }, span))
     }
 
     fn underbrace(&mut self) -> Result<Expr, ReadError> {

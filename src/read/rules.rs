@@ -3,7 +3,7 @@
 //! the rules its reading used.
 
 /// Every reading rule, by name.
-pub const RULES: [&str; 21] = [
+pub const RULES: [&str; 24] = [
     "field-subscript",
     "point-index",
     "free-index-in-sum",
@@ -25,4 +25,7 @@ pub const RULES: [&str; 21] = [
     "index-notation",
     "covariant-derivative",
     "vector-calculus",
+    "index-sum",
+    "nabla-component",
+    "bare-sum-particles",
 ];
