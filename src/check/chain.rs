@@ -29,6 +29,21 @@ fn sides(s: &Sample, p: &Program, lhs: &Expr, rhs: &Expr, pg: bool) -> Result<(V
         (Kind::Num(x), Val::T(t)) if *x == 0.0 => Some(Val::T(t.map(|_| Num::constant(0.0)))),
         _ => None,
     };
+    // A number other than 0 is no tensor with free indices: the equation is ill-formed.
+    for (e, other) in [(lhs, &value), (rhs, &truth)] {
+        if let (Kind::Num(x), Val::T(t)) = (&e.kind, other) {
+            if *x != 0.0 && t.rank() > 0 {
+                return Err(EvalError::Unsupported {
+                    span: e.span,
+                    message: format!(
+                        "ill-formed index notation: the number {} set equal to a tensor with free indices {{{}}} (only 0 is the zero tensor of any indices)",
+                        crate::read::expr::format_num(*x),
+                        crate::eval::index::index_set(&t.idx).join(" ")
+                    ),
+                });
+            }
+        }
+    }
     let truth = zero_like(lhs, &value).unwrap_or(truth);
     let value = zero_like(rhs, &truth).unwrap_or(value);
     Ok((truth, value))

@@ -126,9 +126,37 @@ impl Program {
                 c.chains.clear();
             }
             // A text definition: its right side, or why it does not read, for the equations after it.
+            let mut mismatch = None;
             for ch in &c.chains {
                 let (Some(key), Some(body)) = (&ch.defines_key, &ch.definition) else { continue };
-                let body = Some(body.clone());
+                let mut body = Some(body.clone());
+                // The right side's free indices are the left side's (V^μ ≡ ∂^μ T), checked here.
+                if let (Some(Ok(p)), Some(entry)) = (&body, symbols.entries.iter().find(|x| &x.key == key)) {
+                    let mut want: Vec<(String, bool)> = entry
+                        .indices
+                        .iter()
+                        .filter(|i| !matches!(i.range, crate::read::notation::IndexRange::Component(_)))
+                        .map(|i| (i.name.clone(), i.up))
+                        .collect();
+                    want.sort();
+                    if let Some(got) = crate::read::tree::free_indices(&p.expr).filter(|got| *got != want) {
+                        let show = |v: &[(String, bool)]| {
+                            let names: Vec<String> = v.iter().map(crate::eval::index::pos_name).collect();
+                            if names.is_empty() { "none".to_string() } else { format!("{{{}}}", names.join(" ")) }
+                        };
+                        let err = ReadError::new(
+                            p.span,
+                            format!(
+                                "ill-formed index notation: the definition of `{}` has free indices {} on its right side and {} on its left",
+                                entry.spelled(),
+                                show(&got),
+                                show(&want)
+                            ),
+                        );
+                        mismatch = Some(err.clone());
+                        body = Some(Err(err));
+                    }
+                }
                 let thermo = matches!(&body, Some(Ok(p)) if crate::read::tree::is_thermo(&p.expr, &notation, &symbols));
                 let entry = symbols.entries.iter_mut().find(|x| &x.key == key).expect("entered above");
                 match body {
@@ -151,6 +179,10 @@ impl Program {
                     Some(Err(err)) => entry.broken = Some(err.located(&doc.text)),
                     None => {}
                 }
+            }
+            if let Some(err) = mismatch {
+                c.error = Some(err);
+                c.chains.clear();
             }
             equations.push(c);
         }

@@ -308,6 +308,15 @@ impl<'a> Env<'a> {
                 match (&x, &y) {
                     (Val::V(p), Val::V(q)) => Val::S(p[0].mul(&q[0]).add(&p[1].mul(&q[1]))),
                     (Val::S(p), Val::S(q)) => Val::S(p.mul(q)),
+                    // Index notation contracts by a repeated index; `\cdot` between indexed
+                    // objects breaks its rules (a 2-vector dotted into a scalar is a wrong
+                    // formula, Eq. 323: a shape error below).
+                    (Val::T(_), _) | (_, Val::T(_)) => {
+                        return Err(unsupported(
+                            e.span,
+                            "ill-formed index notation: `\\cdot` between indexed objects; contract by repeating an index, once up and once down (\\partial_\\mu T \\partial^\\mu T)",
+                        ));
+                    }
                     _ => {
                         return Err(shape(
                             e.span,
@@ -334,6 +343,18 @@ impl<'a> Env<'a> {
                 if p.d != [0.0; 3] {
                     return Err(unsupported(b.span, "an exponent that varies: only constant exponents are read"));
                 }
+                if let Val::T(t) = &x {
+                    if t.rank() > 0 {
+                        return Err(unsupported(
+                            a.span,
+                            "ill-formed index notation: a free index under a power; write the product with the index repeated, once up and once down (X_\\mu X^\\mu)",
+                        ));
+                    }
+                }
+                let x = match x {
+                    Val::T(t) if t.rank() == 0 => Val::S(t.c[0]),
+                    x => x,
+                };
                 let Val::S(x) = x else {
                     return Err(shape(a.span, "a vector raised to a power: write |v|^2 or v \\cdot v"));
                 };

@@ -85,3 +85,63 @@ pub(super) fn depends_on_field_point(e: &Expr) -> bool {
         _ => e.children().into_iter().any(depends_on_field_point),
     }
 }
+
+/// The free indices of an expression of index notation on the fields, as printed (name and
+/// position, sorted; coordinate-named components are not free): a repeated name, once up and
+/// once down (or a spatial one twice), is contracted. None where the terms of a sum disagree
+/// (the evaluator names that).
+pub fn free_indices(e: &Expr) -> Option<Vec<(String, bool)>> {
+    use super::notation::IndexRange;
+    let own = |name: &str, up: bool, range: Option<IndexRange>| match range {
+        Some(IndexRange::Component(_)) => None,
+        _ => Some((name.to_string(), up)),
+    };
+    let contract = |mut all: Vec<(String, bool)>| {
+        let mut out: Vec<(String, bool)> = Vec::new();
+        for i in all.drain(..) {
+            match out.iter().position(|o| o.0 == i.0) {
+                Some(k) => {
+                    out.remove(k);
+                }
+                None => out.push(i),
+            }
+        }
+        out.sort();
+        out
+    };
+    Some(match &e.kind {
+        Kind::Partial { of, index } | Kind::Covariant { of, index, .. } => {
+            let mut all: Vec<_> = own(&index.name, index.up, Some(index.range)).into_iter().collect();
+            all.extend(free_indices(of)?);
+            contract(all)
+        }
+        Kind::Tensor { indices, ranges, .. } => {
+            contract(indices.iter().zip(ranges).filter_map(|(i, r)| own(&i.0, i.1, *r)).collect())
+        }
+        Kind::Def { indices, .. } => contract(indices.iter().filter_map(|i| own(&i.name, i.up, Some(i.range))).collect()),
+        Kind::Prod(fs) => {
+            let mut all = Vec::new();
+            for f in fs {
+                all.extend(free_indices(f)?);
+            }
+            contract(all)
+        }
+        Kind::Sum(ts) => {
+            let mut first: Option<Vec<(String, bool)>> = None;
+            for (_, t) in ts {
+                let f = free_indices(t)?;
+                match &first {
+                    None => first = Some(f),
+                    Some(x) if *x != f => return None,
+                    Some(_) => {}
+                }
+            }
+            first.unwrap_or_default()
+        }
+        Kind::Frac(num, _) | Kind::Underbrace(num, _) => free_indices(num)?,
+        Kind::IndexSum { index, body } => {
+            free_indices(body)?.into_iter().filter(|i| i.0 != index.name).collect()
+        }
+        _ => Vec::new(),
+    })
+}
