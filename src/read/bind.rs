@@ -520,6 +520,15 @@ impl<'a> Parser<'a> {
                     let var = PENDING + self.pending.len();
                     self.pending.push((s.clone(), *sp, self.scopes.last().expect("in a sum").1, span));
                     return Ok(Expr::new(Kind::Particle(q, var), span));
+                } else if self.nt.index_notation.range(s).is_some_and(|r| {
+                    r != crate::read::notation::IndexRange::Spatial || !self.nt.indices.bare_sum_particles
+                }) {
+                    return Err(ReadError::new(
+                        *sp,
+                        format!(
+                            "`{text}`: a particle quantity takes a particle's index, and `{s}` is an index of index notation here (a sum over it runs over coordinates); sum over the particles with \\sum_b or \\sum_{{{s}=1}}^{{N}}"
+                        ),
+                    ));
                 } else {
                     return Err(ReadError::new(*sp, format!("`{text}`: the index `{s}` is bound by no sum")));
                 }

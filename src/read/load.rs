@@ -25,7 +25,9 @@ impl Notation {
                 table = base;
                 layers.push("base".to_string());
             }
-            Some(v) => return Err(malformed(format!("extends = {v}: only \"base\" (the base notation) can be extended"))),
+            Some(v) => {
+                return Err(malformed(format!("extends = {v}: only \"base\" (the base notation) can be extended")));
+            }
         }
         layers.push(file.to_string());
         let mut n: Notation = table.try_into().map_err(|e: toml::de::Error| malformed(e.to_string()))?;

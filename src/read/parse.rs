@@ -925,7 +925,14 @@ impl<'a> Parser<'a> {
                 index_span,
                 format!(
                     "`\\sum_{name}`: `{name}` is neither a particle index ({}) nor an index of index notation in this notation",
-                    self.nt.indices.particle.iter().chain(&self.nt.indices.summed).cloned().collect::<Vec<_>>().join(", ")
+                    self.nt
+                        .indices
+                        .particle
+                        .iter()
+                        .chain(&self.nt.indices.summed)
+                        .cloned()
+                        .collect::<Vec<_>>()
+                        .join(", ")
                 ),
             ));
         }
@@ -934,7 +941,9 @@ impl<'a> Parser<'a> {
             // so the excerpt's records keep their prose).
             self.bind(
                 index_span,
-                format!("a sum over the particles (lenient reading bare-sum-particles: `{name}` is also a spatial index)"),
+                format!(
+                    "a sum over the particles (lenient reading bare-sum-particles: `{name}` is also a spatial index)"
+                ),
             );
         }
         if let Some(lo) = &lower {
@@ -1063,13 +1072,17 @@ impl<'a> Parser<'a> {
             Some(IndexRange::Component(_)) => {
                 return Err(ReadError::new(
                     span,
-                    format!("`\\nabla_{sub}`: ∇ is the spatial gradient (x, y) at fixed τ; write \\partial_{{{sub}}} X for this component"),
+                    format!(
+                        "`\\nabla_{sub}`: ∇ is the spatial gradient (x, y) at fixed τ; write \\partial_{{{sub}}} X for this component"
+                    ),
                 ));
             }
             Some(_) => {
                 return Err(ReadError::new(
                     span,
-                    format!("`\\nabla_{sub}`: ∇ is the spatial gradient (x, y) at fixed τ, and `{sub}` a spacetime index; write \\partial_{{{sub}}} X (or a spatial index: \\nabla_i X)"),
+                    format!(
+                        "`\\nabla_{sub}`: ∇ is the spatial gradient (x, y) at fixed τ, and `{sub}` a spacetime index; write \\partial_{{{sub}}} X (or a spatial index: \\nabla_i X)"
+                    ),
                 ));
             }
             None => {
@@ -1083,7 +1096,10 @@ impl<'a> Parser<'a> {
             }
         };
         if range == IndexRange::Spatial && self.lookup_var(sub).is_some() {
-            return Err(ReadError::new(span, format!("`{sub}` is both a spatial index and the index of a sum around it: rename one")));
+            return Err(ReadError::new(
+                span,
+                format!("`{sub}` is both a spatial index and the index of a sum around it: rename one"),
+            ));
         }
         if self.at_terminator() || self.is_cmd("cdot") {
             return Err(ReadError::new(start, "`\\nabla` with nothing to act on"));

@@ -118,7 +118,9 @@ pub fn free_indices(e: &Expr) -> Option<Vec<(String, bool)>> {
         Kind::Tensor { indices, ranges, .. } => {
             contract(indices.iter().zip(ranges).filter_map(|(i, r)| own(&i.0, i.1, *r)).collect())
         }
-        Kind::Def { indices, .. } => contract(indices.iter().filter_map(|i| own(&i.name, i.up, Some(i.range))).collect()),
+        Kind::Def { indices, .. } => {
+            contract(indices.iter().filter_map(|i| own(&i.name, i.up, Some(i.range))).collect())
+        }
         Kind::Prod(fs) => {
             let mut all = Vec::new();
             for f in fs {
@@ -139,9 +141,7 @@ pub fn free_indices(e: &Expr) -> Option<Vec<(String, bool)>> {
             first.unwrap_or_default()
         }
         Kind::Frac(num, _) | Kind::Underbrace(num, _) => free_indices(num)?,
-        Kind::IndexSum { index, body } => {
-            free_indices(body)?.into_iter().filter(|i| i.0 != index.name).collect()
-        }
+        Kind::IndexSum { index, body } => free_indices(body)?.into_iter().filter(|i| i.0 != index.name).collect(),
         _ => Vec::new(),
     })
 }

@@ -22,7 +22,7 @@ fn equation(e: &EquationReport) -> Value {
         "latex": e.latex,
         "reading": e.reading,
         "lines": e.lines.iter().map(|l| json!({
-            "index": l.index, "latex": l.latex, "verdict": if l.holds { "holds" } else { "fails" },
+            "index": l.index, "latex": l.latex, "verdict": if l.holds { "holds" } else if l.checkable { "fails" } else { "not-checkable" },
             "max_rel_residual": l.max_rel_residual, "consistent_with_previous": l.consistent_with_previous,
             "at": l.at.map(|(line, column)| json!({"line": line, "column": column})), "rel_error": l.rel_error, "component": l.component,
         })).collect::<Vec<_>>(),

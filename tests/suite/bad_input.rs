@@ -538,7 +538,7 @@ fn a_columns_row_of_the_wrong_length_is_named_where_it_goes_wrong() {
 #[test]
 fn a_notation_declaring_the_unknown_is_named() {
     use derivcheck::read::Notation;
-    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/derivations/notation.toml")).unwrap();
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/derivations/base.toml")).unwrap();
     assert!(Notation::parse(&text, "n.toml").is_ok());
     for (from, to, expect) in [
         ("\"T/s\" = \"eos\"", "\"T/s\" = \"table\"", "unknown variant `table`, expected `eos`"),

@@ -157,7 +157,7 @@ fn read_shows_the_reading() {
         "{e324}"
     );
     // Text: a document with an unbound symbol names it with its line and column.
-    let (code, out) = run(&["read", "tests/documents/steps.md"]);
+    let (code, out) = run(&["read", "--notation", "derivations/notation.toml", "tests/documents/steps.md"]);
     assert_eq!(code, Some(0));
     assert!(out.contains("unbound symbol `\\Xi`") && out.contains("line 31, column 98:"), "{out}");
     assert!(out.contains("rule unsubscripted-in-sum") || out.contains("rule point-unsubscripted"), "{out}");

@@ -37,12 +37,17 @@ fn scratch(name: &str) -> PathBuf {
 }
 
 fn run(args: &[&str], dir: &Path) -> (Option<i32>, String, String) {
-    // Run outside a checkout: the repository's manifest gives the notation.
+    // Run outside a checkout, on documents in the excerpt's notation: the repository's
+    // manifest, and its notation named (a file the manifest does not list is read through the
+    // base otherwise).
     let m = manifest("derivations/derivcheck.toml");
     let out = Command::new(env!("CARGO_BIN_EXE_derivcheck"))
         .arg("--manifest")
         .arg(&m)
-        .args(args)
+        .args(&args[..1])
+        .arg("--notation")
+        .arg(manifest("derivations/notation.toml"))
+        .args(&args[1..])
         .current_dir(dir)
         .output()
         .unwrap();

@@ -26,6 +26,7 @@ mod normal;
 mod parser;
 mod snapshots;
 mod stability;
+mod strict;
 mod surface;
 mod tightness;
 mod verdicts;

@@ -246,7 +246,7 @@ fn errors_name_the_symbol_and_its_column() {
     // ∇ at the end of a side, or a subscripted ∇ before a dot (`\\nabla \\cdot` is the
     // divergence, read below).
     assert!(matches!(read("s + \\nabla \\cdot s").kind, Kind::Sum(_)));
-    for src in ["s + \\nabla", "s + \\nabla_\\mu \\cdot s"] {
+    for src in ["s + \\nabla", "s + \\nabla_\\alpha \\cdot s"] {
         let (m, c) = error(src);
         assert!(m.contains("`\\nabla` with nothing to act on"), "{src}: {m}");
         assert_eq!(c, 5, "{src}");
@@ -576,7 +576,7 @@ fn commas_in_bars_and_stray_backslashes_are_errors() {
 /// reads it; an accent over a command that is no letter is an error at that command.
 #[test]
 fn an_accent_takes_a_latin_or_greek_letter() {
-    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/derivations/notation.toml")).unwrap();
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/derivations/base.toml")).unwrap();
     let text = text.replacen("[fields]\n", "[fields]\n'\\hat{\\sigma}' = { field = \"sigma_star\" }\n", 1);
     let nt = Notation::parse(&text, "hat.toml").unwrap();
     let src = "\\hat{\\sigma} + \\tilde{v}";

@@ -493,7 +493,8 @@ fn the_notation_reference_lists_everything_the_notation_declares() {
     names.extend(nt.indices.point.iter().cloned());
     names.extend(nt.indices.particle.iter().cloned());
     names.extend(nt.indices.sum_upper.iter().cloned());
-    names.push(nt.indices.time_argument.clone());
+    names.extend(nt.indices.time_argument.clone());
+    names.extend(nt.indices.summed.iter().cloned());
     names.extend(nt.premises.keys().cloned());
     names.extend(nt.tensors.keys().cloned());
     names.extend(nt.rules.keys().cloned());

@@ -1,0 +1,280 @@
+//! The strict base notation (issue 30): tests/documents/strict.md read through the base alone
+//! gets the verdict each statement has (worked out by hand: ∇_x T = ∂_x T, Γ^μ_{μτ} = 1/τ in
+//! Milne coordinates, Σ_μ of a constant is 4 times it), or a refusal naming its token and
+//! column; the overlay only adds; a single changed index or subscript token changes the tree
+//! or is refused (every token read); a named file is read through the base.
+
+use derivcheck::check::findings::{Report, Verdict};
+use derivcheck::check::program::Program;
+use derivcheck::check::samples::Samples;
+use derivcheck::check::verify::{fresh_samples, verify_program};
+use derivcheck::read::{Notation, document};
+use std::path::Path;
+use std::process::Command;
+use std::sync::OnceLock;
+
+const STRICT: &str = "tests/documents/strict.md";
+
+fn report() -> &'static Report {
+    static R: OnceLock<Report> = OnceLock::new();
+    R.get_or_init(|| {
+        let nt = Notation::base();
+        let p = Program::new(document::load(Path::new(STRICT), &nt).unwrap(), nt);
+        verify_program(&p, &Samples::random(11, 16, 4), &fresh_samples(11, 16))
+    })
+}
+
+fn verdict(id: &str) -> Verdict {
+    report().equation(id).unwrap_or_else(|| panic!("no equation {id}")).verdict
+}
+
+/// The reason an equation is refused, with the line and column it names.
+fn refusal(id: &str) -> String {
+    let e = report().equation(id).unwrap();
+    assert_eq!(e.verdict, Verdict::NotCheckable, "{id}");
+    e.reason.clone().unwrap_or_default()
+}
+
+#[test]
+fn nabla_with_a_subscript_is_a_component_of_the_gradient() {
+    for id in ["n1", "n2", "n4", "n6"] {
+        assert_eq!(verdict(id), Verdict::Holds, "{id}");
+    }
+    // The x/y slips of the issue's table: both were read `\nabla(T)` and held.
+    for id in ["n3", "n5"] {
+        assert_eq!(verdict(id), Verdict::Fails, "{id}");
+        assert_eq!(report().equation(id).unwrap().enters, Some(1), "{id}");
+    }
+    let r = refusal("n7");
+    assert!(r.contains("line 27, column 10") && r.contains("write \\partial_{\\tau} X"), "{r}");
+    let r = refusal("n8");
+    assert!(r.contains("line 29, column 10") && r.contains("spacetime index"), "{r}");
+    let r = refusal("n9");
+    assert!(r.contains("line 31, column 3") && r.contains("takes no upper index"), "{r}");
+}
+
+#[test]
+fn a_field_takes_no_index() {
+    for (id, at, what) in [
+        ("t1", "line 35, column 5", "`T` is a scalar field (T) and takes no index: `\\mu`"),
+        ("t2", "line 37, column 27", "`\\tilde{v}` is a scalar field (vtilde) and takes no index: `x`"),
+        ("t3", "line 39, column 4", "`T` is a scalar field (T) and takes no index: `\\mu`"),
+        ("t4", "line 41, column 17", "`T` is a scalar field (T) and takes no index: `\\mu`"),
+    ] {
+        let r = refusal(id);
+        assert!(r.contains(at) && r.contains(what), "{id}: {r}");
+    }
+    // A particle's subscript still names its particle.
+    assert_eq!(verdict("t5"), Verdict::Holds);
+}
+
+#[test]
+fn a_sum_over_an_index_is_a_sum_over_coordinates() {
+    for id in ["s1", "s2", "s4", "s5", "s6", "s7", "s8", "s9"] {
+        assert_eq!(verdict(id), Verdict::Holds, "{id}");
+    }
+    // 1/τ against 4/τ: both were read as N/τ (a sum over particles) and held.
+    assert_eq!(verdict("s3"), Verdict::Fails);
+    assert_eq!(verdict("s10"), Verdict::Fails);
+    let r = refusal("s11");
+    assert!(r.contains("line 75, column 25") && r.contains("`j` is an index of index notation"), "{r}");
+    let r = refusal("s12");
+    assert!(r.contains("line 77, column 8") && r.contains("runs from 0 to 3"), "{r}");
+}
+
+#[test]
+fn index_notation_that_breaks_its_rules_is_refused_naming_the_rule() {
+    for (id, at, what) in [
+        ("d1", "line 81, column 16", "free indices {\\nu↑} on its right side and {\\mu↑} on its left"),
+        ("d2", "line 83, column 15", "free indices {\\mu↓} on its right side and none on its left"),
+        ("d3", "line 85, column 3", "a free index under a power"),
+        ("d4", "line 87, column 3", "`\\cdot` between indexed objects"),
+        ("d5", "line 89, column 20", "the number 1 set equal to a tensor with free indices {\\mu↓}"),
+    ] {
+        let r = refusal(id);
+        assert!(r.contains(at) && r.contains("ill-formed index notation") && r.contains(what), "{id}: {r}");
+    }
+    // A definition whose free indices match is a definition, and its use reads.
+    assert_eq!(verdict("d6"), Verdict::Definition);
+    assert_eq!(verdict("d7"), Verdict::Holds);
+}
+
+/// A 2-vector dotted into a scalar stays a wrong formula (Eq. 323's |v| · ∇W): `fails`, not
+/// refused, because the index notation is not what is broken there.
+#[test]
+fn a_scalar_dotted_into_a_vector_still_fails_by_its_shape() {
+    let text = "<!-- derivcheck: premise = bulk -->\n\n$$\\nabla T = \\tilde{v} \\cdot \\nabla T \\tag{q}$$\n";
+    let nt = Notation::base();
+    let p = Program::new(document::read(text, "q.md", false, &nt).unwrap(), nt);
+    let r = verify_program(&p, &Samples::random(3, 4, 2), &fresh_samples(3, 4));
+    assert_eq!(r.equation("q").unwrap().verdict, Verdict::Fails);
+}
+
+/// The canonical trees of every equation (or its refusal), for the metamorphic probe.
+fn trees(text: &str, nt: &Notation) -> Vec<(String, String)> {
+    let doc = match document::read(text, "m.md", false, nt) {
+        Ok(d) => d,
+        Err(_) => return Vec::new(),
+    };
+    let p = Program::new(doc, nt.clone());
+    p.equations
+        .iter()
+        .map(|c| {
+            let mut t = match &c.error {
+                Some(e) => format!("refused: {}", e.message),
+                None => String::new(),
+            };
+            for ch in &c.chains {
+                for part in std::iter::once(&ch.lhs).chain(ch.steps.iter().map(|s| &s.2)).chain(ch.definition.iter()) {
+                    match part {
+                        Ok(x) => t.push_str(&x.expr.canonical()),
+                        Err(e) => t.push_str(&format!("refused: {}", e.message)),
+                    }
+                    t.push_str(" | ");
+                }
+            }
+            (c.id.clone(), t)
+        })
+        .collect()
+}
+
+/// Each index or subscript token of a display (after `_` or `^`, alone or in a braced list):
+/// its byte range.
+fn script_tokens(text: &str) -> Vec<(usize, usize)> {
+    let b = text.as_bytes();
+    let mut out = Vec::new();
+    let mut k = 0;
+    let name_at = |k: usize| -> Option<usize> {
+        if k < b.len() && b[k].is_ascii_alphabetic() {
+            return Some(k + 1);
+        }
+        if k < b.len() && b[k] == b'\\' {
+            let mut e = k + 1;
+            while e < b.len() && b[e].is_ascii_alphabetic() {
+                e += 1;
+            }
+            let name = &text[k + 1..e];
+            return GREEK.contains(&name).then_some(e);
+        }
+        None
+    };
+    while k < b.len() {
+        if b[k] == b'_' || b[k] == b'^' {
+            let mut j = k + 1;
+            if j < b.len() && b[j] == b'{' {
+                j += 1;
+                while let Some(e) = name_at(j) {
+                    out.push((j, e));
+                    j = e;
+                }
+            } else if let Some(e) = name_at(j) {
+                out.push((j, e));
+            }
+        }
+        k += 1;
+    }
+    out
+}
+
+const GREEK: [&str; 9] = ["mu", "nu", "lambda", "rho", "tau", "eta", "alpha", "beta", "sigma"];
+const LATIN: [&str; 10] = ["a", "b", "c", "d", "i", "j", "k", "x", "y", "q"];
+
+/// The displays of a Markdown document: (the byte range inside `$$…$$`, its tag).
+fn displays(text: &str) -> Vec<(usize, usize, String)> {
+    let mut out = Vec::new();
+    let mut at = 0;
+    while let Some(open) = text[at..].find("$$").map(|k| at + k + 2) {
+        let close = open + text[open..].find("$$").expect("a closed display");
+        let body = &text[open..close];
+        let tag = body.find("\\tag{").map(|t| body[t + 5..].split('}').next().unwrap_or("").to_string());
+        out.push((open, close, tag.unwrap_or_default()));
+        at = close + 2;
+    }
+    out
+}
+
+/// Every token read: in a document read through the base, each single change of an index or
+/// subscript token to another legal one (x→y, μ→ν, i→k, a→c …) reads to a different tree of
+/// its equation, or is refused.
+#[test]
+fn every_single_changed_index_token_changes_the_tree_or_is_refused() {
+    let text = std::fs::read_to_string(STRICT).unwrap();
+    let nt = Notation::base();
+    let before = trees(&text, &nt);
+    let (mut probed, mut unchanged) = (0, Vec::new());
+    for (open, close, id) in displays(&text) {
+        let Some((_, was)) = before.iter().find(|(i, _)| *i == id) else { panic!("no equation {id}") };
+        for (s, e) in script_tokens(&text[open..close]).into_iter().map(|(s, e)| (open + s, open + e)) {
+            let old = &text[s..e];
+            let others: Vec<String> = if old.len() == 1 {
+                LATIN.iter().filter(|l| **l != old).map(|l| l.to_string()).collect()
+            } else {
+                GREEK.iter().map(|g| format!("\\{g}")).filter(|g| g != old).collect()
+            };
+            for new in others {
+                let changed = format!("{}{}{}", &text[..s], new, &text[e..]);
+                let after = trees(&changed, &nt);
+                probed += 1;
+                let now = after.iter().find(|(i, _)| *i == id).map(|(_, t)| t.as_str()).unwrap_or("refused");
+                if now == was && !now.contains("refused") {
+                    unchanged.push(format!("{id}: `{old}` → `{new}` at byte {s}"));
+                }
+            }
+        }
+    }
+    // Every script token of the document, 9 other names each (713 when this was written).
+    assert!(probed > 600, "{probed} changes probed");
+    assert!(
+        unchanged.is_empty(),
+        "{} of {probed} single-token changes left the tree unchanged:\n{}",
+        unchanged.len(),
+        unchanged.join("\n")
+    );
+}
+
+/// The overlay only adds: a declaration the base makes cannot be changed, and a switch the base
+/// leaves off can be turned on; the overlay's readings are the excerpt's and nobody else's.
+#[test]
+fn an_overlay_only_adds_to_the_base() {
+    let changed = "extends = \"base\"\n[coordinates]\n\"x\" = \"y\"\n";
+    let e = Notation::parse(changed, "o.toml").unwrap_err().to_string();
+    assert!(e.contains("coordinates.x: the base notation declares \"x\"") && e.contains("o.toml"), "{e}");
+    let off = "extends = \"base\"\n[indices]\nfield_subscript_is_point = false\n";
+    assert!(Notation::parse(off, "o.toml").is_ok());
+    let on = Notation::parse("extends = \"base\"\n[indices]\nfield_subscript_is_point = true\n", "o.toml").unwrap();
+    assert!(on.indices.field_subscript_is_point && !Notation::base().indices.field_subscript_is_point);
+    let e = Notation::parse("extends = \"other\"\n", "o.toml").unwrap_err().to_string();
+    assert!(e.contains("only \"base\""), "{e}");
+    // Lists are extended, prose replaced.
+    let more =
+        Notation::parse("extends = \"base\"\n[indices]\nsummed = ['e']\n[rules]\ngradient = \"mine\"\n", "o.toml")
+            .unwrap();
+    assert_eq!(more.indices.summed, ["c", "d", "e"]);
+    assert_eq!(more.rules["gradient"], "mine");
+    // The excerpt's notation is an overlay, and its lenient readings are its own.
+    let excerpt = crate::common::notation();
+    assert_eq!(excerpt.layers.first().map(String::as_str), Some("base"));
+    let base = Notation::base();
+    assert!(excerpt.indices.free_index_in_sum && !base.indices.free_index_in_sum);
+    assert!(excerpt.indices.point.contains(&"\\alpha".to_string()) && base.indices.point.is_empty());
+    assert!(excerpt.gradient.alternative.is_some() && base.gradient.alternative.is_none());
+    assert!(base.sections.is_empty() && base.equations.is_empty());
+}
+
+/// A file named on the command line, even inside this checkout, is read through the base: the
+/// report carries none of the excerpt's prose; with --notation it is read through that file,
+/// and a document the manifest lists through the manifest's notation.
+#[test]
+fn a_named_file_is_read_through_the_base() {
+    let run = |args: &[&str]| {
+        let out = Command::new(env!("CARGO_BIN_EXE_derivcheck")).args(args).output().unwrap();
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let base = run(&["verify", STRICT]);
+    assert!(base.contains("s3            fails"), "{base}");
+    assert!(!base.contains("Section VIII") && !base.contains("Eq. 31"), "{base}");
+    let overlay = run(&["verify", "--notation", "derivations/notation.toml", STRICT]);
+    assert!(overlay.contains("Section VIII"), "{overlay}");
+    let excerpt = run(&["verify", "derivations/excerpt.md"]);
+    assert!(excerpt.contains("Section VIII") && excerpt.contains("307"), "{excerpt}");
+}
