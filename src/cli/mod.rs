@@ -95,7 +95,7 @@ pub enum Command {
     Read {
         /// A Markdown or LaTeX file (default: the manifest's documents).
         file: Option<PathBuf>,
-        /// The notation file (default: the manifest's).
+        /// The notation file (default: the base notation, built in; for a document the manifest lists, the manifest's).
         #[arg(long)]
         notation: Option<PathBuf>,
         #[arg(long)]
@@ -125,7 +125,7 @@ pub enum Command {
 pub struct VerifyArgs {
     /// Markdown or LaTeX documents (default: the manifest's).
     pub files: Vec<PathBuf>,
-    /// The notation file (default: the manifest's).
+    /// The notation file (default: the base notation, built in; for a document the manifest lists, the manifest's).
     #[arg(long)]
     pub notation: Option<PathBuf>,
     /// Random scenes per case (ideal and bulk each).
@@ -182,7 +182,7 @@ pub enum Format {
 
 #[derive(clap::Args, Debug)]
 pub struct FixArgs {
-    /// A Markdown or LaTeX document in the excerpt's notation.
+    /// A Markdown or LaTeX document (read through the base notation unless --notation names one).
     pub file: PathBuf,
     /// Where the corrected copy goes (default: FILE.fixed.tex or .md beside FILE).
     #[arg(long)]
@@ -193,7 +193,7 @@ pub struct FixArgs {
     /// Correct FILE itself (and the files it includes).
     #[arg(long)]
     pub in_place: bool,
-    /// The notation file (default: derivations/notation.toml).
+    /// The notation file (default: the base notation, built in; for a document the manifest lists, the manifest's).
     #[arg(long)]
     pub notation: Option<PathBuf>,
     /// Random scenes per case (ideal and bulk each), as for verify.

@@ -278,3 +278,16 @@ fn a_named_file_is_read_through_the_base() {
     let excerpt = run(&["verify", "derivations/excerpt.md"]);
     assert!(excerpt.contains("Section VIII") && excerpt.contains("307"), "{excerpt}");
 }
+
+/// In `--json`, a line that does not read carries its equation's verdict, not `fails`.
+#[test]
+fn a_line_that_does_not_read_is_not_checkable_in_json() {
+    let out = Command::new(env!("CARGO_BIN_EXE_derivcheck")).args(["verify", "--json", STRICT]).output().unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let eqs = v["equations"].as_array().unwrap();
+    let line = |id: &str| eqs.iter().find(|e| e["id"] == id).unwrap()["lines"][0]["verdict"].clone();
+    assert_eq!(line("t1"), "not-checkable");
+    assert_eq!(line("d5"), "not-checkable");
+    assert_eq!(line("n3"), "fails");
+    assert_eq!(line("n1"), "holds");
+}
