@@ -32,7 +32,7 @@ fn sides(s: &Sample, p: &Program, lhs: &Expr, rhs: &Expr, pg: bool) -> Result<(V
     // A number other than 0 is no tensor with free indices: the equation is ill-formed.
     for (e, other) in [(lhs, &value), (rhs, &truth)] {
         if let (Kind::Num(x), Val::T(t)) = (&e.kind, other) {
-            if *x != 0.0 && t.rank() > 0 {
+            if *x != 0.0 {
                 return Err(EvalError::Unsupported {
                     span: e.span,
                     message: format!(
@@ -52,6 +52,25 @@ fn sides(s: &Sample, p: &Program, lhs: &Expr, rhs: &Expr, pg: bool) -> Result<(V
 /// |rhs − lhs| relative to both scales at one sample.
 pub fn residual_at(s: &Sample, p: &Program, lhs: &Expr, rhs: &Expr, pg: bool) -> Result<f64, EvalError> {
     let (truth, value) = sides(s, p, lhs, rhs, pg)?;
+    // The two sides of index notation carry the same free indices; a scalar set equal to a
+    // 2-vector is a wrong formula (its shape), but free indices that differ break the notation.
+    let free = |v: &Val| match v {
+        Val::T(t) => Some(crate::eval::index::index_set(&t.idx)),
+        Val::S(_) => Some(Vec::new()),
+        Val::V(_) => None,
+    };
+    if let (Some(a), Some(b)) = (free(&truth), free(&value)) {
+        if a != b {
+            return Err(EvalError::Unsupported {
+                span: rhs.span,
+                message: format!(
+                    "ill-formed index notation: the sides' free indices differ: {{{}}} against {{{}}}",
+                    b.join(" "),
+                    a.join(" ")
+                ),
+            });
+        }
+    }
     relative_residual(&truth, &value).map_err(|m| EvalError::Shape { span: rhs.span, message: m })
 }
 

@@ -248,6 +248,27 @@ impl Program {
     }
 }
 
+/// The first unsubscripted field point r in chains that also print the position of one of
+/// the particles `free` (an equation's particle indices): its span, and that particle.
+fn field_point_beside(chains: &[ChainRead], free: &[usize]) -> Option<(Span, usize)> {
+    let (mut point, mut particle) = (None, None);
+    for ch in chains {
+        let parts = std::iter::once(&ch.lhs).chain(ch.steps.iter().map(|s| &s.2)).chain(ch.definition.iter());
+        for p in parts.flatten() {
+            p.expr.walk(&mut |n| match n.kind {
+                crate::read::Kind::Point if point.is_none() => point = Some(n.span),
+                crate::read::Kind::Particle(crate::read::expr::ParticleQ::Position, v)
+                    if particle.is_none() && free.contains(&v) =>
+                {
+                    particle = Some(v)
+                }
+                _ => {}
+            });
+        }
+    }
+    point.zip(particle)
+}
+
 /// The entry of a symbol a claim defines (`X ≡ …`), or why it cannot be defined there.
 fn text_entry(
     claim: &crate::read::document::Claim,
@@ -373,6 +394,40 @@ fn compile(e: &crate::read::Equation, position: usize, doc: &Document, nt: &Nota
     c.point = point;
     if let Some(err) = index_conflicts(&acc, nt) {
         c.error = Some(err);
+    }
+    // `\text{for every particle} a`: a particle index the claim is about.
+    for (letter, span) in e.claims.iter().flat_map(|cl| cl.quantified.iter()) {
+        if c.error.is_none() && !acc.particles.contains(letter) {
+            c.error = Some(ReadError::new(
+                *span,
+                format!(
+                    "`{}`: `{letter}` is not a particle index this equation is about (its particle indices: {})",
+                    doc.source(*span),
+                    if acc.particles.is_empty() {
+                        "none".to_string()
+                    } else {
+                        acc.particles.iter().map(|p| p.to_string()).collect::<Vec<_>>().join(", ")
+                    }
+                ),
+            ));
+        }
+    }
+    // In an equation about every particle, the field point sits on the particle (r = r_a):
+    // an unsubscripted r beside the position of a particle the equation is about would make
+    // r − r_b ≡ 0 there, and any claim about W(|r − r_b|) hold (or fail) for no reason.
+    if c.error.is_none() && !acc.particles.is_empty() {
+        let free: Vec<usize> = acc.particles.iter().map(|p| crate::read::expr::particle_var(*p)).collect();
+        if let Some((span, p)) = field_point_beside(&c.chains, &free) {
+            let letter =
+                acc.particles.iter().find(|q| crate::read::expr::particle_var(**q) == p).copied().unwrap_or('a');
+            c.error = Some(ReadError::new(
+                span,
+                format!(
+                    "`{}` beside r_{letter}: in an equation about every particle {letter} (bound by no sum) the field point is a particle's position, so r − r_{letter} is not a separation to vary; bind {letter} by a sum (\\sum_{letter}), or write the claim between two particles (W_{{a{letter}}}, \\nabla_a)",
+                    doc.source(span),
+                ),
+            ));
+        }
     }
     c.renamed =
         acc.renamed.iter().map(|(name, span, as_name)| (*span, format!("`{}` read as `{as_name}`", name))).collect();

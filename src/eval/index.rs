@@ -49,10 +49,6 @@ pub fn unflatten(mut k: usize, at: &mut [usize]) {
     }
 }
 
-fn shape(span: Span, message: String) -> EvalError {
-    EvalError::Shape { span, message }
-}
-
 fn ill_formed(span: Span, message: String) -> EvalError {
     EvalError::Unsupported { span, message }
 }
@@ -231,9 +227,14 @@ impl<C: Component> Indexed<C> {
     pub fn plus(&self, o: &Self, negate: bool, span: Span) -> Result<Self, EvalError> {
         let (a_names, b_names) = (index_set(&self.idx), index_set(&o.idx));
         if a_names != b_names {
-            return Err(shape(
+            // Terms (and sides) of index notation carry the same free indices: no reading else.
+            return Err(ill_formed(
                 span,
-                format!("free indices differ: {{{}}} against {{{}}}", b_names.join(" "), a_names.join(" ")),
+                format!(
+                    "ill-formed index notation: free indices differ: {{{}}} against {{{}}}",
+                    b_names.join(" "),
+                    a_names.join(" ")
+                ),
             ));
         }
         let b = o.permuted(&self.idx);

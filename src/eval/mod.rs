@@ -286,6 +286,20 @@ impl<'a> Env<'a> {
                     let v = if *neg { v.neg() } else { v };
                     acc = Some(match acc {
                         None => v,
+                        // Terms of index notation with other free indices break its rules
+                        // (refused); a scalar added to a 2-vector is a wrong formula (its shape).
+                        Some(Val::T(a)) if matches!(&v, Val::T(_) | Val::S(_)) => {
+                            let b = match v {
+                                Val::T(b) => b,
+                                Val::S(n) => index::Indexed::scalar(n),
+                                Val::V(_) => unreachable!("matched above"),
+                            };
+                            a.plus(&b, false, t.span)?.into()
+                        }
+                        Some(Val::S(a)) if matches!(&v, Val::T(_)) => {
+                            let Val::T(b) = v else { unreachable!("matched above") };
+                            index::Indexed::scalar(a).plus(&b, false, t.span)?.into()
+                        }
                         Some(a) => a.add(&v).map_err(|m| shape(t.span, m))?,
                     });
                 }
@@ -343,18 +357,13 @@ impl<'a> Env<'a> {
                 if p.d != [0.0; 3] {
                     return Err(unsupported(b.span, "an exponent that varies: only constant exponents are read"));
                 }
-                if let Val::T(t) = &x {
-                    if t.rank() > 0 {
-                        return Err(unsupported(
-                            a.span,
-                            "ill-formed index notation: a free index under a power; write the product with the index repeated, once up and once down (X_\\mu X^\\mu)",
-                        ));
-                    }
+                // (A value with no free index is a scalar: `Val::from`.)
+                if let Val::T(_) = &x {
+                    return Err(unsupported(
+                        a.span,
+                        "ill-formed index notation: a free index under a power; write the product with the index repeated, once up and once down (X_\\mu X^\\mu)",
+                    ));
                 }
-                let x = match x {
-                    Val::T(t) if t.rank() == 0 => Val::S(t.c[0]),
-                    x => x,
-                };
                 let Val::S(x) = x else {
                     return Err(shape(a.span, "a vector raised to a power: write |v|^2 or v \\cdot v"));
                 };

@@ -30,6 +30,8 @@ pub struct Claim {
     pub lhs: Side,
     pub steps: Vec<Step>,
     pub defines: bool,
+    /// `\text{for every particle} a` after the claim: each letter, and where it is printed.
+    pub quantified: Vec<(char, Span)>,
 }
 
 #[derive(Clone, Debug)]
@@ -426,9 +428,36 @@ fn is_quad(t: &Tok) -> bool {
     matches!(t, Tok::Cmd(c) if c == "quad" || c == "qquad")
 }
 
+/// `\text{and}` between two clauses is a clause break, as `\quad` is.
+fn is_and(t: &Tok) -> bool {
+    matches!(t, Tok::Text(w) if w.trim() == "and")
+}
+
+/// `\text{for every particle} a` (for all, for each, for every, …) after a clause: the
+/// quantifier over a particle index that the claim states anyway (checked when it is read).
+fn quantifier(w: &str) -> bool {
+    let w = w.trim().trim_end_matches(['s', ' ']);
+    [
+        "for every particle",
+        "for all particle",
+        "for each particle",
+        "for every",
+        "for all",
+        "for each",
+        "for any particle",
+        "for any",
+    ]
+    .iter()
+    .any(|q| w == q.trim_end_matches('s'))
+}
+
 fn claims(toks: Vec<Token>) -> Result<(Vec<Token>, Vec<Claim>), ReadError> {
     let all = toks.clone();
-    let toks: Vec<Token> = toks.into_iter().filter(|t| t.tok != Tok::Amp).collect();
+    let toks: Vec<Token> = toks
+        .into_iter()
+        .filter(|t| t.tok != Tok::Amp)
+        .map(|t| if is_and(&t.tok) { Token { tok: Tok::Cmd("quad".into()), span: t.span } } else { t })
+        .collect();
     let rows = split_at(&toks, &top_level(&toks, |t| *t == Tok::Newline));
     let mut out: Vec<Claim> = Vec::new();
     let mut line = 0;
@@ -472,6 +501,19 @@ fn claims(toks: Vec<Token>) -> Result<(Vec<Token>, Vec<Claim>), ReadError> {
             // Sentence punctuation after the last side.
             while clause.last().is_some_and(|t| matches!(t.tok, Tok::Dot | Tok::Comma)) {
                 clause.pop();
+            }
+            // A trailing quantifier, `\text{for every particle } a`: kept on the claim.
+            let mut quantified = Vec::new();
+            if let [.., Token { tok: Tok::Text(w), span: ws }, Token { tok: Tok::Letter(c), span: cs }] =
+                clause.as_slice()
+            {
+                if quantifier(w) && c.is_ascii_alphabetic() {
+                    quantified.push((*c, ws.join(*cs)));
+                    clause.truncate(clause.len() - 2);
+                    while clause.last().is_some_and(|t| matches!(t.tok, Tok::Comma)) {
+                        clause.pop();
+                    }
+                }
             }
             if clause.is_empty() {
                 continue;
@@ -523,13 +565,14 @@ fn claims(toks: Vec<Token>) -> Result<(Vec<Token>, Vec<Claim>), ReadError> {
                     line += 1;
                     chain.steps.push(Step { line, side: side(s) });
                 }
+                chain.quantified.extend(quantified);
             } else {
                 let mut steps = Vec::new();
                 for s in sides {
                     line += 1;
                     steps.push(Step { line, side: side(s) });
                 }
-                out.push(Claim { lhs: side(first), steps, defines });
+                out.push(Claim { lhs: side(first), steps, defines, quantified });
             }
         }
     }

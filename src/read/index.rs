@@ -102,7 +102,23 @@ impl Parser<'_> {
             loop {
                 let span = self.here();
                 let Some(name) = self.index_name(self.pos) else {
-                    return Err(ReadError::new(span, "expected an index (a letter or a Greek letter)"));
+                    let what = match self.peek() {
+                        Some(Tok::LParen | Tok::RParen) => {
+                            "symmetrization over indices, (\\mu\\nu), is not read: write its terms out, \\frac{1}{2}(\\partial_\\mu V_\\nu + \\partial_\\nu V_\\mu)"
+                        }
+                        Some(Tok::LBrack | Tok::RBrack) => {
+                            "antisymmetrization over indices, [\\mu\\nu], is not read: write its terms out, \\frac{1}{2}(\\partial_\\mu V_\\nu - \\partial_\\nu V_\\mu)"
+                        }
+                        Some(Tok::Comma) => {
+                            "the comma notation for a derivative, X_{,\\mu}, is not read: write \\partial_\\mu X"
+                        }
+                        Some(Tok::Num(_)) if !up => "a number is no index here",
+                        Some(Tok::Num(_)) => {
+                            "a power of an operator (\\partial^2) is not read: write \\partial_\\mu \\partial^\\mu X (or \\Box X), or \\nabla^2 X for the Laplacian in the plane"
+                        }
+                        _ => "expected an index (a letter or a Greek letter)",
+                    };
+                    return Err(ReadError::new(span, what));
                 };
                 self.bump();
                 out.push(self.field_index(&name, up, span)?);

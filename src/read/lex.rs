@@ -33,6 +33,9 @@ pub enum Tok {
     Slash,
     /// `\\`, a row break.
     Newline,
+    /// Words: `\text{…}`, `\textrm{…}`, `\operatorname{…}`, or `\mathrm{…}` of two letters or
+    /// more (`\mathrm{d}` stays the derivative's d). Read only where a display's grammar says.
+    Text(String),
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -43,6 +46,12 @@ pub struct Token {
 
 /// Spacing commands carry no meaning.
 const SPACING: [&str; 3] = ["nonumber", "displaystyle", "notag"];
+
+/// The size commands of a bracket (`\big(` … `\big)`, with their l, r, m forms).
+const SIZES: [&str; 16] = [
+    "big", "Big", "bigg", "Bigg", "bigl", "Bigl", "biggl", "Biggl", "bigr", "Bigr", "biggr", "Biggr", "bigm", "Bigm",
+    "biggm", "Biggm",
+];
 
 pub fn lex(src: &str, base: usize) -> Result<Vec<Token>, ReadError> {
     let bytes = src.as_bytes();
@@ -87,6 +96,40 @@ pub fn lex(src: &str, base: usize) -> Result<Vec<Token>, ReadError> {
                     let close = src[end..].find('}').map_or(src.len(), |k| end + k + 1);
                     i = close;
                     continue;
+                }
+                // `\big(`, `\Bigl[`, `\biggr)`, …: the size of the bracket that follows, no
+                // mathematics of its own.
+                if SIZES.contains(&name.as_str()) {
+                    let next = src[end..].trim_start();
+                    let bracket = next.starts_with(['(', ')', '[', ']', '|'])
+                        || next.starts_with("\\{")
+                        || next.starts_with("\\}")
+                        || next.starts_with("\\|");
+                    if !bracket {
+                        return Err(ReadError::new(
+                            Span { start: base + i, end: base + end },
+                            format!("`\\{name}` sizes a bracket, and no bracket follows it"),
+                        ));
+                    }
+                    i = end;
+                    continue;
+                }
+                // Words in a display: kept as one token, for the display's grammar to place.
+                let words = ["text", "textrm", "textnormal", "operatorname", "mathrm"].contains(&name.as_str());
+                if words && src[end..].starts_with('{') {
+                    let close = src[end..].find('}').map(|k| end + k);
+                    let inner = close.map(|c| &src[end + 1..c]);
+                    let one_letter = inner.is_some_and(|w| w.trim().chars().count() == 1);
+                    if let (Some(c), Some(w), false) = (close, inner, name == "mathrm" && one_letter) {
+                        if name != "mathrm" || w.chars().all(|ch| ch.is_ascii_alphabetic()) {
+                            out.push(Token {
+                                tok: Tok::Text(w.to_string()),
+                                span: Span { start: base + i, end: base + c + 1 },
+                            });
+                            i = c + 1;
+                            continue;
+                        }
+                    }
                 }
                 let span = Span { start: base + i, end: base + end };
                 if name == "equiv" || name == "coloneqq" {
@@ -135,6 +178,12 @@ pub fn lex(src: &str, base: usize) -> Result<Vec<Token>, ReadError> {
             '.' => out.push(one(Tok::Dot)),
             '&' => out.push(one(Tok::Amp)),
             '/' => out.push(one(Tok::Slash)),
+            ';' if src[..i].trim_end().ends_with("_{") => {
+                return Err(ReadError::new(
+                    Span { start: base + i, end: base + i + 1 },
+                    "the semicolon notation for a covariant derivative, X_{;\\mu}, is not read in this notation: write D_\\mu X",
+                ));
+            }
             c if c.is_ascii_alphabetic() || c == '*' || c == '\'' => out.push(one(Tok::Letter(c))),
             other => {
                 return Err(ReadError::new(

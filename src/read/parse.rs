@@ -133,6 +133,8 @@ pub struct Parser<'a> {
     /// span, the innermost sum's variable, the position's span).
     pub(super) pending: Vec<(String, Span, usize, Span)>,
     pub(super) kernel_depth: usize,
+    /// The closing brace of `{\Gamma^\tau}_{\eta\eta}`, while the tensor inside is read.
+    pub(super) braced_tensor: Option<usize>,
     pub reading: Reading,
 }
 
@@ -161,6 +163,7 @@ fn describe(t: &Tok) -> String {
         Tok::Amp => "&".into(),
         Tok::Slash => "/".into(),
         Tok::Newline => "\\\\".into(),
+        Tok::Text(w) => format!("\\text{{{w}}}"),
     }
 }
 
@@ -282,6 +285,7 @@ impl<'a> Parser<'a> {
             abs_depth: 0,
             pending: Vec::new(),
             kernel_depth: 0,
+            braced_tensor: None,
             reading: Reading::default(),
         }
     }
@@ -493,6 +497,37 @@ impl<'a> Parser<'a> {
                 Ok(Expr::new(Kind::Abs(Box::new(inner)), s))
             }
             Tok::LBrace => {
+                // `{\Gamma^\tau}_{\eta\eta}`: a tensor and its first scripts in a group, the
+                // rest after it — one tensor, its indices in printed order.
+                let mut depth = 0usize;
+                let close = self.toks[self.pos..].iter().position(|t| {
+                    match t.tok {
+                        Tok::LBrace => depth += 1,
+                        Tok::RBrace => depth -= 1,
+                        _ => {}
+                    }
+                    depth == 0
+                });
+                if let Some(close) = close.map(|k| self.pos + k) {
+                    let name = self.toks.get(self.pos + 1).map(|t| match &t.tok {
+                        Tok::Letter(c) => c.to_string(),
+                        Tok::Cmd(c) => format!("\\{c}"),
+                        _ => String::new(),
+                    });
+                    let after = matches!(self.toks.get(close + 1).map(|t| &t.tok), Some(Tok::Under | Tok::Caret));
+                    if after && name.is_some_and(|n| self.nt.tensors.contains_key(&n)) {
+                        self.bump();
+                        self.braced_tensor = Some(close);
+                        let t = self.symbol();
+                        if self.braced_tensor.take().is_some() {
+                            return Err(ReadError::new(
+                                self.here(),
+                                "a tensor's group `{…}` closes before its other scripts",
+                            ));
+                        }
+                        return t;
+                    }
+                }
                 self.bump();
                 let inner = self.expr()?;
                 self.expect(Tok::RBrace, "to close the group")?;
@@ -517,6 +552,8 @@ impl<'a> Parser<'a> {
                     None => self.nabla(),
                 },
                 "sum" => self.sum(),
+                "Box" | "square" => self.dalembertian(),
+                "det" => self.determinant(),
                 "underbrace" => self.underbrace(),
                 "partial" => self.partial(),
                 "cdot" => Err(ReadError::new(span, "`\\cdot` with nothing before it")),
@@ -532,6 +569,17 @@ impl<'a> Parser<'a> {
                 Some(op) => self.covariant(op),
                 None => self.symbol(),
             },
+            Tok::Text(w) if w.trim() == "diag" => Err(ReadError::new(
+                span,
+                "`\\mathrm{diag}(…)`: a matrix is not read; the metric is the notation's g_{\\mu\\nu} (Milne's, diag(1, -1, -1, -\\tau^2), at the field point): write its components, g_{\\tau\\tau} = 1",
+            )),
+            Tok::Text(w) => Err(ReadError::new(
+                span,
+                format!(
+                    "`{}`: words in a display are read only as `\\text{{and}}` between two clauses, or `\\text{{for every particle}} a` after one",
+                    describe(&Tok::Text(w.clone()))
+                ),
+            )),
             other => Err(ReadError::new(span, format!("expected a term, found `{}`", describe(other)))),
         }
     }
@@ -686,6 +734,12 @@ impl<'a> Parser<'a> {
                     }
                 }
                 let span = open.join(Span { start: open.start, end: self.prev_end() });
+                if text.starts_with(',') {
+                    return Err(ReadError::new(
+                        span,
+                        "the comma notation for a derivative, X_{,\\mu}, is not read in this notation: write \\partial_\\mu X",
+                    ));
+                }
                 self.reading.subscripts.push((text.clone(), span));
                 Ok((text, span))
             }
@@ -822,9 +876,26 @@ impl<'a> Parser<'a> {
     }
 
     /// A tensor's scripts: each `_` or `^` with one index or a braced list of them.
-    fn tensor_indices(&mut self) -> Result<Vec<(String, bool)>, ReadError> {
+    pub(super) fn tensor_indices(&mut self) -> Result<Vec<(String, bool)>, ReadError> {
         let mut out = Vec::new();
-        while self.is(&Tok::Under) || self.is(&Tok::Caret) {
+        let script = |k: usize| matches!(self.toks.get(k).map(|t| &t.tok), Some(Tok::Under | Tok::Caret));
+        loop {
+            // `\Gamma^{\tau}{}_{\eta\eta}`: an empty group only spaces the scripts.
+            if self.is(&Tok::LBrace)
+                && matches!(self.toks.get(self.pos + 1).map(|t| &t.tok), Some(Tok::RBrace))
+                && script(self.pos + 2)
+                && !out.is_empty()
+            {
+                self.pos += 2;
+            }
+            // `{\Gamma^\tau}_{\eta\eta}`: the group around the symbol and its first scripts.
+            if self.braced_tensor.is_some_and(|c| c == self.pos) && script(self.pos + 1) {
+                self.braced_tensor = None;
+                self.pos += 1;
+            }
+            if !(self.is(&Tok::Under) || self.is(&Tok::Caret)) {
+                break;
+            }
             let up = self.bump().tok == Tok::Caret;
             let braced = self.is(&Tok::LBrace);
             if braced {
@@ -978,6 +1049,55 @@ impl<'a> Parser<'a> {
         let kernel_weighted = kernel_weighted(&body, var);
         let span = start.join(body.span);
         Ok(Expr::new(Kind::SphSum { var, body: Box::new(body), kernel_weighted }, span))
+    }
+
+    /// `\Box X`: the d'Alembertian D_μ D^μ X of the Milne metric.
+    fn dalembertian(&mut self) -> Result<Expr, ReadError> {
+        let start = self.bump().span;
+        if self.at_terminator() || self.is(&Tok::Under) || self.is(&Tok::Caret) {
+            return Err(ReadError::new(start, "`\\Box` takes no scripts and acts on the next factor: \\Box T"));
+        }
+        self.rule("index-notation");
+        self.rule("covariant-derivative");
+        self.bind(start, "the d'Alembertian D_mu D^mu of the Milne metric".into());
+        let of = self.factor()?;
+        let span = start.join(of.span);
+        let op = self.nt.index_notation.covariant.first().cloned().unwrap_or_else(|| "D".into());
+        // One index, contracted: a name no document can print.
+        let index =
+            |up| super::expr::FieldIndex { name: "\\Box".into(), up, range: super::notation::IndexRange::Spacetime };
+        let inner = Expr::new(Kind::Covariant { of: Box::new(of), index: index(true), op: op.clone() }, span);
+        Ok(Expr::new(Kind::Covariant { of: Box::new(inner), index: index(false), op }, span))
+    }
+
+    /// `\det g` (or `\det g_{\mu\nu}`, `\det(g_{\mu\nu})`): the metric's determinant.
+    fn determinant(&mut self) -> Result<Expr, ReadError> {
+        let start = self.bump().span;
+        let paren = self.is(&Tok::LParen);
+        if paren {
+            self.bump();
+        }
+        let at = self.here();
+        let name = match self.peek() {
+            Some(Tok::Letter(c)) => c.to_string(),
+            Some(Tok::Cmd(c)) => format!("\\{c}"),
+            _ => String::new(),
+        };
+        let metric = self.nt.tensors.get(&name).is_some_and(|t| t.kind == super::notation::TensorKind::Metric);
+        if !metric {
+            return Err(ReadError::new(at, "`\\det` is read of the metric only: \\det g"));
+        }
+        self.bump();
+        let scripts = self.tensor_indices()?;
+        if !(scripts.is_empty() || scripts.len() == 2 && scripts.iter().all(|i| !i.1)) {
+            return Err(ReadError::new(at, "`\\det` of the metric: \\det g or \\det g_{\\mu\\nu}"));
+        }
+        if paren {
+            self.expect(Tok::RParen, "to close \\det(…)")?;
+        }
+        let span = start.join(Span { start: start.start, end: self.prev_end() });
+        self.bind(span, format!("the determinant of the metric {name}"));
+        Ok(Expr::new(Kind::MetricDet { symbol: name }, span))
     }
 
     /// Σ_μ X over a coordinate index: the sum made explicit (`Kind::IndexSum`).
@@ -1278,6 +1398,31 @@ impl<'a> Parser<'a> {
         let var = self
             .presentation(false)?
             .ok_or_else(|| ReadError::new(self.here(), "a derivative with respect to nothing"))?;
+        // ∂X/∂x^μ: the coordinate x^μ, so ∂_μ X (a lower index).
+        // (A presentation read without powers stops past the `^` it finds.)
+        if var.key == "x" && var.sub.is_none() && self.pos > 0 && self.toks[self.pos - 1].tok == Tok::Caret {
+            self.pos -= 1;
+        }
+        if var.key == "x" && var.sub.is_none() && self.is(&Tok::Caret) && self.index_scripts_ahead(true) {
+            let here = self.here();
+            let list = self.field_indices()?;
+            let [index] = list.as_slice() else {
+                return Err(ReadError::new(here, "∂/∂x^μ takes one index"));
+            };
+            let index = super::expr::FieldIndex { up: false, ..index.clone() };
+            self.expect(Tok::RBrace, "after the variable of differentiation")?;
+            let frac_span = start.join(Span { start: start.start, end: self.prev_end() });
+            let of = match of {
+                Some(e) => e,
+                None if self.at_terminator() => {
+                    return Err(ReadError::new(frac_span, "a derivative operator with nothing to act on"));
+                }
+                None => self.factor()?,
+            };
+            self.rule("index-notation");
+            let span = frac_span.join(of.span);
+            return Ok(Expr::new(Kind::Partial { of: Box::new(of), index }, span));
+        }
         self.expect(Tok::RBrace, "after the variable of differentiation")?;
         let frac_span = start.join(Span { start: start.start, end: self.prev_end() });
         let var_text = self.text(var.span).to_string();

@@ -166,8 +166,11 @@ fn latin_letters_are_indices_too() {
 fn free_index_mismatches_and_repeated_positions_are_named() {
     let c = TensorCtx::minkowski(2.0, [1.0, 0.0, 0.0]);
     match eval("u^\\mu + u_\\mu", &c) {
-        Err(EvalError::Shape { message, .. }) => {
-            assert!(message.contains("\\mu↓") && message.contains("\\mu↑"), "{message}")
+        Err(EvalError::Unsupported { message, .. }) => {
+            assert!(
+                message.contains("\\mu↓") && message.contains("\\mu↑") && message.contains("ill-formed"),
+                "{message}"
+            )
         }
         other => panic!("{other:?}"),
     }
@@ -303,10 +306,14 @@ fn a_document_of_tensor_identities_gets_the_right_verdicts() {
     assert_eq!(v("T3"), (Verdict::Fails, Some(2)));
     let t3 = r.equation("T3").unwrap();
     assert!(t3.corrections.iter().any(|c| c.line == 2 && c.latex.contains("u^\\nu - u^\\nu")), "{:?}", t3.corrections);
-    // μ↓ on the right, μ↑ on the left: fails, naming the index.
+    // μ↓ on the right, μ↑ on the left: ill-formed index notation, refused naming the index.
     let t4 = r.equation("T4").unwrap();
-    assert_eq!(t4.verdict, Verdict::Fails);
-    assert!(t4.lines[0].note.as_deref().is_some_and(|n| n.contains("\\mu")), "{:?}", t4.lines);
+    assert_eq!(t4.verdict, Verdict::NotCheckable);
+    assert!(
+        t4.lines[0].note.as_deref().is_some_and(|n| n.contains("\\mu") && n.contains("ill-formed index notation")),
+        "{:?}",
+        t4.lines
+    );
     assert_eq!(v("T5"), (Verdict::Holds, None));
     // A wrong underbraced value is its own side claim, on its line.
     let t6 = r.equation("T6").unwrap();

@@ -82,10 +82,10 @@ fn derivatives_of_the_fields_and_the_unit_normal() {
         let rel = report().equation(id).unwrap().lines[0].rel_error;
         assert!(rel.is_some_and(|x| (x - 2.0).abs() < 1e-9), "{id}: {rel:?}");
     }
-    // Free indices that differ are named.
-    assert_eq!(verdict("f6"), FAILS_1);
+    // Free indices that differ break index notation: refused, naming them.
+    assert_eq!(verdict("f6").0, Verdict::NotCheckable);
     let note = report().equation("f6").unwrap().lines[0].note.clone().unwrap_or_default();
-    assert!(note.contains("\\mu") && note.contains("\\nu"), "{note}");
+    assert!(note.contains("\\mu") && note.contains("\\nu") && note.contains("ill-formed"), "{note}");
     // An index twice in the same position is not a contraction: named, not guessed.
     assert_eq!(verdict("n5").0, Verdict::NotCheckable);
     let why = report().equation("n5").unwrap().reason.clone().unwrap_or_default();

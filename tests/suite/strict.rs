@@ -291,3 +291,48 @@ fn a_line_that_does_not_read_is_not_checkable_in_json() {
     assert_eq!(line("n3"), "fails");
     assert_eq!(line("n1"), "holds");
 }
+
+/// Constructs physicists commonly write, each read (a right form holds, a planted error fails)
+/// or refused saying what to write.
+#[test]
+fn constructs_physicists_write_are_read_or_refused_saying_what_to_write() {
+    // □T = D_μ∂^μT = ∂_μ∂^μT + (1/τ)∂_τT in Milne coordinates; dropping the Γ term fails.
+    for id in ["b1", "b2", "k1", "k2", "k4", "k6", "k7", "w1", "w4", "w8"] {
+        assert_eq!(verdict(id), Verdict::Holds, "{id}");
+    }
+    for id in ["b3", "k3", "k5", "k8", "w2"] {
+        assert_eq!(verdict(id), Verdict::Fails, "{id}");
+    }
+    // Two clauses joined by \text{and}: the second (an x/y slip) fails, at its own line.
+    assert_eq!(verdict("w3"), Verdict::Fails);
+    assert_eq!(report().equation("w3").unwrap().enters, Some(2));
+    for (id, at, what) in [
+        ("b4", "line 105, column 12", "write \\partial_\\mu \\partial^\\mu X (or \\Box X)"),
+        ("k9", "line 127, column 5", "comma notation"),
+        ("k10", "line 129, column 6", "write D_\\mu X"),
+        ("k11", "line 131, column 13", "symmetrization"),
+        ("k12", "line 133, column 13", "antisymmetrization"),
+        ("k13", "line 135, column 16", "a matrix is not read"),
+        ("w5", "line 147, column 53", "`b` is not a particle index this equation is about"),
+        ("w6", "line 149, column 35", "words in a display are read only as"),
+        ("w7", "line 153, column 37", "the field point is a particle's position"),
+        ("w9", "line 157, column 20", "the sides' free indices differ"),
+    ] {
+        let r = refusal(id);
+        assert!(r.contains(at) && r.contains(what), "{id}: {r}");
+    }
+}
+
+/// A sized bracket must size one: `\big` before anything else is refused at its column.
+#[test]
+fn a_size_command_with_no_bracket_is_refused() {
+    let e = derivcheck::read::lex::lex("\\big s", 0).unwrap_err();
+    assert!(e.message.contains("sizes a bracket"), "{}", e.message);
+    assert_eq!((e.span.start, e.span.end), (0, 4));
+    // And each of the sixteen sizes is only a size: the tokens are the bracket's.
+    for size in ["big", "Big", "bigg", "Bigg", "bigl", "Bigr", "biggm", "Biggl"] {
+        let toks = derivcheck::read::lex::lex(&format!("\\{size}( s \\{size})"), 0).unwrap();
+        let plain = derivcheck::read::lex::lex("( s )", 0).unwrap();
+        assert_eq!(toks.iter().map(|t| &t.tok).collect::<Vec<_>>(), plain.iter().map(|t| &t.tok).collect::<Vec<_>>());
+    }
+}
