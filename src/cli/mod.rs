@@ -60,9 +60,15 @@ pub enum Command {
         /// Ratios h/spacing, comma separated.
         #[arg(long, default_value = "1.3,2.0")]
         h_ratio: String,
+        /// Times the particles are sampled at (the flow's units, 1/q), comma separated.
+        #[arg(long, default_value = "0.6,1,2,5,10")]
+        tau0: String,
+        /// Gubser's q (1/length).
+        #[arg(long, default_value_t = 1.0)]
+        q: f64,
         #[arg(long)]
         json: bool,
-        /// Also draw the two SVG charts into this folder (the docs' are in benches/charts).
+        /// Also draw the three SVG charts into this folder (the docs' are in benches/charts).
         #[arg(long)]
         chart: Option<PathBuf>,
     },
@@ -249,9 +255,15 @@ where
         Some(Command::Read { file, notation, json }) => {
             read::run(file.as_deref(), notation.as_deref(), json, cli.manifest.as_deref())
         }
-        Some(Command::Gubser { spacing, h_ratio, json, chart }) => {
-            gubser::main(&spacing, &h_ratio, json, chart.as_deref(), cli.manifest.as_deref())
-        }
+        Some(Command::Gubser { spacing, h_ratio, tau0, q, json, chart }) => gubser::main(&gubser::Args {
+            spacing: &spacing,
+            h_ratio: &h_ratio,
+            tau0: &tau0,
+            q,
+            as_json: json,
+            chart: chart.as_deref(),
+            manifest: cli.manifest.as_deref(),
+        }),
         Some(Command::Surface { file, format, json, write_gubser, svg }) => {
             surface::run(file.as_deref(), format.as_deref(), json, write_gubser.as_deref(), svg.as_deref())
         }

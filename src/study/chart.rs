@@ -59,15 +59,35 @@ fn log_log(
 ) -> Draw {
     let root = SVGBackend::new(path, (900, 600)).into_drawing_area();
     root.fill(&WHITE)?;
+    log_log_on(&root, title, (x_label, y_label), series, vlines, hline, named, None)?;
+    root.present()?;
+    Ok(())
+}
+
+/// The ranges of a log–log chart's axes, ((x0, x1), (y0, y1)).
+type Bounds = ((f64, f64), (f64, f64));
+
+/// `log_log` on a part of a drawing (a panel), its axes spanning `bounds` if given (panels
+/// side by side share them, so that their lines compare), else its own data.
+#[allow(clippy::too_many_arguments)]
+fn log_log_on(
+    root: &DrawingArea<SVGBackend<'_>, plotters::coord::Shift>,
+    title: &str,
+    (x_label, y_label): (&str, &str),
+    series: &[Series],
+    vlines: &[(f64, String, RGBColor)],
+    hline: Option<(f64, String)>,
+    named: &[(f64, String, RGBColor)],
+    bounds: Option<Bounds>,
+) -> Draw {
     let xs = series
         .iter()
         .flat_map(|s| s.points.iter().map(|p| p.0))
         .chain(vlines.iter().map(|v| v.0))
         .chain(named.iter().map(|n| n.0));
     let ys = series.iter().flat_map(|s| s.points.iter().map(|p| p.1)).chain(hline.iter().map(|h| h.0));
-    let (x0, x1) = range(xs);
-    let (y0, y1) = range(ys);
-    let mut chart = ChartBuilder::on(&root)
+    let ((x0, x1), (y0, y1)) = bounds.unwrap_or_else(|| (range(xs), range(ys)));
+    let mut chart = ChartBuilder::on(root)
         .caption(title, ("sans-serif", 22))
         .margin(12)
         .x_label_area_size(50)
@@ -125,7 +145,6 @@ fn log_log(
         .border_style(BLACK)
         .position(SeriesLabelPosition::LowerRight)
         .draw()?;
-    root.present()?;
     Ok(())
 }
 
@@ -279,20 +298,35 @@ pub fn write_all(dir: &Path) -> Result<(Vec<PathBuf>, String), Box<dyn std::erro
 }
 
 /// Gubser flow's two charts: the largest relative error of T, ∂_μT (dual) and the normal
-/// against h and against the cost per particle (the dual gradient's), one curve per h/Δ.
+/// against h and against the cost per particle (the dual gradient's), one curve per h/Δ,
+/// one panel per τ0 (on shared axes).
 pub fn gubser_charts(dir: &Path, runs: &[super::gubser::Run]) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
     std::fs::create_dir_all(dir)?;
-    let mut ratios: Vec<f64> = runs.iter().map(|r| r.h_ratio).collect();
-    ratios.dedup();
+    let mut tau0s: Vec<f64> = Vec::new();
+    for r in runs {
+        if !tau0s.contains(&r.tau0) {
+            tau0s.push(r.tau0);
+        }
+    }
+    let mut ratios: Vec<f64> = Vec::new();
+    for r in runs {
+        if !ratios.contains(&r.h_ratio) {
+            ratios.push(r.h_ratio);
+        }
+    }
     let quantities: [(&str, fn(&super::gubser::Run) -> f64); 3] =
         [("T", |r| r.t.max_rel), ("∂T", |r| r.grad[1].max_rel), ("normal", |r| r.normal.max_rel)];
-    let series = |x: fn(&super::gubser::Run) -> f64| -> Vec<Series> {
+    let series = |x: fn(&super::gubser::Run) -> f64, tau0: f64| -> Vec<Series> {
         let mut out = Vec::new();
         for (qi, (name, y)) in quantities.iter().enumerate() {
             for (ri, &ratio) in ratios.iter().enumerate() {
                 out.push(Series {
                     name: format!("{name}, h/Δ = {ratio}"),
-                    points: runs.iter().filter(|r| r.h_ratio == ratio).map(|r| (x(r), y(r).max(DRAWN_ZERO))).collect(),
+                    points: runs
+                        .iter()
+                        .filter(|r| r.h_ratio == ratio && r.tau0 == tau0)
+                        .map(|r| (x(r), y(r).max(DRAWN_ZERO)))
+                        .collect(),
                     color: COLORS[(2 * qi + ri) % COLORS.len()],
                     line: true,
                 });
@@ -300,32 +334,93 @@ pub fn gubser_charts(dir: &Path, runs: &[super::gubser::Run]) -> Result<Vec<Path
         }
         out
     };
+    let panels = |path: &Path, title: &str, x_label: &str, x: fn(&super::gubser::Run) -> f64| -> Draw {
+        let all: Vec<Series> = tau0s.iter().flat_map(|&t| series(x, t)).collect();
+        let bounds = (
+            range(all.iter().flat_map(|s| s.points.iter().map(|p| p.0))),
+            range(all.iter().flat_map(|s| s.points.iter().map(|p| p.1))),
+        );
+        let labels = (x_label, "largest relative error");
+        if tau0s.len() == 1 {
+            let root = SVGBackend::new(path, (900, 600)).into_drawing_area();
+            root.fill(&WHITE)?;
+            let title = format!("{title} at τ0 = {}", tau0s[0]);
+            log_log_on(&root, &title, labels, &series(x, tau0s[0]), &[], None, &[], None)?;
+            return Ok(root.present()?);
+        }
+        let cols = tau0s.len().min(3);
+        let rows = tau0s.len().div_ceil(cols);
+        let root = SVGBackend::new(path, (600 * cols as u32, 40 + 450 * rows as u32)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let body = root.titled(title, ("sans-serif", 24))?;
+        for (area, &tau0) in body.split_evenly((rows, cols)).iter().zip(&tau0s) {
+            log_log_on(area, &format!("τ0 = {tau0}"), labels, &series(x, tau0), &[], None, &[], Some(bounds))?;
+        }
+        Ok(root.present()?)
+    };
     let mut written = Vec::new();
     let path = dir.join("gubser-error-vs-h.svg");
-    log_log(
-        &path,
-        "Gubser flow: SPH against the exact solution (largest error, r ≤ 1.2)",
-        "h",
-        "largest relative error",
-        &series(|r| r.h),
-        &[],
-        None,
-        &[],
-    )?;
+    panels(&path, "Gubser flow: SPH against the exact solution (largest error, r ≤ 1.2)", "h", |r| r.h)?;
     written.push(path);
     let path = dir.join("gubser-error-vs-cost.svg");
-    log_log(
-        &path,
-        "Gubser flow: error against cost",
-        "ns per particle (dual gradient, 2 cores)",
-        "largest relative error",
-        &series(|r| r.dual_ns_per_particle),
-        &[],
-        None,
-        &[],
-    )?;
+    panels(&path, "Gubser flow: error against cost", "ns per particle (dual gradient, 2 cores)", |r| {
+        r.dual_ns_per_particle
+    })?;
     written.push(path);
     Ok(written)
+}
+
+/// Which errata matter over an evolution: each erratum's ratio of its printed form's error
+/// to SPH's against τ0, one line an equation. A ratio of 0 (Eq. 317 at τ0 = 1) has no place
+/// on a log axis and is left out of its line; the legend says so.
+pub fn gubser_errata_chart(
+    dir: &Path,
+    errata: &[super::gubser::Erratum],
+) -> Result<PathBuf, Box<dyn std::error::Error>> {
+    std::fs::create_dir_all(dir)?;
+    let mut ids: Vec<&str> = Vec::new();
+    for e in errata {
+        if !ids.contains(&e.id.as_str()) {
+            ids.push(&e.id);
+        }
+    }
+    let series: Vec<Series> = ids
+        .iter()
+        .enumerate()
+        .map(|(k, id)| {
+            let rows = errata.iter().filter(|e| e.id == *id);
+            let ratio = |e: &super::gubser::Erratum| e.printed_error / e.sph_error;
+            let points: Vec<(f64, f64)> =
+                rows.clone().map(|e| (e.tau0, ratio(e))).filter(|p| p.1.is_finite() && p.1 > 0.0).collect();
+            let left_out: Vec<String> =
+                rows.filter(|e| !(ratio(e).is_finite() && ratio(e) > 0.0)).map(|e| e.tau0.to_string()).collect();
+            let name = if left_out.is_empty() {
+                format!("Eq. {id}")
+            } else {
+                format!("Eq. {id} (0 at τ0 = {}, not drawn)", left_out.join(", "))
+            };
+            // Ten equations, six colours: the second round darker.
+            let c = COLORS[k % COLORS.len()];
+            let color = if k < COLORS.len() { c } else { RGBColor(c.0 / 2, c.1 / 2, c.2 / 2) };
+            Series { name, points, color, line: true }
+        })
+        .collect();
+    let path = dir.join("gubser-errata-vs-tau0.svg");
+    log_log(
+        &path,
+        &format!(
+            "Which errata matter over an evolution (Gubser flow, Δ = {}, h/Δ = {})",
+            super::gubser::ERRATA_SPACING,
+            super::gubser::ERRATA_H_RATIO
+        ),
+        "τ0",
+        "printed form's error / SPH's error",
+        &series,
+        &[],
+        Some((1.0, "ratio 1: the erratum as large as SPH's own error".into())),
+        &[],
+    )?;
+    Ok(path)
 }
 
 /// A freeze-out surface audit: the elements in (x, y) coloured by the angle between the

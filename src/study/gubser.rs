@@ -1,7 +1,8 @@
 //! SPH against an exact solution: particles sampled from Gubser flow (`model::gubser`), and
 //! T, ∂_μT (analytic, dual, fd) and the covariant unit normal at every particle within
 //! r ≤ 1.2 against the closed form. Two directions of convergence: the spacing Δ → 0 at
-//! fixed h/Δ, and h/Δ growing at fixed Δ.
+//! fixed h/Δ, and h/Δ growing at fixed Δ. Each run and each erratum is at one τ0 (the
+//! `Gubser`'s): the particles are sampled from the exact solution at that time.
 
 use crate::diff::{analytic, dual, fd};
 use crate::model::OwnDensities;
@@ -15,6 +16,10 @@ use std::time::Instant;
 /// 2.6 − 1.2 exceeds every kernel support used).
 pub const HALF_WIDTH: f64 = 2.6;
 pub const CHECK_RADIUS: f64 = 1.2;
+
+/// The scene `derivcheck gubser` measures the errata on (the middle spacing of its default).
+pub const ERRATA_SPACING: f64 = 0.05;
+pub const ERRATA_H_RATIO: f64 = 1.3;
 
 /// The largest and the median of a set of errors.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -33,6 +38,8 @@ fn stat(mut v: Vec<f64>) -> Stat {
 
 #[derive(Clone, Debug)]
 pub struct Run {
+    /// The time the particles are sampled at (the flow's).
+    pub tau0: f64,
     pub spacing: f64,
     pub h_ratio: f64,
     pub h: f64,
@@ -112,6 +119,7 @@ pub fn run(g: &Gubser, spacing: f64, h_ratio: f64) -> Result<Run, crate::error::
     }
     let [ga, gd, gf] = grads;
     Ok(Run {
+        tau0: g.tau0,
         spacing,
         h_ratio,
         h: scene.h,
@@ -134,6 +142,8 @@ pub fn order(e1: f64, e2: f64, d1: f64, d2: f64) -> f64 {
 /// SPH itself is for the same quantity.
 #[derive(Clone, Debug)]
 pub struct Erratum {
+    /// The time of the scene it is measured on.
+    pub tau0: f64,
     pub id: String,
     /// The quantity, as printed on the left.
     pub quantity: String,
@@ -154,6 +164,50 @@ fn max_diff(a: &crate::eval::Val, b: &crate::eval::Val) -> Option<f64> {
     (a.len() == b.len()).then(|| a.iter().zip(&b).fold(0.0f64, |m, (x, y)| m.max((x.v - y.v).abs())))
 }
 
+/// At every `stride`-th checked particle of the scene: the SPH sample, and the same point
+/// with the exact solution's fields (none on the axis, where ṽ has no derivative).
+fn samples(g: &Gubser, spacing: f64, h_ratio: f64, stride: usize) -> Vec<(crate::eval::Sample, crate::eval::Sample)> {
+    use crate::eval::Sample;
+    let scene = std::sync::Arc::new(g.scene(spacing, h_ratio, HALF_WIDTH).expect("a valid Gubser scene"));
+    let points: Vec<[f64; 3]> = checked_points(&scene).into_iter().step_by(stride.max(1)).collect();
+    points
+        .par_iter()
+        .filter_map(|&pt| {
+            let sph = Sample::new(scene.clone(), pt).ok()?;
+            let exact = sph.with_fields(g.fields(pt)?);
+            Some((sph, exact))
+        })
+        .collect()
+}
+
+/// A scalar equation's two sides at the SPH samples `errata` uses: (the left side from the
+/// definitions, the chain's last printed line), for the chain that holds line `line` of
+/// equation `id`. None if no such scalar chain exists. What `errata` compares, per point.
+pub fn printed_against_truth(
+    g: &Gubser,
+    spacing: f64,
+    h_ratio: f64,
+    programs: &[crate::check::program::Program],
+    id: &str,
+    line: usize,
+    stride: usize,
+) -> Option<Vec<(f64, f64)>> {
+    use crate::eval::{Env, Val};
+    let (p, c) = programs.iter().find_map(|p| p.equations.iter().find(|c| c.id == id).map(|c| (p, c)))?;
+    let ch = c.chains.iter().find(|ch| ch.steps.iter().any(|s| s.0 == line))?;
+    let (Ok(lhs), Some((_, _, Ok(last)))) = (&ch.lhs, ch.steps.last()) else { return None };
+    samples(g, spacing, h_ratio, stride)
+        .iter()
+        .map(|(sph, _)| {
+            let eval = |e| Env::new(sph, &p.defs, false).eval(e);
+            match (eval(&lhs.expr), eval(&last.expr)) {
+                (Ok(Val::S(t)), Ok(Val::S(pr))) => Some((t.v, pr.v)),
+                _ => None,
+            }
+        })
+        .collect()
+}
+
 /// The errata of a report (its failing numbered equations, each entering at its line)
 /// measured on the Gubser scene of `spacing` and `h_ratio`, at every `stride`-th checked
 /// particle. A normal's erratum is measured against the normal its preferred correction
@@ -169,16 +223,7 @@ pub fn errata(
     use crate::check::findings::Verdict;
     use crate::check::program::ClaimKind;
     use crate::eval::{Env, Sample};
-    let scene = std::sync::Arc::new(g.scene(spacing, h_ratio, HALF_WIDTH).expect("a valid Gubser scene"));
-    let points: Vec<[f64; 3]> = checked_points(&scene).into_iter().step_by(stride.max(1)).collect();
-    let samples: Vec<(Sample, Sample)> = points
-        .par_iter()
-        .filter_map(|&pt| {
-            let sph = Sample::new(scene.clone(), pt).ok()?;
-            let exact = sph.with_fields(g.fields(pt)?);
-            Some((sph, exact))
-        })
-        .collect();
+    let samples = samples(g, spacing, h_ratio, stride);
     let mut out = Vec::new();
     for e in report.equations.iter().filter(|e| e.verdict == Verdict::Fails && e.numbered) {
         let (id, Some(enters)) = (&e.id, e.enters) else { continue };
@@ -214,6 +259,7 @@ pub fn errata(
                 scale = scale.max(exact_repaired.iter().fold(0.0f64, |m, x| m.max(x.abs())));
             }
             out.push(Erratum {
+                tau0: g.tau0,
                 id: id.clone(),
                 quantity: format!("n_mu (Eq. {id})"),
                 line: *enters,
@@ -249,6 +295,7 @@ pub fn errata(
             continue;
         }
         out.push(Erratum {
+            tau0: g.tau0,
             id: id.clone(),
             quantity: p.source(ch.lhs_span).trim().to_string(),
             line: *line,

@@ -1,13 +1,17 @@
 //! SPH against Gubser flow: the closed form itself solves ideal hydrodynamics, the SPH
 //! weights reproduce τγs, T converges at second order as the spacing shrinks, a larger h/Δ
 //! lowers the gradient's error once the spacing is fine, and the three derivative paths
-//! agree on a Gubser scene as on random ones.
+//! agree on a Gubser scene as on random ones. The study over several τ0: at τ0 = 1 it is the
+//! single-time study, Eq. 317's printed form is τ0 times the truth, and bad times are named.
 
 use derivcheck::diff::agreement::check_point;
 use derivcheck::diff::dual;
 use derivcheck::model::OwnDensities;
 use derivcheck::model::gubser::Gubser;
-use derivcheck::study::gubser::{HALF_WIDTH, checked_points, gradient_error, order};
+use derivcheck::study::gubser::{
+    ERRATA_H_RATIO, ERRATA_SPACING, HALF_WIDTH, checked_points, errata, gradient_error, order, printed_against_truth,
+    run,
+};
 use num_dual::{DualNum, DualSVec64};
 
 const EPS: f64 = f64::EPSILON;
@@ -139,13 +143,14 @@ fn which_errata_matter_on_a_gubser_scene() {
 #[test]
 fn the_gubser_command_has_the_promised_json_shape() {
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_derivcheck"))
-        .args(["gubser", "--spacing", "0.1", "--h-ratio", "1.3", "--json"])
+        .args(["gubser", "--spacing", "0.1", "--h-ratio", "1.3", "--tau0", "1", "--json"])
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let r = &v["runs"][0];
-    for key in ["spacing", "h_ratio", "h", "particles", "checked"] {
+    assert!(v["q"].is_f64() && v["errata"][0]["tau0"].is_f64(), "{v}");
+    for key in ["tau0", "spacing", "h_ratio", "h", "particles", "checked"] {
         assert!(r[key].is_number(), "{key}: {r}");
     }
     for m in ["analytic", "dual", "fd"] {
@@ -231,5 +236,137 @@ fn the_exact_fields_are_the_scene_models() {
     let expected = [t, s, tau * gamma * s, tau * gamma * s, speed, gamma];
     for (k, (got, want)) in f.values.iter().zip(expected).enumerate() {
         assert!((got - want).abs() <= 8.0 * EPS * want.abs(), "{}: {got} vs {want}", derivcheck::model::FIELD_NAMES[k]);
+    }
+}
+
+/// The command's JSON (a small lattice: one spacing, one h/Δ; the errata on their own scene).
+fn gubser_json(tau0: &str) -> serde_json::Value {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_derivcheck"))
+        .args(["gubser", "--spacing", "0.1", "--h-ratio", "1.3", "--tau0", tau0, "--json"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+/// The same f64 after a trip through the command's JSON: serde_json writes the shortest
+/// digits that round-trip, but its default parser is not correctly rounded and may land one
+/// ulp off, so "the same" is within one ulp (any other run differs in far more digits).
+fn json_same(v: &serde_json::Value, want: f64) -> bool {
+    v.as_f64().is_some_and(|x| (x - want).abs() <= EPS * want.abs())
+}
+
+/// At τ0 = 1 and the default q, `--tau0` gives the study as it was at one time: its run and
+/// its errata are those of the single-time entry points on `Gubser::default()` (τ0 = 1, q = 1),
+/// with the report the command makes. And a time's rows do not depend on the other
+/// times asked for: τ0 = 1 among 2.5 and 1 gives the same rows again.
+#[test]
+fn at_tau0_1_the_command_is_the_single_time_study() {
+    use derivcheck::check::samples::Samples;
+    use derivcheck::check::verify::{DEFAULT_SCENES, DEFAULT_SEED, POINTS_PER_SCENE, fresh_samples, verify_programs};
+    let g = Gubser::default();
+    assert_eq!((g.tau0, g.q), (1.0, 1.0), "the default is the single-time study's flow");
+    let old = run(&g, 0.1, 1.3).unwrap();
+    let programs = crate::common::defaults();
+    let report = verify_programs(
+        &programs,
+        &Samples::random(DEFAULT_SEED, DEFAULT_SCENES, POINTS_PER_SCENE),
+        &fresh_samples(DEFAULT_SEED, DEFAULT_SCENES),
+    );
+    let old_errata = errata(&g, ERRATA_SPACING, ERRATA_H_RATIO, &programs, &report, 2);
+    assert!(old_errata.len() >= 8, "{old_errata:?}");
+    let one = gubser_json("1");
+    let both = gubser_json("2.5,1");
+    assert_eq!(one["q"], 1.0);
+    for v in [&one, &both] {
+        let runs: Vec<&serde_json::Value> = v["runs"].as_array().unwrap().iter().filter(|r| r["tau0"] == 1.0).collect();
+        assert_eq!(runs.len(), 1, "{v}");
+        let r = runs[0];
+        assert_eq!(r["particles"], old.particles);
+        assert_eq!(r["checked"], old.checked);
+        assert_eq!(r["h"], old.h);
+        assert_eq!(r["undefined"], old.undefined);
+        let stat = |s: &serde_json::Value, want: derivcheck::study::gubser::Stat| {
+            assert!(
+                json_same(&s["max_rel"], want.max_rel) && json_same(&s["median_rel"], want.median_rel),
+                "{s} {want:?}"
+            );
+        };
+        stat(&r["T"], old.t);
+        stat(&r["normal"], old.normal);
+        for (k, m) in ["analytic", "dual", "fd"].iter().enumerate() {
+            stat(&r["grad"][m], old.grad[k]);
+        }
+        let rows: Vec<&serde_json::Value> =
+            v["errata"].as_array().unwrap().iter().filter(|e| e["tau0"] == 1.0).collect();
+        assert_eq!(rows.len(), old_errata.len(), "{v}");
+        for (row, e) in rows.iter().zip(&old_errata) {
+            assert_eq!(row["id"], e.id.as_str());
+            assert_eq!(row["line"], e.line);
+            assert!(json_same(&row["printed_error"], e.printed_error), "{}: {row} {e:?}", e.id);
+            assert!(json_same(&row["sph_error"], e.sph_error), "{}: {row} {e:?}", e.id);
+        }
+    }
+    // The other time is measured too, at its own τ0.
+    let runs = both["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 2);
+    assert_eq!(runs[0]["tau0"], 2.5);
+    assert_ne!(runs[0]["T"], runs[1]["T"], "τ0 = 2.5 samples another flow state");
+}
+
+/// Eq. 317 as printed, s = σ*/γ (s/σ)_i, against s = s*/(τγ) (s* = σ*, (s/σ)_i = 1 here): at
+/// every particle the printed value is τ0 times the truth, to rounding. Each side is a couple
+/// of roundings (s*/(τγ): a product and a quotient; σ*/γ·1: a quotient) and the test's τ0·s one
+/// more, so the sides agree to a few ulps of the value: 8 ε |printed|. The same tolerance
+/// rejects a factor of 1 (the printed form right), τ0² or 1/τ0 (a power of τ wrong): each
+/// is a relative error of order |τ0 − 1| at these times.
+#[test]
+fn eq_317_as_printed_is_tau0_times_the_truth() {
+    use derivcheck::check::samples::Samples;
+    use derivcheck::check::verify::{fresh_samples, verify_programs};
+    let programs = crate::common::defaults();
+    let report = verify_programs(&programs, &Samples::random(3, 12, 4), &fresh_samples(3, 12));
+    for tau0 in [2.5, 0.6] {
+        let g = Gubser { tau0, ..Gubser::default() };
+        let rows = errata(&g, 0.1, 1.3, &programs, &report, 3);
+        let row = rows.iter().find(|r| r.id == "317").expect("317 is measured");
+        assert_eq!(row.tau0, tau0);
+        let pairs = printed_against_truth(&g, 0.1, 1.3, &programs, "317", row.line, 3).expect("317 is a scalar chain");
+        assert!(pairs.len() > 100, "{} particles", pairs.len());
+        let factor_holds =
+            |f: f64| pairs.iter().all(|&(truth, printed)| (printed - f * truth).abs() <= 8.0 * EPS * printed.abs());
+        assert!(factor_holds(tau0), "τ0 = {tau0}: {:?}", &pairs[..3]);
+        for wrong in [1.0, tau0 * tau0, 1.0 / tau0] {
+            assert!(!factor_holds(wrong), "τ0 = {tau0}: the tolerance also accepts the factor {wrong}");
+        }
+        // The table's entry follows: max |printed − truth| / max |truth| = |τ0 − 1|, to the
+        // same rounding (8 ε of τ0 |truth| at the largest point, over max |truth|).
+        let want = (tau0 - 1.0).abs();
+        assert!((row.printed_error - want).abs() <= 8.0 * EPS * tau0, "τ0 = {tau0}: {row:?}");
+    }
+}
+
+/// Bad times and bad q: each a named error, exit code 2, nothing on stdout, no panic.
+#[test]
+fn bad_tau0_and_q_are_named_errors() {
+    let cases: [(&[&str], &str); 10] = [
+        (&["--tau0", "0"], "--tau0"),
+        (&["--tau0=-1"], "--tau0"),
+        (&["--tau0", "NaN"], "--tau0"),
+        (&["--tau0", "inf"], "--tau0"),
+        (&["--tau0", ""], "--tau0"),
+        (&["--tau0", "1,"], "--tau0"),
+        (&["--tau0", "1,x"], "--tau0"),
+        (&["--tau0", "30"], "--tau0 30"),
+        (&["--q", "0"], "--q 0"),
+        (&["--q", "NaN"], "--q NaN"),
+    ];
+    for (args, needle) in cases {
+        let out =
+            std::process::Command::new(env!("CARGO_BIN_EXE_derivcheck")).arg("gubser").args(args).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(needle) && !err.contains("panicked"), "{args:?}: {err}");
+        assert!(out.stdout.is_empty(), "{args:?}");
     }
 }
