@@ -349,7 +349,7 @@ fn eq_317_as_printed_is_tau0_times_the_truth() {
 /// Bad times and bad q: each a named error, exit code 2, nothing on stdout, no panic.
 #[test]
 fn bad_tau0_and_q_are_named_errors() {
-    let cases: [(&[&str], &str); 10] = [
+    let cases: [(&[&str], &str); 12] = [
         (&["--tau0", "0"], "--tau0"),
         (&["--tau0=-1"], "--tau0"),
         (&["--tau0", "NaN"], "--tau0"),
@@ -360,6 +360,8 @@ fn bad_tau0_and_q_are_named_errors() {
         (&["--tau0", "30"], "--tau0 30"),
         (&["--q", "0"], "--q 0"),
         (&["--q", "NaN"], "--q NaN"),
+        (&["--q", "20"], "--q 20"),
+        (&["--tau0", "0.05"], "--tau0 0.05"),
     ];
     for (args, needle) in cases {
         let out =
@@ -368,5 +370,63 @@ fn bad_tau0_and_q_are_named_errors() {
         assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
         assert!(err.contains(needle) && !err.contains("panicked"), "{args:?}: {err}");
         assert!(out.stdout.is_empty(), "{args:?}");
+    }
+}
+
+/// The text tables at two times: a τ0 column in both tables, each erratum at each τ0 (by
+/// equation, then time), the ratio-by-τ0 table, and no time where a measured erratum is
+/// missing. At one time, no ratio-by-τ0 table. The JSON's ratio is the quotient of its errors.
+#[test]
+fn the_text_tables_have_a_row_per_tau0() {
+    let text = |tau0: &str| {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_derivcheck"))
+            .args(["gubser", "--spacing", "0.1", "--h-ratio", "1.3", "--tau0", tau0])
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let two = text("1,2.5");
+    assert!(two.contains("at tau0 = 1, 2.5:"), "{two}");
+    let header = two.lines().find(|l| l.contains("spacing") && l.contains("particles")).unwrap();
+    assert!(header.split_whitespace().next() == Some("tau0"), "{header}");
+    let rows: Vec<&str> = two.lines().filter(|l| l.split_whitespace().nth(1) == Some("0.1")).collect();
+    assert_eq!(rows.iter().map(|l| l.split_whitespace().next().unwrap()).collect::<Vec<_>>(), ["1", "2.5"]);
+    let errata: Vec<(&str, &str)> = two
+        .lines()
+        .filter_map(|l| {
+            let w: Vec<&str> = l.split_whitespace().collect();
+            (w.len() > 6 && w[0].len() == 3 && w[0].parse::<u32>().is_ok()).then(|| (w[0], w[1]))
+        })
+        .collect();
+    let i317 = errata.iter().position(|r| *r == ("317", "1")).expect("317 at tau0 = 1");
+    assert_eq!(errata[i317 + 1], ("317", "2.5"), "by equation, then by time: {errata:?}");
+    assert!(two.contains("ratio (printed form's error over SPH's) by tau0:"), "{two}");
+    let by_tau0 = two.lines().skip_while(|l| !l.starts_with("ratio (printed")).collect::<Vec<_>>();
+    let row317: Vec<&str> =
+        by_tau0.iter().find(|l| l.trim_start().starts_with("317 ")).unwrap().split_whitespace().collect();
+    assert_eq!(row317.len(), 3, "{row317:?}");
+    assert_eq!(row317[1], "0.0", "317 makes no error at tau0 = 1");
+    assert!(row317[2].parse::<f64>().unwrap() > 1.0, "{row317:?}");
+    assert!(two.contains("(not measured: 323"), "{two}");
+    assert!(!two.contains("not measured at tau0"), "{two}");
+    let one = text("1");
+    assert!(!one.contains("by tau0:"), "{one}");
+    let v = gubser_json("2.5");
+    for e in v["errata"].as_array().unwrap() {
+        let want = e["printed_error"].as_f64().unwrap() / e["sph_error"].as_f64().unwrap();
+        assert!(json_same(&e["ratio"], want), "{e}");
+    }
+}
+
+/// The ends of the ranges are taken: τ0 = 0.1 and 20, q = 0.1 and 10.
+#[test]
+fn the_ends_of_the_tau0_and_q_ranges_run() {
+    for (tau0, q) in [("0.1,20", "0.1"), ("1", "10")] {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_derivcheck"))
+            .args(["gubser", "--spacing", "0.5", "--h-ratio", "4", "--tau0", tau0, "--q", q, "--json"])
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(0), "--tau0 {tau0} --q {q}: {}", String::from_utf8_lossy(&out.stderr));
     }
 }
