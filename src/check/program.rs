@@ -52,6 +52,8 @@ pub struct Compiled {
     pub chains: Vec<ChainRead>,
     pub rules: BTreeSet<&'static str>,
     pub bindings: Vec<Binding>,
+    /// The tokens read by an overlay's lenient readings: (the notation key, the token's span).
+    pub lenient: Vec<(&'static str, Span)>,
     /// Every side is made of the notation's tensors and numbers (at least one tensor): a
     /// tensor identity, checked over sampled u and metrics whatever the premise.
     pub tensor_identity: bool,
@@ -331,6 +333,7 @@ fn parse_side_reading(
     acc.renamed.extend(reading.renamed);
     acc.particles.extend(reading.particles);
     acc.nabla_subscripts.extend(reading.nabla_subscripts);
+    acc.lenient.extend(reading.lenient);
     for d in reading.definitions {
         if !acc.definitions.contains(&d) {
             acc.definitions.push(d);
@@ -362,6 +365,7 @@ fn compile(e: &crate::read::Equation, position: usize, doc: &Document, nt: &Nota
         chains: Vec::new(),
         rules: BTreeSet::new(),
         bindings: Vec::new(),
+        lenient: Vec::new(),
         tensor_identity: false,
         not_read: premise.and_then(|p| p.not_read.clone()),
         error: e.error.clone(),
@@ -435,6 +439,7 @@ fn compile(e: &crate::read::Equation, position: usize, doc: &Document, nt: &Nota
     c.definitions_used = acc.definitions.clone();
     c.rules = acc.rules;
     c.bindings = acc.bindings;
+    c.lenient = acc.lenient;
     c.tensor_identity = is_tensor_identity(&c);
     c
 }

@@ -115,6 +115,7 @@ impl<'a> Parser<'a> {
         let as_name = self.scopes.iter().rev().find(|(_, x)| *x == var).map_or(String::new(), |(n, _)| n.clone());
         self.rule("free-index-in-sum");
         self.reading.renamed.push((name.clone(), sub_span, as_name.clone()));
+        self.reading.lenient.push(("indices.free_index_in_sum", sub_span));
         let text = self.text(particle.span).to_string();
         self.bind(particle.span, format!("position of the particle summed as {as_name} (`{text}`: the index {name} read as {as_name}, rule free-index-in-sum)"));
     }
@@ -218,6 +219,7 @@ impl<'a> Parser<'a> {
                     return Err(ReadError::new(*sp, self.field_takes_no_index(&pres.key, &f.field, s)));
                 }
                 self.rule("field-subscript");
+                self.lenient_point(s, *sp);
             }
             self.bind(pres.span, format!("field {} at the field point", f.field));
             return Ok((field, false));
@@ -237,6 +239,7 @@ impl<'a> Parser<'a> {
                         format!("`{text}`: subscript `{s}` does not name the field point"),
                     ));
                 }
+                self.lenient_point(s, *sp);
             }
             self.rule("definition");
             self.bind(pres.span, format!("defined by Eq. {eq}"));
@@ -426,6 +429,7 @@ impl<'a> Parser<'a> {
             (SubPattern::Plain, Some((s, sp))) if !self.point.contains(s) => {
                 at_var = self.particle_subscript(s, *sp)?;
             }
+            (SubPattern::Plain, Some((s, sp))) => self.lenient_point(s, *sp),
             _ => {}
         }
         self.rule("definition");
@@ -503,6 +507,7 @@ impl<'a> Parser<'a> {
                 } else if self.point.contains(s) {
                     if q == ParticleQ::Position {
                         self.rule("point-index");
+                        self.lenient_point(s, *sp);
                         self.bind(span, "the field point r".into());
                         return Ok(Expr::new(Kind::Point, span));
                     }

@@ -88,6 +88,10 @@ pub struct Reading {
     pub nabla_subscripts: Vec<(String, Span)>,
     /// The defined symbols used, each once: (as printed, where it is defined).
     pub definitions: Vec<(String, String)>,
+    /// Each token read by a lenient reading an overlay enables (never by the base): the
+    /// notation key that enables it (`indices.point`, `indices.free_index_in_sum` …) and the
+    /// token's span. A change of such a token may leave the tree unchanged; of any other, not.
+    pub lenient: Vec<(&'static str, Span)>,
 }
 
 /// What a side is read in: the notation, the premise, the indices naming the field point,
@@ -343,6 +347,16 @@ impl<'a> Parser<'a> {
     }
     pub(super) fn rule(&mut self, r: &'static str) {
         self.reading.rules.insert(r);
+    }
+    /// A subscript read as the field point: by the notation's point indices (α), or by its
+    /// switch that a field's subscript names the point (ṽ_j).
+    pub(super) fn lenient_point(&mut self, index: &str, span: Span) {
+        let key = if self.nt.indices.point.iter().any(|p| p == index) {
+            "indices.point"
+        } else {
+            "indices.field_subscript_is_point"
+        };
+        self.reading.lenient.push((key, span));
     }
     pub(super) fn bind(&mut self, span: Span, meaning: String) {
         self.reading.bindings.push(Binding { span, meaning });
@@ -1016,6 +1030,7 @@ impl<'a> Parser<'a> {
                     "a sum over the particles (lenient reading bare-sum-particles: `{name}` is also a spatial index)"
                 ),
             );
+            self.reading.lenient.push(("indices.bare_sum_particles", index_span));
         }
         if let Some(lo) = &lower {
             if lo != "1" {
@@ -1036,6 +1051,7 @@ impl<'a> Parser<'a> {
                 return Err(ReadError::new(index_span, format!("a nested sum re-uses the index `{name}`")));
             }
             self.rule("nested-sum-shadows");
+            self.reading.lenient.push(("indices.nested_sum_shadows", index_span));
         }
         let var = self.next_var;
         self.next_var += 1;
@@ -1149,7 +1165,10 @@ impl<'a> Parser<'a> {
                     self.rule("particle-index");
                     Some(super::expr::particle_var(c))
                 }
-                None if self.point.contains(&sub) => None,
+                None if self.point.contains(&sub) => {
+                    self.lenient_point(&sub, span);
+                    None
+                }
                 None => return self.nabla_component(start, &sub, span),
             };
             self.reading.nabla_subscripts.push((sub, span));

@@ -13,6 +13,7 @@ mod commands;
 mod derivations;
 mod dimensions;
 mod documents;
+mod every_token;
 mod extrapolation;
 mod fidelity;
 mod fuzz;

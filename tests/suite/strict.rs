@@ -1,8 +1,8 @@
 //! The strict base notation (issue 30): tests/documents/strict.md read through the base alone
 //! gets the verdict each statement has (worked out by hand: ∇_x T = ∂_x T, Γ^μ_{μτ} = 1/τ in
 //! Milne coordinates, Σ_μ of a constant is 4 times it), or a refusal naming its token and
-//! column; the overlay only adds; a single changed index or subscript token changes the tree
-//! or is refused (every token read); a named file is read through the base.
+//! column; the overlay only adds; a named file is read through the base. That every token
+//! is read (a single changed index changes the tree) is `every_token`'s.
 
 use derivcheck::check::findings::{Report, Verdict};
 use derivcheck::check::program::Program;
@@ -108,128 +108,6 @@ fn a_scalar_dotted_into_a_vector_still_fails_by_its_shape() {
     let p = Program::new(document::read(text, "q.md", false, &nt).unwrap(), nt);
     let r = verify_program(&p, &Samples::random(3, 4, 2), &fresh_samples(3, 4));
     assert_eq!(r.equation("q").unwrap().verdict, Verdict::Fails);
-}
-
-/// The canonical trees of every equation (or its refusal), for the metamorphic probe.
-fn trees(text: &str, nt: &Notation) -> Vec<(String, String)> {
-    let doc = match document::read(text, "m.md", false, nt) {
-        Ok(d) => d,
-        Err(_) => return Vec::new(),
-    };
-    let p = Program::new(doc, nt.clone());
-    p.equations
-        .iter()
-        .map(|c| {
-            let mut t = match &c.error {
-                Some(e) => format!("refused: {}", e.message),
-                None => String::new(),
-            };
-            for ch in &c.chains {
-                for part in std::iter::once(&ch.lhs).chain(ch.steps.iter().map(|s| &s.2)).chain(ch.definition.iter()) {
-                    match part {
-                        Ok(x) => t.push_str(&x.expr.canonical()),
-                        Err(e) => t.push_str(&format!("refused: {}", e.message)),
-                    }
-                    t.push_str(" | ");
-                }
-            }
-            (c.id.clone(), t)
-        })
-        .collect()
-}
-
-/// Each index or subscript token of a display (after `_` or `^`, alone or in a braced list):
-/// its byte range.
-fn script_tokens(text: &str) -> Vec<(usize, usize)> {
-    let b = text.as_bytes();
-    let mut out = Vec::new();
-    let mut k = 0;
-    let name_at = |k: usize| -> Option<usize> {
-        if k < b.len() && b[k].is_ascii_alphabetic() {
-            return Some(k + 1);
-        }
-        if k < b.len() && b[k] == b'\\' {
-            let mut e = k + 1;
-            while e < b.len() && b[e].is_ascii_alphabetic() {
-                e += 1;
-            }
-            let name = &text[k + 1..e];
-            return GREEK.contains(&name).then_some(e);
-        }
-        None
-    };
-    while k < b.len() {
-        if b[k] == b'_' || b[k] == b'^' {
-            let mut j = k + 1;
-            if j < b.len() && b[j] == b'{' {
-                j += 1;
-                while let Some(e) = name_at(j) {
-                    out.push((j, e));
-                    j = e;
-                }
-            } else if let Some(e) = name_at(j) {
-                out.push((j, e));
-            }
-        }
-        k += 1;
-    }
-    out
-}
-
-const GREEK: [&str; 9] = ["mu", "nu", "lambda", "rho", "tau", "eta", "alpha", "beta", "sigma"];
-const LATIN: [&str; 10] = ["a", "b", "c", "d", "i", "j", "k", "x", "y", "q"];
-
-/// The displays of a Markdown document: (the byte range inside `$$…$$`, its tag).
-fn displays(text: &str) -> Vec<(usize, usize, String)> {
-    let mut out = Vec::new();
-    let mut at = 0;
-    while let Some(open) = text[at..].find("$$").map(|k| at + k + 2) {
-        let close = open + text[open..].find("$$").expect("a closed display");
-        let body = &text[open..close];
-        let tag = body.find("\\tag{").map(|t| body[t + 5..].split('}').next().unwrap_or("").to_string());
-        out.push((open, close, tag.unwrap_or_default()));
-        at = close + 2;
-    }
-    out
-}
-
-/// Every token read: in a document read through the base, each single change of an index or
-/// subscript token to another legal one (x→y, μ→ν, i→k, a→c …) reads to a different tree of
-/// its equation, or is refused.
-#[test]
-fn every_single_changed_index_token_changes_the_tree_or_is_refused() {
-    let text = std::fs::read_to_string(STRICT).unwrap();
-    let nt = Notation::base();
-    let before = trees(&text, &nt);
-    let (mut probed, mut unchanged) = (0, Vec::new());
-    for (open, close, id) in displays(&text) {
-        let Some((_, was)) = before.iter().find(|(i, _)| *i == id) else { panic!("no equation {id}") };
-        for (s, e) in script_tokens(&text[open..close]).into_iter().map(|(s, e)| (open + s, open + e)) {
-            let old = &text[s..e];
-            let others: Vec<String> = if old.len() == 1 {
-                LATIN.iter().filter(|l| **l != old).map(|l| l.to_string()).collect()
-            } else {
-                GREEK.iter().map(|g| format!("\\{g}")).filter(|g| g != old).collect()
-            };
-            for new in others {
-                let changed = format!("{}{}{}", &text[..s], new, &text[e..]);
-                let after = trees(&changed, &nt);
-                probed += 1;
-                let now = after.iter().find(|(i, _)| *i == id).map(|(_, t)| t.as_str()).unwrap_or("refused");
-                if now == was && !now.contains("refused") {
-                    unchanged.push(format!("{id}: `{old}` → `{new}` at byte {s}"));
-                }
-            }
-        }
-    }
-    // Every script token of the document, 9 other names each (713 when this was written).
-    assert!(probed > 600, "{probed} changes probed");
-    assert!(
-        unchanged.is_empty(),
-        "{} of {probed} single-token changes left the tree unchanged:\n{}",
-        unchanged.len(),
-        unchanged.join("\n")
-    );
 }
 
 /// The overlay only adds: a declaration the base makes cannot be changed, and a switch the base
