@@ -6,9 +6,21 @@ use std::fmt::Write;
 
 const CONVENTIONS: &str = "∇ = ∂/∂r at fixed τ (field point); signature (+,−,−,−); Milne coordinates (τ, x, y, η)";
 
+/// An equation's name in the summary: its id (indented where it has no number of its own),
+/// and its LaTeX label.
+fn summary_name(e: &EquationReport) -> String {
+    let mut id = if e.numbered { e.id.to_string() } else { format!("  {}", e.id) };
+    if let Some(l) = &e.label {
+        id += &format!(" ({l})");
+    }
+    id
+}
+
 pub fn summary_table(report: &Report) -> String {
     let mut s = String::new();
-    let _ = writeln!(s, "{:<13} {:<14} {:>10}  {}", "equation", "verdict", "residual", "where");
+    // The name column is as wide as its longest entry, so long labels keep the columns aligned.
+    let w = report.equations.iter().map(|e| summary_name(e).chars().count()).max().unwrap_or(0).max(13);
+    let _ = writeln!(s, "{:<w$} {:<14} {:>10}  {}", "equation", "verdict", "residual", "where");
     for e in &report.equations {
         // A line that fails by its shapes (a scalar dotted into a vector) has no residual.
         let by_shape =
@@ -27,11 +39,7 @@ pub fn summary_table(report: &Report) -> String {
             (Verdict::NotCheckable, _) => "see reason".into(),
             _ => String::new(),
         };
-        let mut id = if e.numbered { e.id.to_string() } else { format!("  {}", e.id) };
-        if let Some(l) = &e.label {
-            id += &format!(" ({l})");
-        }
-        let _ = writeln!(s, "{:<13} {:<14} {:>10}  {}", id, e.verdict.word(), residual, place);
+        let _ = writeln!(s, "{:<w$} {:<14} {:>10}  {}", summary_name(e), e.verdict.word(), residual, place);
     }
     s
 }
@@ -45,7 +53,11 @@ pub struct Options {
 
 fn details(s: &mut String, e: &EquationReport, opts: Options) {
     let v = super::view::equation(e);
-    let _ = writeln!(s, "\n{} {}: {}", v.title, v.verdict, v.claim);
+    match v.claim.as_str() {
+        "" => writeln!(s, "\n{} {}", v.title, v.verdict),
+        claim => writeln!(s, "\n{} {}: {claim}", v.title, v.verdict),
+    }
+    .ok();
     let _ = writeln!(s, "  printed:   {}", v.printed);
     if let Some(r) = &v.reason {
         let _ = writeln!(s, "  reason:    {r}");
@@ -106,6 +118,19 @@ fn details(s: &mut String, e: &EquationReport, opts: Options) {
     // The tensor identities' γ profile is one table at the end of the report.
 }
 
+/// The equations no premise line or section heading puts under a premise: what decides them.
+pub fn no_premise(report: &Report) -> Option<String> {
+    let none: Vec<&str> = report.equations.iter().filter(|e| e.premise.is_none()).map(|e| e.id.as_str()).collect();
+    let which = match none.len() {
+        0 => return None,
+        n if n == report.equations.len() => "no premise line: every equation".to_string(),
+        _ => format!("no premise for {}: each", none.join(", ")),
+    };
+    Some(format!(
+        "premise:     {which} is decided on every scene, ideal and bulk, with no assumption on (s/σ) (state one with `<!-- derivcheck: premise = ideal -->`, or `% derivcheck: premise = ideal` in LaTeX)"
+    ))
+}
+
 pub fn render(report: &Report) -> String {
     render_with(report, Options::default())
 }
@@ -120,6 +145,9 @@ pub fn render_with(report: &Report, opts: Options) -> String {
         "residual:    worst |printed − truth| relative to the rounding scale of the terms; holds means ≤ {}\n",
         sci(crate::check::tolerance::tolerance())
     );
+    if let Some(line) = no_premise(report) {
+        let _ = writeln!(s, "{line}");
+    }
     s += &summary_table(report);
     let c = &report.conventions;
     if !c.changes.is_empty() {

@@ -162,7 +162,7 @@ pub fn equation(e: &EquationReport) -> EquationView {
         title,
         verdict: e.verdict.word(),
         claim: e.claim.clone(),
-        printed: e.latex.clone(),
+        printed: as_shown(&e.latex),
         reading: e.reading.clone(),
         reason: e.reason.clone().filter(|_| e.verdict == Verdict::NotCheckable),
         summary,
@@ -176,6 +176,36 @@ pub fn equation(e: &EquationReport) -> EquationView {
             .map(|b| (format!("[{}, {})", b.lo, b.hi), b.samples, sci(b.max_abs_residual), sci(b.max_rel_residual)))
             .collect(),
     }
+}
+
+/// A display as the report shows it: the printed mathematics, without the `\label{…}` that
+/// only names it (the summary gives the label) and without the blank lines around it.
+pub fn as_shown(latex: &str) -> String {
+    let mut out = String::with_capacity(latex.len());
+    let mut rest = latex;
+    while let Some(k) = rest.find("\\label{") {
+        out.push_str(&rest[..k]);
+        let after = &rest[k + 7..];
+        let mut depth = 1;
+        let close = after.char_indices().find_map(|(i, c)| {
+            match c {
+                '{' => depth += 1,
+                '}' => depth -= 1,
+                _ => {}
+            }
+            (depth == 0).then_some(i)
+        });
+        match close {
+            Some(i) => rest = &after[i + 1..],
+            // An unclosed label is shown as printed (the reader has refused it already).
+            None => {
+                out.push_str(&rest[k..]);
+                rest = "";
+            }
+        }
+    }
+    out.push_str(rest);
+    out.trim().to_string()
 }
 
 /// Whether an equation decided under its premise needs it, in words.

@@ -214,3 +214,31 @@ fn a_size_command_with_no_bracket_is_refused() {
         assert_eq!(toks.iter().map(|t| &t.tok).collect::<Vec<_>>(), plain.iter().map(|t| &t.tok).collect::<Vec<_>>());
     }
 }
+
+/// A user's report: a document with no premise line says what decides it; a long label keeps
+/// the summary's columns; a failure's `printed:` block is the mathematics alone (no `\label`,
+/// no blank line before it).
+#[test]
+fn a_users_report_says_what_decides_it_and_keeps_its_columns() {
+    let dir = std::env::temp_dir().join(format!("derivcheck-users-report-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let tex = dir.join("paper.tex");
+    std::fs::write(
+        &tex,
+        "\\documentclass{article}\n\\begin{document}\n\\begin{equation}\n\\nabla_x T = \\partial_y T \\label{eq:a-rather-long-label-of-a-gradient}\n\\end{equation}\n\\begin{equation}\n\\nabla_y T = \\partial_y T \\label{b}\n\\end{equation}\n\\end{document}\n",
+    )
+    .unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_derivcheck")).args(["verify", tex.to_str().unwrap()]).output().unwrap();
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("premise:     no premise line: every equation is decided on every scene"), "{text}");
+    let rows: Vec<&str> = text.lines().skip_while(|l| !l.starts_with("equation")).take(3).collect();
+    let col = |l: &str| l.find("verdict").or_else(|| l.find("fails")).or_else(|| l.find("holds")).unwrap();
+    assert!(rows.len() == 3 && rows.iter().all(|r| col(r) == col(rows[0])), "{rows:?}");
+    let printed = text.lines().find(|l| l.starts_with("  printed:")).unwrap();
+    assert_eq!(printed, "  printed:   \\nabla_x T = \\partial_y T", "{text}");
+    // With a premise line for every equation, no such header.
+    let md = dir.join("p.md");
+    std::fs::write(&md, "<!-- derivcheck: premise = bulk -->\n\n$$\\nabla_x T = \\partial_x T \\tag{a}$$\n").unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_derivcheck")).args(["verify", md.to_str().unwrap()]).output().unwrap();
+    assert!(!String::from_utf8(out.stdout).unwrap().contains("premise:     no premise"));
+}
