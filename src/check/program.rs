@@ -178,7 +178,7 @@ impl Program {
                             },
                         );
                     }
-                    Some(Err(err)) => entry.broken = Some(err.located(&doc.text)),
+                    Some(Err(err)) => entry.broken = Some(doc.located(&err)),
                     None => {}
                 }
             }
@@ -307,9 +307,9 @@ fn text_entry(
             format!("`{}` is defined again: it is already defined by {}", doc.source(d.span), old.origin),
         ));
     }
-    let (line, col) = crate::read::line_col(&doc.text, d.span.start);
+    // Where the author wrote it: the file's own line and column (named when there are several).
     entry.key = format!("Eq. {}: {spelled}", e.id);
-    entry.origin = format!("Eq. {} (line {line}, column {col})", e.id);
+    entry.origin = format!("Eq. {} ({})", e.id, doc.map.where_is(d.span.start));
     Ok(entry)
 }
 

@@ -30,14 +30,8 @@ fn reading_prose(c: &Compiled, p: &Program) -> String {
     }
     // Every renaming the reader did, where.
     if !c.renamed.is_empty() {
-        let each: Vec<String> = c
-            .renamed
-            .iter()
-            .map(|(span, what)| {
-                let (l, col) = crate::read::line_col(&p.doc.text, span.start);
-                format!("{what} (line {l}, column {col})")
-            })
-            .collect();
+        let each: Vec<String> =
+            c.renamed.iter().map(|(span, what)| format!("{what} ({})", p.doc.map.where_is(span.start))).collect();
         parts.push(format!("Renamed: {}.", each.join("; ")));
     }
     if !c.definitions_used.is_empty() {

@@ -242,3 +242,28 @@ fn a_users_report_says_what_decides_it_and_keeps_its_columns() {
     let out = Command::new(env!("CARGO_BIN_EXE_derivcheck")).args(["verify", md.to_str().unwrap()]).output().unwrap();
     assert!(!String::from_utf8(out.stdout).unwrap().contains("premise:     no premise"));
 }
+
+/// A location in an `\input` file is that file's own line and column everywhere: the definition
+/// a use reads through names the file it is defined in, and an error in it names its line.
+#[test]
+fn a_location_in_an_input_file_is_that_files_own() {
+    let dir = std::env::temp_dir().join(format!("derivcheck-input-locations-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("parts")).unwrap();
+    std::fs::write(
+        dir.join("main.tex"),
+        "\\documentclass{article}\n\\begin{document}\n% first lines\n% of the main file\n\\input{parts/defs}\n\\begin{equation}\n\\phi = \\gamma \\tilde{v}\n\\end{equation}\n\\end{document}\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("parts/defs.tex"),
+        "\\begin{equation}\n\\phi \\equiv \\gamma \\tilde{v}\n\\end{equation}\n\\begin{equation}\n\\psi \\equiv \\Xi\n\\end{equation}\n",
+    )
+    .unwrap();
+    let main = dir.join("main.tex");
+    let out = Command::new(env!("CARGO_BIN_EXE_derivcheck")).args(["read", main.to_str().unwrap()]).output().unwrap();
+    let text = String::from_utf8(out.stdout).unwrap();
+    let defs = dir.join("parts/defs.tex");
+    let defs = defs.to_str().unwrap();
+    assert!(text.contains(&format!("defined by Eq. 1 ({defs}: line 2, column 1)")), "{text}");
+    assert!(text.contains(&format!("{defs}: line 5, column 13")), "{text}");
+}
