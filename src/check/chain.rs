@@ -26,7 +26,8 @@ fn sides(s: &Sample, p: &Program, lhs: &Expr, rhs: &Expr, pg: bool) -> Result<(V
     let value = Env::new(s, &p.defs, pg).at_order(order).eval(rhs)?;
     let zero_like = |e: &Expr, other: &Val| match (&e.kind, other) {
         (Kind::Num(x), Val::V(_)) if *x == 0.0 => Some(Val::V([Num::constant(0.0); 2])),
-        (Kind::Num(x), Val::T(t)) if *x == 0.0 => Some(Val::T(t.map(|_| Num::constant(0.0)))),
+        // Only 0 reaches here against a tensor: any other number is refused just below.
+        (Kind::Num(_), Val::T(t)) => Some(Val::T(t.map(|_| Num::constant(0.0)))),
         _ => None,
     };
     // A number other than 0 is no tensor with free indices: the equation is ill-formed.

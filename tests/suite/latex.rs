@@ -803,3 +803,34 @@ fn the_text_outside_displays_is_kept_as_written() {
     let body = d.equations[0].span;
     assert!(d.text[..body.start].contains("inline.") && d.text[body.end..].contains("More words"), "{}", d.text);
 }
+
+/// The smallest edit of a line keeps its common prefix and suffix, counted from where the
+/// line's text starts after its leading blanks: the edit lands on the changed letters only.
+#[test]
+fn the_smallest_edit_of_an_indented_line_lands_on_the_changed_letters() {
+    use derivcheck::read::splice::smallest;
+    let text = "x =   a + b \\\\ y";
+    let span = Span { start: 3, end: 12 }; // "   a + b " with three blanks before it
+    let (at, with) = smallest(text, span, "a + b", "a + c").unwrap();
+    assert_eq!((&text[at.start..at.end], with.as_str()), ("b", "c"));
+    let (at, with) = smallest(text, span, "a + b", "2a + b").unwrap();
+    assert_eq!((at.start, at.end, with.as_str()), (6, 6, "2"));
+    // Not the printed line: no edit.
+    assert!(smallest(text, span, "a + d", "a + c").is_none());
+}
+
+/// A document copied as written (Markdown, a LaTeX file with no macro and no \input) is
+/// verbatim: `read` names no place beside each equation; one read through a macro names it.
+#[test]
+fn a_document_copied_as_written_is_verbatim() {
+    let plain = tex(
+        "\\documentclass{article}\n\\begin{document}\n\\begin{equation}\n\\gamma = \\gamma\n\\end{equation}\n\\end{document}\n",
+    );
+    assert!(plain.map.is_verbatim());
+    let md = document::read("$$\\gamma = \\gamma$$\n", "a.md", false, &nt()).unwrap();
+    assert!(md.map.is_verbatim());
+    let with_macro = tex(
+        "\\documentclass{article}\n\\newcommand{\\g}{\\gamma}\n\\begin{document}\n\\begin{equation}\n\\g = \\gamma\n\\end{equation}\n\\end{document}\n",
+    );
+    assert!(!with_macro.map.is_verbatim());
+}

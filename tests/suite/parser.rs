@@ -694,3 +694,26 @@ fn numbers_are_written_back_exactly() {
         assert_eq!(format_num(x), want, "{x:?}");
     }
 }
+
+/// A particle index prints as itself, in the tree and in what `read` says it binds: σ*_a is
+/// particle a's, and a sum's ν_b the summed particle's (printed i).
+#[test]
+fn a_particle_index_prints_as_its_letter() {
+    let nt = Notation::base();
+    let doc =
+        derivcheck::read::document::read("$$\\sigma^*_a = \\sum_b \\nu_b W_{ab} \\tag{a}$$\n", "p.md", false, &nt)
+            .unwrap();
+    let p = Program::new(doc, nt);
+    let c = &p.equations[0];
+    let lhs = c.chains[0].lhs.as_ref().unwrap().expr.canonical();
+    let rhs = c.chains[0].steps[0].2.as_ref().unwrap().expr.canonical();
+    assert_eq!(lhs, "\\sigma^*_{a}");
+    assert!(rhs.contains("W_{a i}") && rhs.contains("\\nu_{i}"), "{rhs}");
+    assert!(
+        c.bindings.iter().any(|b| b.meaning == "field sigma_star at the position of particle a"),
+        "{:?}",
+        c.bindings
+    );
+    assert_eq!(derivcheck::read::expr::particle_letter(derivcheck::read::expr::particle_var('b')), Some('b'));
+    assert_eq!(derivcheck::read::expr::particle_letter(0), None);
+}

@@ -267,3 +267,18 @@ fn a_location_in_an_input_file_is_that_files_own() {
     assert!(text.contains(&format!("defined by Eq. 1 ({defs}: line 2, column 1)")), "{text}");
     assert!(text.contains(&format!("{defs}: line 5, column 13")), "{text}");
 }
+
+/// A bare 0 is the zero of the other side's shape, and only 0: ∇τ = 0 holds (τ does not vary
+/// in space), ∇τ = 1 does not (a number is no vector), nor ∂_μ τ = 1 (no covector).
+#[test]
+fn only_zero_is_the_zero_of_any_shape() {
+    let text = "$$\\nabla \\tau = 0 \\tag{z1}$$\n\n$$\\nabla \\tau = 1 \\tag{z2}$$\n\n$$\\partial_\\mu \\tau = 0 \\tag{z3}$$\n\n$$\\partial_\\mu x = 1 \\tag{z4}$$\n";
+    let nt = Notation::base();
+    let p = Program::new(document::read(text, "z.md", false, &nt).unwrap(), nt);
+    let r = verify_program(&p, &Samples::random(3, 4, 2), &fresh_samples(3, 4));
+    let v = |id: &str| r.equation(id).unwrap().verdict;
+    assert_eq!(v("z1"), Verdict::Holds);
+    assert_eq!(v("z2"), Verdict::Fails);
+    assert_eq!(v("z3"), Verdict::Fails);
+    assert_eq!(v("z4"), Verdict::NotCheckable);
+}
