@@ -8,16 +8,7 @@ use crate::error::FieldError;
 use crate::model::{EquationOfState, Scene};
 use std::sync::Arc;
 
-/// Particle i at the sample's τ: each quantity with its τ-derivative (particle quantities
-/// do not depend on the field point).
-#[derive(Clone, Copy, Debug)]
-pub struct ParticleVals {
-    pub nu: f64,
-    pub sigma: Num,
-    pub s_over_sigma: Num,
-    pub velocity: [Num; 2],
-    pub position: [Num; 2],
-}
+pub use super::second::ParticleVals;
 
 #[derive(Clone, Debug)]
 pub struct Sample {

@@ -8,8 +8,18 @@
 //! is C², so every part is exact (W''' jumps at q = 1, 2 and enters only the scales).
 
 use super::num::Num;
-use super::sample::ParticleVals;
 use crate::model::{EquationOfState, Scene};
+
+/// Particle i at a sample's τ: each quantity with its τ-derivatives (particle quantities do
+/// not depend on the field point). Made here, to second order, and by `sample` to first.
+#[derive(Clone, Copy, Debug)]
+pub struct ParticleVals {
+    pub nu: f64,
+    pub sigma: Num,
+    pub s_over_sigma: Num,
+    pub velocity: [Num; 2],
+    pub position: [Num; 2],
+}
 
 /// Δτ = τ − τ0 as a number of τ.
 fn elapsed(scene: &Scene, tau: f64) -> Num {

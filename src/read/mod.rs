@@ -1,26 +1,19 @@
-//! Reading: the printed LaTeX is the input. `document` finds the displays of a Markdown or
-//! LaTeX file and splits them into claims and steps; `lex` and `parse` turn one side of a
-//! step into an expression tree with source spans, bound by the `notation` file, which
-//! alone decides what each printed symbol means. Anything the notation does not decide is
-//! a `ReadError` with its column, never a guess.
+//! Reading: the printed LaTeX is the input. Two layers, each a folder:
+//! - `source`: the documents as files — Markdown and LaTeX displays, macros, `\input`, the
+//!   origin map from the text read back to the author's files, and splicing a correction
+//!   back; it splits a display into claims and steps.
+//! - `math`: one side of a step as mathematics — lexing, parsing into a tree with source
+//!   spans, binding each symbol through the notation (the base and its overlays), which alone
+//!   decides what a printed symbol means.
+//! `source` imports `math` (a display is lexed), never the reverse. Anything the notation
+//! does not decide is a `ReadError` with its column, never a guess.
 
-pub mod bind;
-pub mod define;
-pub mod document;
-pub mod expr;
-pub mod index;
-pub mod latex;
-pub mod lex;
-pub mod load;
-pub mod macros;
-pub mod manifest;
-pub mod notation;
-pub mod origin;
-pub mod parse;
-pub mod rules;
-pub mod splice;
-pub mod symbols;
-pub mod tree;
+pub mod math;
+pub mod source;
+
+// The layers' modules by their short names, as the rest of the crate and the tests name them.
+pub use math::{bind, define, expr, index, kinds, lex, load, notation, parse, rules, symbols, tree};
+pub use source::{claims, document, latex, macros, manifest, origin, splice};
 
 pub use document::{Claim, Document, Equation, Step};
 pub use expr::{Expr, Kind};

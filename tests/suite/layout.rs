@@ -61,3 +61,108 @@ fn the_rule_sees_what_it_looks_for() {
     assert_eq!(harness_lines("//! ```rust\n//! ```").len(), 1);
     assert!(harness_lines("//! ```text\n//! a\n//! ```\n/// ```text\n/// ```").is_empty());
 }
+
+/// The module path of each file of src (`read/math/parse.rs` → read::math::parse) and the
+/// short names `pub use sub::{a, b}` in a mod.rs gives its children's modules.
+fn modules(src: &Path) -> (Vec<(Vec<String>, String)>, Vec<(Vec<String>, Vec<String>)>) {
+    let mut files = Vec::new();
+    rust_files(src, &mut files);
+    let mut mods = Vec::new();
+    let mut aliases = Vec::new();
+    for f in files {
+        let rel = f.strip_prefix(src).unwrap().with_extension("");
+        let mut path: Vec<String> = rel.iter().map(|c| c.to_string_lossy().to_string()).collect();
+        if matches!(path.last().map(String::as_str), Some("mod" | "lib" | "main")) {
+            path.pop();
+        }
+        let text = std::fs::read_to_string(&f).unwrap();
+        for line in text.lines().map(str::trim) {
+            let Some(rest) = line.strip_prefix("pub use ") else { continue };
+            let Some((sub, names)) = rest.split_once("::{") else { continue };
+            if sub.contains("::") || sub == "crate" || sub == "super" {
+                continue;
+            }
+            for n in names.trim_end_matches("};").split(',').map(str::trim).filter(|n| !n.is_empty()) {
+                let short = [path.clone(), vec![n.to_string()]].concat();
+                aliases.push((short, [path.clone(), vec![sub.to_string(), n.to_string()]].concat()));
+            }
+        }
+        mods.push((path, text));
+    }
+    (mods, aliases)
+}
+
+/// Each file's imports of other files (`crate::a::b`, `super::x`, either with `::{…}`),
+/// resolved to the longest module path that is a file.
+fn imports(src: &Path) -> Vec<(String, Vec<String>)> {
+    let (mods, aliases) = modules(src);
+    let is_mod = |p: &[String]| mods.iter().any(|(m, _)| m == p);
+    let resolve = |mut p: Vec<String>| -> Option<Vec<String>> {
+        for (short, long) in &aliases {
+            if p.starts_with(short) {
+                p = [long.clone(), p[short.len()..].to_vec()].concat();
+            }
+        }
+        (1..=p.len()).rev().map(|n| p[..n].to_vec()).find(|q| is_mod(q))
+    };
+    let mut out = Vec::new();
+    for (m, text) in &mods {
+        let code: String = text.lines().map(|l| l.split("//").next().unwrap_or("")).collect::<Vec<_>>().join("\n");
+        let parent = m[..m.len().saturating_sub(1)].to_vec();
+        let mut deps = std::collections::BTreeSet::new();
+        for (prefix, base) in [("crate::", Vec::new()), ("super::", parent)] {
+            for (k, _) in code.match_indices(prefix) {
+                if prefix == "super::" && code[..k].ends_with(':') {
+                    continue;
+                }
+                let tail = &code[k + prefix.len()..];
+                let path: String = tail.chars().take_while(|c| c.is_alphanumeric() || *c == '_' || *c == ':').collect();
+                let path = path.trim_end_matches(':');
+                let head: Vec<String> =
+                    base.iter().cloned().chain(path.split("::").filter(|s| !s.is_empty()).map(String::from)).collect();
+                let group = tail[path.len()..].strip_prefix("::{").map(|g| g.split('}').next().unwrap_or(""));
+                let targets: Vec<Vec<String>> = match group {
+                    Some(g) => g
+                        .split(',')
+                        .map(|x| x.trim().split(' ').next().unwrap_or("").to_string())
+                        .filter(|x| !x.is_empty())
+                        .map(|x| [head.clone(), x.split("::").map(String::from).collect()].concat())
+                        .collect(),
+                    None => vec![head],
+                };
+                for t in targets {
+                    if let Some(r) = resolve(t).filter(|r| r != m) {
+                        deps.insert(r.join("::"));
+                    }
+                }
+            }
+        }
+        out.push((m.join("::"), deps.into_iter().collect()));
+    }
+    out
+}
+
+/// No file of src imports, through any chain, a file that imports it; and reading's layers
+/// point one way: `read::math` never imports `read::source`.
+#[test]
+fn src_has_no_import_circle_and_reading_s_layers_point_one_way() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let graph = imports(&src);
+    let deps = |m: &str| graph.iter().find(|(k, _)| k == m).map(|(_, d)| d.clone()).unwrap_or_default();
+    assert!(deps("read::source::latex").contains(&"read::source::claims".to_string()), "{graph:?}");
+    assert!(deps("read::math::parse").contains(&"read::math::notation".to_string()));
+    for (m, _) in &graph {
+        // Depth-first from m: reaching m again is a circle.
+        let mut stack = deps(m);
+        let mut seen = std::collections::BTreeSet::new();
+        while let Some(x) = stack.pop() {
+            assert!(&x != m, "{m} imports itself through a chain of imports");
+            if seen.insert(x.clone()) {
+                stack.extend(deps(&x));
+            }
+        }
+        if m.starts_with("read::math") {
+            assert!(!deps(m).iter().any(|d| d.starts_with("read::source")), "{m} imports the source layer");
+        }
+    }
+}

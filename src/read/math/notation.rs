@@ -5,6 +5,8 @@
 //! LaTeX definitions through the parser) is `load`'s.
 
 use serde::Deserialize;
+
+pub use super::kinds::{Function, IndexRange, TensorKind};
 use std::collections::BTreeMap;
 
 #[derive(Clone, Debug, Deserialize)]
@@ -82,15 +84,6 @@ pub struct IndexNotation {
     pub covariant: Vec<String>,
 }
 
-/// What an index of index notation on the fields ranges over, as the notation says.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum IndexRange {
-    Spacetime,
-    Spatial,
-    /// One coordinate's component (τ, x, y, η: 0–3).
-    Component(usize),
-}
-
 impl IndexNotation {
     /// The range of an index name, if the notation declares it.
     pub fn range(&self, name: &str) -> Option<IndexRange> {
@@ -159,40 +152,11 @@ pub struct TensorSymbol {
     pub definitions: Vec<String>,
 }
 
-/// The functions the model offers a notation to name: the menu is fixed (the kernel, the
-/// natural logarithm and the exponential).
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "lowercase")]
-pub enum Function {
-    /// The SPH kernel W of a separation's norm.
-    Kernel,
-    /// ln x, x > 0.
-    Ln,
-    /// e^x.
-    Exp,
-}
-
 /// The derivatives the model offers a notation to name: ∂T/∂s along the EOS.
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
 pub enum DerivativeKind {
     Eos,
-}
-
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "lowercase")]
-pub enum TensorKind {
-    /// g, in any index positions: g_{μν}, g^{μν}, δ mixed.
-    Metric,
-    /// u^μ, the sampled unit timelike 4-velocity.
-    Velocity,
-    /// Defined by its `definitions`.
-    Defined,
-    /// δ^μ_ν, the Kronecker delta (one index up, one down).
-    Kronecker,
-    /// Γ^λ_{μν}, the Christoffel symbols of the metric at the field point, computed from the
-    /// metric's derivatives (on the fields only: a sampled metric has no derivatives).
-    Christoffel,
 }
 
 /// How ∇ is read.

@@ -14,8 +14,8 @@
 //! with an operator where an argument should be. The macro is then poisoned (defined but
 //! unusable, with why), and a display that calls it is not checkable with that reason.
 
-use super::notation::Notation;
 use super::origin::{How, Loc, SourceMap};
+use crate::read::math::notation::Notation;
 use std::collections::{BTreeMap, VecDeque};
 
 /// A token: a control sequence, a character, a macro parameter, or text TeX skips (a
@@ -382,7 +382,7 @@ impl Macros {
     /// it is one: records it and returns the index after it.
     pub fn definition(&mut self, toks: &[Tok], i: usize) -> Result<Option<usize>, DefinitionError> {
         let K::Cs(cmd) = &toks[i].k else { return Ok(None) };
-        let at = Loc { file: toks[i].file, span: super::Span { start: toks[i].start, end: toks[i].end() } };
+        let at = Loc { file: toks[i].file, span: crate::read::Span { start: toks[i].start, end: toks[i].end() } };
         let err = |message: String| DefinitionError { at: toks[i].start, message };
         match cmd.as_str() {
             "newcommand" | "renewcommand" | "providecommand" => {
@@ -703,7 +703,7 @@ fn new_call(map: &mut SourceMap, first: &Tok, last: &Tok, name: &str, m: &Macro,
     };
     map.calls.push(super::origin::Call {
         name: format!("\\{name}"),
-        at: Loc { file: first.file, span: super::Span { start: first.start, end } },
+        at: Loc { file: first.file, span: crate::read::Span { start: first.start, end } },
         ctx: first.ctx,
         defined: m.defined,
         uses,

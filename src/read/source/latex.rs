@@ -28,12 +28,12 @@
 //! line of an equation keeps the number of its row (`Equation::line_numbers`), and its
 //! `\label` is kept beside the number.
 
-use super::document::{Document, DocumentError, Equation, split_claims};
-use super::lex::{Tok as LTok, lex};
+use super::claims::{Document, DocumentError, Equation, split_claims};
 use super::macros::{self, K, Macros, Tok, group, text_of, tokenize};
-use super::notation::Notation;
 use super::origin::{Include, SourceFile, SourceMap};
-use super::{ReadError, Span};
+use crate::read::math::lex::{Tok as LTok, lex};
+use crate::read::math::notation::Notation;
+use crate::read::{ReadError, Span};
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
@@ -776,7 +776,7 @@ impl DisplayRead {
             Ok(t) => t,
         };
         let in_row = |r: &RowRead, s: Span| r.span.start <= s.start && s.start < r.span.end;
-        let row_tokens: Vec<Vec<&super::lex::Token>> =
+        let row_tokens: Vec<Vec<&crate::read::math::lex::Token>> =
             self.rows.iter().map(|r| tokens.iter().filter(|t| in_row(r, t.span)).collect()).collect();
         // Chains: (first row, last row); a row that opens with `=`, `+` or `−` continues one.
         let mut chains: Vec<(usize, usize)> = Vec::new();
@@ -815,7 +815,7 @@ impl DisplayRead {
             .into_iter()
             .map(|g| {
                 let span = Span { start: self.rows[g.0].span.start, end: self.rows[g.1].span.end };
-                let toks: Vec<super::lex::Token> =
+                let toks: Vec<crate::read::math::lex::Token> =
                     tokens.iter().filter(|t| span.start <= t.span.start && t.span.start < span.end).cloned().collect();
                 self.equation(text, g, toks, None, id_row(g), whole)
             })
@@ -827,7 +827,7 @@ impl DisplayRead {
         &self,
         text: &str,
         (a, b): (usize, usize),
-        toks: Vec<super::lex::Token>,
+        toks: Vec<crate::read::math::lex::Token>,
         error: Option<ReadError>,
         id_row: Option<usize>,
         whole: bool,

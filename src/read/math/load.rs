@@ -8,7 +8,7 @@ use super::{Kind, parse};
 
 /// The base notation of the field (derivations/base.toml), shipped inside the binary: what
 /// every document is read through, and what an overlay (`extends = "base"`) adds to.
-pub const BASE: &str = include_str!("../../derivations/base.toml");
+pub const BASE: &str = include_str!("../../../derivations/base.toml");
 
 impl Notation {
     /// A notation file: a whole notation, or an overlay on the base (`extends = "base"`),

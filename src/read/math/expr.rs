@@ -2,7 +2,7 @@
 //! transparent (a bracket only groups); every node keeps the span of its printed text.
 
 use super::Span;
-pub use super::notation::{Function, IndexRange, TensorKind};
+pub use super::kinds::{Function, IndexRange, TensorKind};
 
 /// A quantity of particle i inside an SPH sum (docs/conventions.md, "The scene model").
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

@@ -7,7 +7,7 @@
 //! A Markdown document is one file copied as written: one run, and the same lines and
 //! columns as before the map existed.
 
-use super::{ReadError, Span, line_col};
+use crate::read::{ReadError, Span, line_col};
 
 #[derive(Clone, Debug)]
 pub struct SourceFile {

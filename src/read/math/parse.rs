@@ -12,7 +12,7 @@ use super::expr::{Expr, Kind};
 use super::lex::{Tok, Token};
 use super::notation::{Notation, Premise};
 use super::symbols::Symbols;
-use super::{ReadError, Span};
+use crate::read::{ReadError, Span};
 use std::collections::BTreeSet;
 
 pub use super::rules::RULES;

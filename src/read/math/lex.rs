@@ -1,7 +1,7 @@
 //! Tokens of the declared LaTeX subset, each with its byte span in the display's source,
 //! so that every error and every proposed edit points at a column of the printed text.
 
-use super::{ReadError, Span};
+use crate::read::{ReadError, Span};
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum Tok {

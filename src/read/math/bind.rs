@@ -9,7 +9,7 @@ use super::lex::Tok;
 use super::parse::{PENDING, Parser, Pres};
 use super::symbols::{Entry, SubPattern, split_indices};
 use super::tree::{is_thermo, literal_sub};
-use super::{ReadError, Span};
+use crate::read::{ReadError, Span};
 
 impl<'a> Parser<'a> {
     pub(super) fn symbol(&mut self) -> Result<Expr, ReadError> {

@@ -2,8 +2,8 @@
 //! files) back to the author's source through the origin map, and writing it so that it
 //! reads as it was meant (no letter joining a command).
 
-use super::Span;
 use super::origin::{How, SourceMap};
+use crate::read::Span;
 use std::collections::BTreeMap;
 
 /// The smallest replacement turning the printed line at `span` into `corrected`: the
