@@ -282,3 +282,20 @@ fn only_zero_is_the_zero_of_any_shape() {
     assert_eq!(v("z3"), Verdict::Fails);
     assert_eq!(v("z4"), Verdict::NotCheckable);
 }
+
+/// A defined tensor used with the wrong number of indices is refused saying how many it has,
+/// in LaTeX one can paste: `A^{\mu\nu}`, `C^{\mu}_{\nu}`.
+#[test]
+fn a_defined_tensor_with_too_few_indices_says_how_it_is_defined() {
+    let text = "$$A^{\\mu\\nu} \\equiv \\partial^\\mu T \\partial^\\nu T \\tag{a}$$\n\n$$A^\\mu = 0 \\tag{b}$$\n\n$$C^{\\mu}_{\\nu} \\equiv \\partial^\\mu T \\partial_\\nu T \\tag{c}$$\n\n$$C^\\mu = 0 \\tag{d}$$\n";
+    let nt = Notation::base();
+    let p = Program::new(document::read(text, "t.md", false, &nt).unwrap(), nt);
+    let r = verify_program(&p, &Samples::random(3, 4, 2), &fresh_samples(3, 4));
+    let reason = |id: &str| r.equation(id).unwrap().reason.clone().unwrap_or_default();
+    assert!(
+        reason("b").contains("`A^\\mu` has 1 index; it is defined with 2 indices: `A^{\\mu\\nu}`"),
+        "{}",
+        reason("b")
+    );
+    assert!(reason("d").contains("it is defined with 2 indices: `C^{\\mu}_{\\nu}`"), "{}", reason("d"));
+}

@@ -149,8 +149,8 @@ impl<'a> Parser<'a> {
                 return Err(ReadError::new(
                     pres.span,
                     format!(
-                        "`{text}` has {} indices; the notation declares `{}` with {ranks:?}",
-                        indices.len(),
+                        "`{text}` has {}; the notation declares `{}` with {ranks:?} indices",
+                        count_indices(indices.len()),
                         pres.key
                     ),
                 ));
@@ -440,7 +440,12 @@ impl<'a> Parser<'a> {
                 if ix.len() != entry.indices.len() {
                     return Err(ReadError::new(
                         pres.span,
-                        format!("`{text}` has {} indices; it is defined as `{}`", ix.len(), entry.spelled()),
+                        format!(
+                            "`{text}` has {}; it is defined with {}: `{}`",
+                            count_indices(ix.len()),
+                            count_indices(entry.indices.len()),
+                            entry.spelled()
+                        ),
                     ));
                 }
                 ix.iter()
@@ -582,4 +587,9 @@ impl<'a> Parser<'a> {
     pub(super) fn thermo(&self, e: &Expr) -> bool {
         is_thermo(e, self.nt, self.syms)
     }
+}
+
+/// "1 index", "2 indices".
+fn count_indices(n: usize) -> String {
+    if n == 1 { "1 index".into() } else { format!("{n} indices") }
 }

@@ -50,8 +50,14 @@ impl Entry {
             SubPattern::Literal(l) => s.push_str(&format!("_{l}")),
             SubPattern::Params(ps) => s.push_str(&format!("_{{{}}}", ps.iter().collect::<String>())),
         }
-        for i in &self.indices {
-            s.push_str(&i.script());
+        // As LaTeX writes it: a run of upper (lower) indices is one superscript (subscript).
+        let mut k = 0;
+        while k < self.indices.len() {
+            let up = self.indices[k].up;
+            let run = self.indices[k..].iter().take_while(|i| i.up == up).count();
+            let names: String = self.indices[k..k + run].iter().map(|i| i.name.as_str()).collect();
+            s.push_str(&format!("{}{{{names}}}", if up { "^" } else { "_" }));
+            k += run;
         }
         if let Some(p) = self.power {
             s.push_str(&format!("^{}", super::expr::format_num(p)));
