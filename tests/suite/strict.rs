@@ -299,3 +299,16 @@ fn a_defined_tensor_with_too_few_indices_says_how_it_is_defined() {
     );
     assert!(reason("d").contains("it is defined with 2 indices: `C^{\\mu}_{\\nu}`"), "{}", reason("d"));
 }
+
+/// A number where an index stands: `\partial_2 T` is no index, `\partial^2 T` a power of an
+/// operator; each refused saying which.
+#[test]
+fn a_number_as_an_index_is_refused_saying_which() {
+    let text = "$$\\partial_2 T = 0 \\tag{a}$$\n\n$$\\partial^2 T = 0 \\tag{b}$$\n";
+    let nt = Notation::base();
+    let p = Program::new(document::read(text, "n.md", false, &nt).unwrap(), nt);
+    let r = verify_program(&p, &Samples::random(3, 4, 2), &fresh_samples(3, 4));
+    let reason = |id: &str| r.equation(id).unwrap().reason.clone().unwrap_or_default();
+    assert!(reason("a").contains("line 1, column 12: a number is no index here"), "{}", reason("a"));
+    assert!(reason("b").contains("a power of an operator"), "{}", reason("b"));
+}
