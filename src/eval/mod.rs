@@ -37,6 +37,14 @@ pub enum EvalError {
 }
 
 impl EvalError {
+    /// The error placed at `span` (where the value that raised it was printed).
+    pub fn at(self, span: Span) -> EvalError {
+        match self {
+            EvalError::Shape { message, .. } => EvalError::Shape { span, message },
+            EvalError::Unsupported { message, .. } => EvalError::Unsupported { span, message },
+            undefined => undefined,
+        }
+    }
     pub fn message(&self) -> &str {
         match self {
             EvalError::Shape { message, .. }
@@ -286,21 +294,7 @@ impl<'a> Env<'a> {
                     let v = if *neg { v.neg() } else { v };
                     acc = Some(match acc {
                         None => v,
-                        // Terms of index notation with other free indices break its rules
-                        // (refused); a scalar added to a 2-vector is a wrong formula (its shape).
-                        Some(Val::T(a)) if matches!(&v, Val::T(_) | Val::S(_)) => {
-                            let b = match v {
-                                Val::T(b) => b,
-                                Val::S(n) => index::Indexed::scalar(n),
-                                Val::V(_) => unreachable!("matched above"),
-                            };
-                            a.plus(&b, false, t.span)?.into()
-                        }
-                        Some(Val::S(a)) if matches!(&v, Val::T(_)) => {
-                            let Val::T(b) = v else { unreachable!("matched above") };
-                            index::Indexed::scalar(a).plus(&b, false, t.span)?.into()
-                        }
-                        Some(a) => a.add(&v).map_err(|m| shape(t.span, m))?,
+                        Some(a) => a.add(&v).map_err(|e| e.at(t.span))?,
                     });
                 }
                 acc.expect("a sum has a term")
@@ -408,7 +402,7 @@ impl<'a> Env<'a> {
                     let v = v?;
                     acc = Some(match acc {
                         None => v,
-                        Some(a) => a.add(&v).map_err(|m| shape(body.span, m))?,
+                        Some(a) => a.add(&v).map_err(|e| e.at(body.span))?,
                     });
                 }
                 match acc {
@@ -519,7 +513,7 @@ impl<'a> Env<'a> {
                     v => {
                         let mut acc = v.clone();
                         for _ in 1..comps.len() {
-                            acc = acc.add(&v).map_err(|m| shape(e.span, m))?;
+                            acc = acc.add(&v).map_err(|err| err.at(e.span))?;
                         }
                         acc
                     }

@@ -297,14 +297,21 @@ impl Val {
             Val::T(t) => Val::T(t.negated()),
         }
     }
-    pub fn add(&self, o: &Val) -> Result<Val, String> {
+    /// The sum of two values. In index notation a scalar is a tensor with no index, and terms
+    /// whose free indices differ break its rules (`Unsupported`: refused); a scalar added to a
+    /// 2-vector is a wrong formula (`Shape`). The error's span is the caller's (`EvalError::at`).
+    pub fn add(&self, o: &Val) -> Result<Val, super::EvalError> {
+        let span = Default::default();
         match (self, o) {
             (Val::S(a), Val::S(b)) => Ok(Val::S(a.add(b))),
             (Val::V(a), Val::V(b)) => Ok(Val::V([a[0].add(&b[0]), a[1].add(&b[1])])),
-            (Val::T(a), Val::T(b)) => {
-                a.plus(b, false, Default::default()).map(Val::from).map_err(|e| e.message().to_string())
-            }
-            _ => Err(format!("a {} added to a {}", o.described(), self.described())),
+            (Val::T(a), Val::T(b)) => a.plus(b, false, span).map(Val::from),
+            (Val::T(a), Val::S(b)) => a.plus(&FieldTensor::scalar(*b), false, span).map(Val::from),
+            (Val::S(a), Val::T(b)) => FieldTensor::scalar(*a).plus(b, false, span).map(Val::from),
+            _ => Err(super::EvalError::Shape {
+                span,
+                message: format!("a {} added to a {}", o.described(), self.described()),
+            }),
         }
     }
     /// The product of two values; tensors are contracted by their indices.

@@ -109,9 +109,7 @@ impl Parser<'_> {
                         Some(Tok::LBrack | Tok::RBrack) => {
                             "antisymmetrization over indices, [\\mu\\nu], is not read: write its terms out, \\frac{1}{2}(\\partial_\\mu V_\\nu - \\partial_\\nu V_\\mu)"
                         }
-                        Some(Tok::Comma) => {
-                            "the comma notation for a derivative, X_{,\\mu}, is not read: write \\partial_\\mu X"
-                        }
+                        Some(Tok::Comma) => super::parse::COMMA_DERIVATIVE,
                         Some(Tok::Num(_)) if !up => "a number is no index here",
                         Some(Tok::Num(_)) => {
                             "a power of an operator (\\partial^2) is not read: write \\partial_\\mu \\partial^\\mu X (or \\Box X), or \\nabla^2 X for the Laplacian in the plane"

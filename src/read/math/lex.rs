@@ -116,19 +116,19 @@ pub fn lex(src: &str, base: usize) -> Result<Vec<Token>, ReadError> {
                 }
                 // Words in a display: kept as one token, for the display's grammar to place.
                 let words = ["text", "textrm", "textnormal", "operatorname", "mathrm"].contains(&name.as_str());
-                if words && src[end..].starts_with('{') {
-                    let close = src[end..].find('}').map(|k| end + k);
-                    let inner = close.map(|c| &src[end + 1..c]);
-                    let one_letter = inner.is_some_and(|w| w.trim().chars().count() == 1);
-                    if let (Some(c), Some(w), false) = (close, inner, name == "mathrm" && one_letter) {
-                        if name != "mathrm" || w.chars().all(|ch| ch.is_ascii_alphabetic()) {
-                            out.push(Token {
-                                tok: Tok::Text(w.to_string()),
-                                span: Span { start: base + i, end: base + c + 1 },
-                            });
-                            i = c + 1;
-                            continue;
-                        }
+                let close = if words && src[end..].starts_with('{') { src[end..].find('}') } else { None };
+                if let Some(c) = close.map(|k| end + k) {
+                    let w = &src[end + 1..c];
+                    // `\mathrm` is a word only of two letters or more (`\mathrm{d}` is the d of a derivative).
+                    let word = name != "mathrm"
+                        || (w.trim().chars().count() != 1 && w.chars().all(|ch| ch.is_ascii_alphabetic()));
+                    if word {
+                        out.push(Token {
+                            tok: Tok::Text(w.to_string()),
+                            span: Span { start: base + i, end: base + c + 1 },
+                        });
+                        i = c + 1;
+                        continue;
                     }
                 }
                 let span = Span { start: base + i, end: base + end };

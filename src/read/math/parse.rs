@@ -108,6 +108,10 @@ pub struct Context<'a> {
 
 pub(super) static NO_SYMBOLS: Symbols = Symbols { entries: Vec::new() };
 
+/// `X_{,\mu}`, refused wherever it stands (a subscript's text, an index list).
+pub(super) const COMMA_DERIVATIVE: &str =
+    "the comma notation for a derivative, X_{,\\mu}, is not read in this notation: write \\partial_\\mu X";
+
 /// Sum variables at or above this are positions waiting for their kernel (see `kernel`).
 pub(super) const PENDING: usize = 1 << 40;
 
@@ -523,11 +527,7 @@ impl<'a> Parser<'a> {
                     depth == 0
                 });
                 if let Some(close) = close.map(|k| self.pos + k) {
-                    let name = self.toks.get(self.pos + 1).map(|t| match &t.tok {
-                        Tok::Letter(c) => c.to_string(),
-                        Tok::Cmd(c) => format!("\\{c}"),
-                        _ => String::new(),
-                    });
+                    let name = self.toks.get(self.pos + 1).map(|t| describe(&t.tok));
                     let after = matches!(self.toks.get(close + 1).map(|t| &t.tok), Some(Tok::Under | Tok::Caret));
                     if after && name.is_some_and(|n| self.nt.tensors.contains_key(&n)) {
                         self.bump();
@@ -749,10 +749,7 @@ impl<'a> Parser<'a> {
                 }
                 let span = open.join(Span { start: open.start, end: self.prev_end() });
                 if text.starts_with(',') {
-                    return Err(ReadError::new(
-                        span,
-                        "the comma notation for a derivative, X_{,\\mu}, is not read in this notation: write \\partial_\\mu X",
-                    ));
+                    return Err(ReadError::new(span, COMMA_DERIVATIVE));
                 }
                 self.reading.subscripts.push((text.clone(), span));
                 Ok((text, span))
@@ -1094,11 +1091,7 @@ impl<'a> Parser<'a> {
             self.bump();
         }
         let at = self.here();
-        let name = match self.peek() {
-            Some(Tok::Letter(c)) => c.to_string(),
-            Some(Tok::Cmd(c)) => format!("\\{c}"),
-            _ => String::new(),
-        };
+        let name = self.peek().map(describe).unwrap_or_default();
         let metric = self.nt.tensors.get(&name).is_some_and(|t| t.kind == super::notation::TensorKind::Metric);
         if !metric {
             return Err(ReadError::new(at, "`\\det` is read of the metric only: \\det g"));
