@@ -312,3 +312,52 @@ fn a_number_as_an_index_is_refused_saying_which() {
     assert!(reason("a").contains("line 1, column 12: a number is no index here"), "{}", reason("a"));
     assert!(reason("b").contains("a power of an operator"), "{}", reason("b"));
 }
+
+/// What the fresh-eyes reading found unclear, said plainly: a superscript index on a symbol
+/// nothing declares (not "unbound `\mu`"), a sum that leaves a particle out, and the kernel of
+/// a vector (read by its length, and `read` says so, with the same value as with bars).
+#[test]
+fn an_undeclared_tensor_an_exclusion_and_a_vector_kernel_are_said_plainly() {
+    let text = concat!(
+        "$$A^\\mu = \\partial^\\mu T \\tag{a}$$\n\n",
+        "$$A^2 = T \\tag{a2}$$\n\n",
+        "$$B^\\mu \\equiv \\partial^\\mu T$$\n\n",
+        "$$B^\\mu = \\partial^\\mu T \\tag{b}$$\n\n",
+        "$$\\sum_{b \\neq a} \\nu_b = \\sigma^* \\tag{c}$$\n\n",
+        "$$\\sum_{b\\ne a} \\nu_b = \\sigma^* \\tag{c2}$$\n\n",
+        "$$\\sigma^* = \\sum_b \\nu_b W(\\mathbf{r}-\\mathbf{r}_b) \\tag{w}$$\n\n",
+        "$$\\sum_b \\nu_b W(\\mathbf{r}-\\mathbf{r}_b) = \\sum_b \\nu_b W(|\\mathbf{r}-\\mathbf{r}_b|) \\tag{w2}$$\n\n",
+        "$$\\sigma^* = 2 \\sum_b \\nu_b W(\\mathbf{r}-\\mathbf{r}_b) \\tag{w3}$$\n",
+    );
+    let nt = Notation::base();
+    let p = Program::new(document::read(text, "u.md", false, &nt).unwrap(), nt);
+    let r = verify_program(&p, &Samples::random(3, 4, 2), &fresh_samples(3, 4));
+    let reason = |id: &str| {
+        let e = r.equation(id).unwrap();
+        assert_eq!(e.verdict, Verdict::NotCheckable, "{id}");
+        e.reason.clone().unwrap_or_default()
+    };
+    let a = reason("a");
+    assert!(a.contains("line 1, column 3: `A` is not declared, and its superscript is an index"), "{a}");
+    assert!(a.contains("`A^{\\mu} \\equiv …`") && !a.contains("unbound"), "{a}");
+    // A power of an undeclared symbol is still an unbound symbol, not a tensor.
+    let a2 = reason("a2");
+    assert!(a2.contains("unbound symbol `A^2`: the notation does not declare `A`"), "{a2}");
+    assert_eq!(r.equation("b").unwrap().verdict, Verdict::Holds);
+    let c = reason("c");
+    assert!(c.contains("line 9, column 3: `\\sum_{b \\neq a}`: a sum that leaves a particle out"), "{c}");
+    assert!(c.contains("subtract its b = a term"), "{c}");
+    assert!(reason("c2").contains("`\\sum_{b\\ne a}`: a sum that leaves a particle out"), "{}", reason("c2"));
+    for id in ["w", "w2"] {
+        assert_eq!(r.equation(id).unwrap().verdict, Verdict::Holds, "{id}");
+    }
+    assert_eq!(r.equation("w3").unwrap().verdict, Verdict::Fails);
+    let w = p.equations.iter().find(|e| e.id == "w").unwrap();
+    assert!(
+        w.bindings.iter().any(|b| b.meaning.contains("W(d) is W(|d|) (the kernel is isotropic)")),
+        "{:?}",
+        w.bindings
+    );
+    let w2 = p.equations.iter().find(|e| e.id == "w2").unwrap();
+    assert!(w2.bindings.iter().any(|b| b.meaning == "the SPH kernel W"), "{:?}", w2.bindings);
+}

@@ -138,6 +138,20 @@ impl<'a> Parser<'a> {
         self.scopes.iter().rev().find(|(n, _)| n == name).map(|(_, v)| *v)
     }
 
+    /// Whether the notation or the document gives `key` any meaning (the symbols
+    /// `bind_symbol` reads).
+    pub(super) fn declares(&self, key: &str) -> bool {
+        key.starts_with("\\dot{")
+            || self.nt.coordinate(key).is_some()
+            || self.nt.eos.kinds.values().any(|k| k.constants.contains_key(key))
+            || self.nt.fields.contains_key(key)
+            || self.nt.particles.contains_key(key)
+            || self.nt.definitions.by_equation.contains_key(key)
+            || self.nt.functions.contains_key(key)
+            || self.nt.tensors.contains_key(key)
+            || self.syms.with_base(key).next().is_some()
+    }
+
     /// The bound symbol, and whether its power was read with it (a symbol defined with a
     /// power, c_s^2).
     pub(super) fn bind_symbol(&mut self, pres: &Pres) -> Result<(Expr, bool), ReadError> {
@@ -273,7 +287,13 @@ impl<'a> Parser<'a> {
             };
             self.kernel(&mut arg);
             let span = pres.span.join(arg.span);
-            self.bind(pres.span, "the SPH kernel W".into());
+            // W(r − r_b) without bars: the kernel is isotropic, a function of the distance.
+            let of = if matches!(arg.kind, Kind::Abs(_)) {
+                "the SPH kernel W"
+            } else {
+                "the SPH kernel W, of its argument's length: W(d) is W(|d|) (the kernel is isotropic)"
+            };
+            self.bind(pres.span, of.into());
             return Ok((Expr::new(Kind::Kernel(Box::new(arg)), span), false));
         }
         Err(ReadError::new(pres.span, format!("unbound symbol `{text}`: the notation does not declare `{}`", pres.key)))

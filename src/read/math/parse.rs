@@ -799,6 +799,15 @@ impl<'a> Parser<'a> {
                     let at = self.toks[self.pos].span;
                     return Err(ReadError::new(at, self.field_takes_no_index(&key, &f.field, &name)));
                 }
+                // A^μ of an A nothing declares: say what a tensor needs, not that μ is unbound.
+                if !self.declares(&key) && self.index_scripts_ahead(true) {
+                    return Err(ReadError::new(
+                        start.join(self.toks[self.pos].span),
+                        format!(
+                            "`{key}` is not declared, and its superscript is an index: a tensor is one the notation declares or one the document defines before its use (`{key}^{{\\mu}} \\equiv …`)"
+                        ),
+                    ));
+                }
                 let caret = self.bump().span;
                 let star = matches!(self.peek(), Some(Tok::Letter('*')))
                     || (self.is(&Tok::LBrace)
@@ -944,6 +953,16 @@ impl<'a> Parser<'a> {
         }
         self.bump();
         let (index_text, index_span) = self.index()?;
+        // `\sum_{b \neq a}`: a sum with an exclusion, which no scene's sum is.
+        if let Some((b, a)) = index_text.split_once("\\neq").or_else(|| index_text.split_once("\\ne")) {
+            return Err(ReadError::new(
+                start.join(index_span),
+                format!(
+                    "`{}`: a sum that leaves a particle out is not read: write the sum over every {b} and subtract its {b} = {a} term (\\sum_{b} X_{b} - X_{a})",
+                    self.text(start.join(index_span))
+                ),
+            ));
+        }
         // `\alpha=1` as lower limit: the index and its lower limit.
         let (name, lower) = match index_text.split_once('=') {
             Some((n, lo)) => (n.to_string(), Some(lo.to_string())),
@@ -1006,7 +1025,8 @@ impl<'a> Parser<'a> {
             return Err(ReadError::new(
                 index_span,
                 format!(
-                    "`\\sum_{name}`: `{name}` is neither a particle index ({}) nor an index of index notation in this notation",
+                    "`{}`: `{name}` is neither a particle index ({}) nor an index of index notation in this notation",
+                    self.text(start.join(index_span)),
                     self.nt
                         .indices
                         .particle
