@@ -87,6 +87,8 @@ pub struct Probe {
     /// Changes that left the tree unchanged where the token was read by a lenient reading:
     /// how many, by the notation key that enables the reading.
     pub lenient: BTreeMap<&'static str, usize>,
+    /// Changes made in a macro's body (LaTeX only).
+    pub in_bodies: usize,
 }
 
 /// Change each script token of each display of `path` in turn to `per_token` other names
@@ -126,6 +128,123 @@ pub fn probe(path: &str, nt: &Notation, per_token: usize) -> Probe {
         }
     }
     out
+}
+
+/// The same probe on a LaTeX paper, where spans index the text its macros and `\input`s
+/// make: each script token the author wrote (not one a macro's body supplies) is changed in
+/// the file it was written in, in a copy of the paper's folder, and the paper read again.
+pub fn probe_tex(path: &str, nt: &Notation, per_token: usize) -> Probe {
+    let doc = document::load(std::path::Path::new(path), nt).unwrap();
+    let p = Program::new(doc.clone(), nt.clone());
+    let before: Vec<String> = p.equations.iter().map(tree).collect();
+    let root = std::path::Path::new(path).parent().unwrap();
+    let copy = std::env::temp_dir().join(format!("derivcheck-probe-{}-{}", std::process::id(), before.len()));
+    let files: Vec<(std::path::PathBuf, String)> = doc
+        .map
+        .files
+        .iter()
+        .map(|f| {
+            let rel = f.path.as_ref().unwrap().strip_prefix(root).unwrap().to_path_buf();
+            let at = copy.join(&rel);
+            std::fs::create_dir_all(at.parent().unwrap()).unwrap();
+            std::fs::write(&at, &f.text).unwrap();
+            (at, f.text.clone())
+        })
+        .collect();
+    let top = copy.join(std::path::Path::new(path).file_name().unwrap());
+    let mut out = Probe::default();
+    for (k, c) in p.equations.iter().enumerate() {
+        for (n, (s, e)) in script_tokens(&doc.text, (c.span.start, c.span.end)).into_iter().enumerate() {
+            let old = &doc.text[s..e];
+            // Where the token was written: the author's text (a macro's argument included),
+            // or the body of the macro that supplies it (a change there changes every call).
+            let in_body = doc.map.place(s, false).unwrap().in_body.is_some();
+            let (at_file, at) = match doc.map.place(s, false).unwrap() {
+                pl if !in_body => (pl.file, pl.offset),
+                _ => doc.map.copied_from(s).map(|(f, o, _)| (f, o)).unwrap(),
+            };
+            let (file, text) = &files[at_file];
+            assert_eq!(text.get(at..at + old.len()), Some(old), "{path}: where `{old}` was written");
+            let place = Place { offset: at };
+            let names: Vec<String> = if old.len() == 1 {
+                LATIN.iter().filter(|l| **l != old).map(|l| l.to_string()).collect()
+            } else {
+                GREEK.iter().map(|g| format!("\\{g}")).filter(|g| g != old).collect()
+            };
+            for new in names.iter().cycle().skip(n % names.len()).take(per_token.min(names.len())) {
+                let changed = format!("{}{}{}", &text[..place.offset], new, &text[place.offset + old.len()..]);
+                std::fs::write(file, &changed).unwrap();
+                out.probed += 1;
+                out.in_bodies += usize::from(in_body);
+                let now = document::load(&top, nt).ok().map(|d| {
+                    let q = Program::new(d, nt.clone());
+                    q.equations.iter().map(|c| (tree(c), c.lenient.clone())).collect::<Vec<_>>()
+                });
+                std::fs::write(file, text).unwrap();
+                let Some((now, lenient_now)) = now.as_ref().and_then(|t| t.get(k)) else { continue };
+                if *now != before[k] || now.contains("refused") {
+                    continue;
+                }
+                if !c.lenient.is_empty() || !lenient_now.is_empty() {
+                    *out.lenient.entry("(a lenient reading)").or_default() += 1;
+                } else {
+                    out.unexplained.push(format!("{path} ({}): `{old}` → `{new}` at byte {}", c.id, place.offset));
+                }
+            }
+        }
+    }
+    std::fs::remove_dir_all(&copy).unwrap();
+    out
+}
+
+struct Place {
+    offset: usize,
+}
+
+/// The LaTeX test papers, one in index notation with macros and an `\input`: as for Markdown.
+#[test]
+fn every_changed_token_of_every_test_paper_changes_its_tree_or_is_refused() {
+    let base = Notation::base();
+    let (mut total, mut in_bodies) = (0, 0);
+    for path in [
+        "tests/documents/paper/main.tex",
+        "tests/documents/steps.tex",
+        "tests/documents/numbering.tex",
+        "tests/documents/multi/main.tex",
+    ] {
+        let p = probe_tex(path, &base, 9);
+        assert!(p.lenient.is_empty(), "{path}: the base has no lenient reading, yet {:?}", p.lenient);
+        assert!(
+            p.unexplained.is_empty(),
+            "{} of {} single-token changes of {path} left the tree unchanged:\n{}",
+            p.unexplained.len(),
+            p.probed,
+            p.unexplained.join("\n")
+        );
+        total += p.probed;
+        in_bodies += p.in_bodies;
+    }
+    // Every script token of the papers, 9 names each (284 changes when this was written, 16
+    // of them in a macro's body).
+    assert!(total > 250 && in_bodies > 10, "{total} changes probed, {in_bodies} in macro bodies");
+}
+
+/// The LaTeX probe sees an unread token: through the excerpt's overlay, W(|r − r_j|) under a
+/// sum over i reads its j as i, so a changed j leaves the tree as it was.
+#[test]
+fn the_latex_probe_sees_a_token_its_reading_absorbs() {
+    let dir = std::env::temp_dir().join(format!("derivcheck-probe-sees-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let tex = dir.join("p.tex");
+    std::fs::write(
+        &tex,
+        "\\documentclass{article}\n\\begin{document}\n\\begin{equation}\n\\sigma^* = \\sum_i \\nu_i W(|\\mathbf{r} - \\mathbf{r}_j|)\n\\end{equation}\n\\end{document}\n",
+    )
+    .unwrap();
+    let p = probe_tex(tex.to_str().unwrap(), &crate::common::notation(), 9);
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert!(p.unexplained.is_empty(), "{:?}", p.unexplained);
+    assert!(p.lenient.values().sum::<usize>() > 0, "no change left the tree unchanged");
 }
 
 /// The test documents (not the excerpt's): read through the base, no change goes unread, and

@@ -361,3 +361,21 @@ fn an_undeclared_tensor_an_exclusion_and_a_vector_kernel_are_said_plainly() {
     let w2 = p.equations.iter().find(|e| e.id == "w2").unwrap();
     assert!(w2.bindings.iter().any(|b| b.meaning == "the SPH kernel W"), "{:?}", w2.bindings);
 }
+
+/// tests/documents/paper: index notation in LaTeX, through macros with arguments, a macro whose
+/// body carries indices, and an `\input`, read through the base: the verdicts index.md's
+/// counterparts have, the planted errors failing at their line.
+#[test]
+fn a_latex_paper_in_index_notation_gets_its_verdicts_through_its_macros() {
+    let nt = Notation::base();
+    let doc = document::load(Path::new("tests/documents/paper/main.tex"), &nt).unwrap();
+    let p = Program::new(doc, nt);
+    let r = verify_program(&p, &Samples::random(5, 8, 3), &fresh_samples(5, 8));
+    let v = |label: &str| r.equations.iter().find(|e| e.label.as_deref() == Some(label)).unwrap().verdict;
+    for label in ["eq:g1", "eq:g2", "eq:g9", "eq:n2", "eq:box", "eq:f4"] {
+        assert_eq!(v(label), Verdict::Holds, "{label}");
+    }
+    for label in ["eq:g3", "eq:box2"] {
+        assert_eq!(v(label), Verdict::Fails, "{label}");
+    }
+}
