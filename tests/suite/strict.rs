@@ -379,3 +379,31 @@ fn a_latex_paper_in_index_notation_gets_its_verdicts_through_its_macros() {
         assert_eq!(v(label), Verdict::Fails, "{label}");
     }
 }
+
+/// `\det` of the metric with its lower indices is the determinant; with upper ones it would be
+/// its inverse (1/g) and is refused. ∇_i under a sum over the spatial i is a coordinate sum of
+/// its components.
+#[test]
+fn the_determinant_takes_lower_indices_and_nabla_no_summed_index() {
+    let text = concat!(
+        "$$\\det g_{\\mu\\nu} = -\\tau^2 \\tag{d1}$$\n\n",
+        "$$\\det(g_{\\mu\\nu}) = -\\tau^2 \\tag{d2}$$\n\n",
+        "$$\\det g^{\\mu\\nu} = -\\tau^2 \\tag{d3}$$\n\n",
+        "$$\\det g_{\\mu} = -\\tau^2 \\tag{d4}$$\n\n",
+        "$$\\sum_i \\nabla_i T = \\partial_x T + \\partial_y T \\tag{s1}$$\n\n",
+        "$$\\sum_i \\nabla_i T = \\partial_x T \\tag{s3}$$\n\n",
+        "$$\\nabla_i T = \\partial_i T \\tag{s2}$$\n",
+    );
+    let nt = Notation::base();
+    let p = Program::new(document::read(text, "d.md", false, &nt).unwrap(), nt);
+    let r = verify_program(&p, &Samples::random(3, 4, 2), &fresh_samples(3, 4));
+    let e = |id: &str| r.equation(id).unwrap();
+    for id in ["d1", "d2", "s1", "s2"] {
+        assert_eq!(e(id).verdict, Verdict::Holds, "{id}: {:?}", e(id).reason);
+    }
+    for id in ["d3", "d4"] {
+        let why = e(id).reason.clone().unwrap_or_default();
+        assert!(why.contains("`\\det` of the metric: \\det g or \\det g_{\\mu\\nu}"), "{id}: {why}");
+    }
+    assert_eq!(e("s3").verdict, Verdict::Fails);
+}

@@ -1247,12 +1247,6 @@ impl<'a> Parser<'a> {
                 ));
             }
         };
-        if range == IndexRange::Spatial && self.lookup_var(sub).is_some() {
-            return Err(ReadError::new(
-                span,
-                format!("`{sub}` is both a spatial index and the index of a sum around it: rename one"),
-            ));
-        }
         if self.at_terminator() || self.is_cmd("cdot") {
             return Err(ReadError::new(start, "`\\nabla` with nothing to act on"));
         }
