@@ -65,9 +65,9 @@ pub fn residual_at(s: &Sample, p: &Program, lhs: &Expr, rhs: &Expr, pg: bool) ->
             return Err(EvalError::Unsupported {
                 span: rhs.span,
                 message: format!(
-                    "ill-formed index notation: the sides' free indices differ: {{{}}} against {{{}}}",
-                    b.join(" "),
-                    a.join(" ")
+                    "ill-formed index notation: the sides' free indices differ: {{{}}} on the left, {{{}}} on the right",
+                    a.join(" "),
+                    b.join(" ")
                 ),
             });
         }
@@ -92,10 +92,7 @@ fn located(e: EvalError, p: &Program, lhs: &Expr, rhs: &Expr) -> EvalError {
                 .iter()
                 .any(|side| side.start <= at.start && at.end <= side.end && side.end <= p.doc.text.len())
     };
-    let place = |at: crate::read::Span| {
-        let (_, line, col) = p.doc.map.line_col(at.start);
-        format!(" (line {line}, column {col})")
-    };
+    let place = |at: crate::read::Span| format!(" ({})", p.doc.map.where_is(at.start));
     match e {
         EvalError::Shape { span, message } if printed(span) => {
             EvalError::Shape { span, message: message + &place(span) }
@@ -163,9 +160,8 @@ pub fn check(
         if !needs_correction(l, o) {
             continue;
         }
-        for edits in search(l, p, samples).into_iter().take(4) {
-            r.corrections.push(correction(l, p, c, &edits, fresh));
-        }
+        let readable = search(l, p, samples).into_iter().filter_map(|edits| correction(l, p, c, &edits, fresh));
+        r.corrections.extend(readable.take(4));
     }
     // A side claim shares its step's line number: the failing one of them.
     let entering = lines.iter().zip(&outcomes).find(|(l, o)| Some(l.index) == r.enters && !o.holds());
@@ -306,25 +302,25 @@ fn has_indices(e: &Expr) -> bool {
 
 /// The correction as printed text, re-read through the notation and re-checked on fresh
 /// samples (so what is proposed is what was checked).
-fn correction(l: &Line, p: &Program, c: &Compiled, set: &[Edit], fresh: &[&SphSample]) -> Correction {
+fn correction(l: &Line, p: &Program, c: &Compiled, set: &[Edit], fresh: &[&SphSample]) -> Option<Correction> {
     let text = &p.doc.text;
     let latex = edits::splice(l.rhs, l.span, text, set);
     let pg = set.contains(&Edit::ParticleGradient);
-    let reread = reread(&latex, p, c);
-    let edited = edits::apply(l.rhs, set).0;
-    let checked = reread.as_ref().unwrap_or(&edited);
-    let holds_fresh = holds_on(fresh, p, l.lhs, checked, pg);
-    Correction {
+    // What is proposed must read: an edit of a tree that has no printed form (one operator of
+    // the two `\Box` stands for) is not a correction anyone could write down.
+    let checked = reread(&latex, p, c)?;
+    let holds_fresh = holds_on(fresh, p, l.lhs, &checked, pg);
+    Some(Correction {
         line: l.index,
         edits: set.iter().map(|e| edits::describe(l.rhs, text, e)).collect(),
         printed: text[l.span.start..l.span.end].trim().to_string(),
         latex: latex.trim().to_string()
             + if pg { r" \quad (\nabla \equiv \partial/\partial \mathbf{r}_i)" } else { "" },
         holds_on_fresh_samples: holds_fresh,
-        reread: reread.is_some(),
+        reread: true,
         reading: None,
         preferred: true,
-    }
+    })
 }
 
 /// The corrected text read again with the notation, in the line's equation context.

@@ -54,6 +54,23 @@ pub fn run(
 }
 
 /// One program's reading: printed, or (`as_json`) returned as JSON.
+/// The sides' free indices as printed, where they differ (index notation's rule: both sides
+/// carry the same free indices; verify refuses such a line when it evaluates it).
+fn free_indices_differ(lhs: &crate::read::Expr, rhs: &crate::read::Expr) -> Option<String> {
+    let (a, b) = (crate::read::tree::free_indices(lhs)?, crate::read::tree::free_indices(rhs)?);
+    let show = |v: &[(String, bool)]| {
+        let names: Vec<String> = v.iter().map(crate::eval::index::pos_name).collect();
+        if names.is_empty() { "none".to_string() } else { format!("{{{}}}", names.join(" ")) }
+    };
+    (a != b).then(|| {
+        format!(
+            "ill-formed index notation: the sides' free indices differ: {} on the left, {} on the right",
+            show(&a),
+            show(&b)
+        )
+    })
+}
+
 fn show(p: &Program, as_json: bool) -> serde_json::Value {
     let map = &p.doc.map;
     let several = map.files.len() > 1;
@@ -71,6 +88,10 @@ fn show(p: &Program, as_json: bool) -> serde_json::Value {
     };
     for c in &p.equations {
         let kind = match &c.kind {
+            // A display that only defines (X ≡ …) is a definition, not a chain of claims.
+            ClaimKind::Chain if c.chains.iter().all(|ch| ch.defines_key.is_some() && ch.steps.is_empty()) => {
+                "definition".to_string()
+            }
             ClaimKind::Chain => "chain".to_string(),
             ClaimKind::Normal { .. } => "normal".into(),
             ClaimKind::Normalization { of } => format!("normalization of {of}"),
@@ -98,6 +119,12 @@ fn show(p: &Program, as_json: bool) -> serde_json::Value {
                         match s {
                             Ok(x) => v["canonical"] = json!(x.expr.canonical()),
                             Err(e) => v["error"] = json!(p.located(e)),
+                        }
+                        // What verify refuses when it evaluates: sides whose free indices differ.
+                        if let (Ok(l), Ok(r)) = (&ch.lhs, s) {
+                            if let Some(why) = free_indices_differ(&l.expr, &r.expr) {
+                                v["ill_formed"] = json!(why);
+                            }
                         }
                         v
                     })
@@ -188,6 +215,9 @@ fn show(p: &Program, as_json: bool) -> serde_json::Value {
                     (Some(canon), _) => println!("    read as {canon}"),
                     (_, Some(err)) => println!("    error: {err}"),
                     _ => {}
+                }
+                if let Some(why) = st["ill_formed"].as_str() {
+                    println!("    error: {why}");
                 }
             }
         }

@@ -231,9 +231,9 @@ impl<C: Component> Indexed<C> {
             return Err(ill_formed(
                 span,
                 format!(
-                    "ill-formed index notation: free indices differ: {{{}}} against {{{}}}",
-                    b_names.join(" "),
-                    a_names.join(" ")
+                    "ill-formed index notation: the terms' free indices differ: {{{}}} in the first, {{{}}} in the second",
+                    a_names.join(" "),
+                    b_names.join(" ")
                 ),
             ));
         }

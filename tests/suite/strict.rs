@@ -407,3 +407,62 @@ fn the_determinant_takes_lower_indices_and_nabla_no_summed_index() {
     }
     assert_eq!(e("s3").verdict, Verdict::Fails);
 }
+
+/// What a second fresh-eyes reading found (stop 35): a correction is proposed only if its
+/// printed text reads (the edit of one of the two operators `\Box` stands for has no printed
+/// form); `read` prints `\Box` as `\Box` and `\Gamma^\mu_{\mu x}` with its space, each of which
+/// reads back to the same tree; `read` names sides whose free indices differ (verify refuses
+/// them when it evaluates) and calls a display that only defines a definition; an empty side
+/// is placed at its relation; the terms' free indices are named in order.
+#[test]
+fn what_is_printed_reads_back_and_read_names_what_verify_refuses() {
+    let text = concat!(
+        "$$\\partial_\\mu \\partial^\\mu T = \\Box T \\tag{m19}$$\n\n",
+        "$$\\sum_\\mu \\Gamma^\\mu_{\\mu x} = 0 \\tag{gx}$$\n\n",
+        "$$\\partial_\\mu T = \\partial^\\mu T \\tag{e2}$$\n\n",
+        "$$N_\\mu \\equiv \\partial_\\mu T$$\n\n",
+        "$$N_\\mu = \\partial_\\nu T \\tag{e3}$$\n\n",
+        "$$T = \\tag{p12}$$\n\n",
+        "$$\\partial_\\mu T + \\partial_\\nu T = 0 \\tag{t1}$$\n",
+    );
+    let nt = Notation::base();
+    let p = Program::new(document::read(text, "f.md", false, &nt).unwrap(), nt.clone());
+    let r = verify_program(&p, &Samples::random(3, 8, 2), &fresh_samples(3, 8));
+    let m19 = r.equation("m19").unwrap();
+    assert_eq!(m19.verdict, Verdict::Fails);
+    assert!(m19.corrections.iter().all(|c| !c.latex.contains("\\Box")), "{:?}", m19.corrections);
+    // Each printed tree reads back to itself.
+    for id in ["m19", "gx"] {
+        let c = p.equations.iter().find(|e| e.id == id).unwrap();
+        let printed = c.chains[0].steps[0].2.as_ref().unwrap().expr.canonical();
+        let toks = derivcheck::read::lex::lex(&printed, 0).unwrap();
+        let again = derivcheck::read::parse::parse_side(&toks, &printed, &nt, None, &[]).unwrap().0.canonical();
+        assert_eq!(again, printed, "{id}");
+    }
+    let gx = p.equations.iter().find(|e| e.id == "gx").unwrap().chains[0].lhs.as_ref().unwrap().expr.canonical();
+    assert!(gx.contains("_{\\mu x}"), "{gx}");
+    // Γ^μ_{μx} = ∂_x ln √−g = 0 in Milne coordinates.
+    assert_eq!(r.equation("gx").unwrap().verdict, Verdict::Holds);
+    let why = |id: &str| r.equation(id).unwrap().reason.clone().unwrap_or_default();
+    assert!(why("p12").contains("line 11, column 5: an empty side of `=`"), "{}", why("p12"));
+    assert!(why("t1").contains("{\\mu↓} in the first, {\\nu↓} in the second"), "{}", why("t1"));
+    assert!(why("e2").contains("{\\mu↓} on the left, {\\mu↑} on the right"), "{}", why("e2"));
+
+    let dir = std::env::temp_dir().join(format!("derivcheck-read-names-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let md = dir.join("f.md");
+    std::fs::write(&md, text).unwrap();
+    let out =
+        Command::new(env!("CARGO_BIN_EXE_derivcheck")).args(["read", "--json", md.to_str().unwrap()]).output().unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let eq = |id: &str| j["equations"].as_array().unwrap().iter().find(|e| e["id"] == id).unwrap().clone();
+    assert_eq!(
+        eq("e2")["claims"][0]["steps"][0]["ill_formed"],
+        "ill-formed index notation: the sides' free indices differ: {\\mu↓} on the left, {\\mu↑} on the right"
+    );
+    assert!(eq("e3")["claims"][0]["steps"][0]["ill_formed"].as_str().unwrap().contains("{\\nu↓} on the right"));
+    assert!(eq("m19")["claims"][0]["steps"][0]["ill_formed"].is_null());
+    assert_eq!(eq("display-4")["kind"], "definition");
+    assert_eq!(eq("e2")["kind"], "chain");
+}

@@ -73,6 +73,9 @@ impl FieldIndex {
     }
 }
 
+/// The contracted index of `\Box X` = D_μ D^μ X: a name no document can print.
+pub const BOX_INDEX: &str = "\\Box";
+
 #[derive(Clone, Debug, PartialEq)]
 pub enum Kind {
     Num(f64),
@@ -295,6 +298,17 @@ impl Expr {
                 s.push_str(&format!(r"\partial{} ", index.script()));
                 wrap(s, of);
             }
+            // \Box X is read as D_μ D^μ X with an index no document can print: printed as read.
+            Kind::Covariant { of, index, op } if index.name == BOX_INDEX && !index.up => match &of.kind {
+                Kind::Covariant { of: inner, index: i, op: o } if i.name == BOX_INDEX && i.up && o == op => {
+                    s.push_str(r"\Box ");
+                    wrap(s, inner);
+                }
+                _ => {
+                    s.push_str(&format!("{op}{} ", index.script()));
+                    wrap(s, of);
+                }
+            },
             Kind::Covariant { of, index, op } => {
                 s.push_str(&format!("{op}{} ", index.script()));
                 wrap(s, of);
@@ -414,6 +428,10 @@ impl Expr {
                     let up = indices[k].1;
                     let mut group = String::new();
                     while k < indices.len() && indices[k].1 == up {
+                        // `\mu x`, not `\mux` (a command the reader would not know).
+                        if group.starts_with('\\') && indices[k].0.starts_with(|c: char| c.is_ascii_alphabetic()) {
+                            group.push(' ');
+                        }
                         group.push_str(&indices[k].0);
                         k += 1;
                     }

@@ -1097,8 +1097,11 @@ impl<'a> Parser<'a> {
         let span = start.join(of.span);
         let op = self.nt.index_notation.covariant.first().cloned().unwrap_or_else(|| "D".into());
         // One index, contracted: a name no document can print.
-        let index =
-            |up| super::expr::FieldIndex { name: "\\Box".into(), up, range: super::notation::IndexRange::Spacetime };
+        let index = |up| super::expr::FieldIndex {
+            name: super::expr::BOX_INDEX.into(),
+            up,
+            range: super::notation::IndexRange::Spacetime,
+        };
         let inner = Expr::new(Kind::Covariant { of: Box::new(of), index: index(true), op: op.clone() }, span);
         Ok(Expr::new(Kind::Covariant { of: Box::new(inner), index: index(false), op }, span))
     }

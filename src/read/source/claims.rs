@@ -315,6 +315,14 @@ fn claims(toks: Vec<Token>) -> Result<(Vec<Token>, Vec<Claim>), ReadError> {
             }
             let eqs = top_level(&clause, is_relation);
             let sides = split_at(&clause, &eqs);
+            // `T = ` with nothing after: at the relation (the first side may be empty: an
+            // aligned row's `&= …` continues the chain above).
+            if let Some(k) = (1..sides.len()).find(|&k| sides[k].is_empty()) {
+                return Err(ReadError::new(
+                    clause[eqs[k - 1]].span,
+                    "an empty side of `=`: nothing after this relation",
+                ));
+            }
             // A definition's `≡` comes first: `X ≡ A = B` defines X and claims X = B.
             let defines = eqs.first().is_some_and(|&k| clause[k].tok == Tok::Define);
             if let Some(&k) = eqs.iter().skip(1).find(|&&k| clause[k].tok == Tok::Define) {
@@ -374,7 +382,7 @@ fn claims(toks: Vec<Token>) -> Result<(Vec<Token>, Vec<Claim>), ReadError> {
     for c in &out {
         for s in std::iter::once(&c.lhs).chain(c.steps.iter().map(|s| &s.side)) {
             if s.tokens.is_empty() {
-                return Err(ReadError::new(c.lhs.span, "an empty side of `=`"));
+                return Err(ReadError::new(s.span, "an empty side of `=`"));
             }
         }
     }
