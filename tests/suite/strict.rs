@@ -466,3 +466,32 @@ fn what_is_printed_reads_back_and_read_names_what_verify_refuses() {
     assert_eq!(eq("display-4")["kind"], "definition");
     assert_eq!(eq("e2")["kind"], "chain");
 }
+
+/// Mutation pass 11's next misses, each a behaviour no test pinned: the semicolon's span is its
+/// one character; a report whose equations are partly under a premise names those that are not;
+/// ∇_x with nothing to act on; a defined symbol at a summed particle (Y_b) is Y at particle b.
+#[test]
+fn pass_eleven_misses_each_pinned() {
+    let e = derivcheck::read::lex::lex("X_{;\\mu}", 0).unwrap_err();
+    assert_eq!((e.span.start, e.span.end), (3, 4));
+
+    let text = concat!(
+        "$$\\nabla_x = T \\tag{a}$$\n\n",
+        "$$\\nabla_x \\cdot T = T \\tag{b}$$\n\n",
+        "<!-- derivcheck: premise = ideal -->\n\n",
+        "$$Y \\equiv \\sigma^* \\tilde{v}$$\n\n",
+        "$$\\sum_b Y_b = \\sum_b \\sigma^*_b \\tilde{v}_b \\tag{c}$$\n\n",
+        "$$\\sum_b Y_b = \\sum_b \\sigma^* \\tilde{v} \\tag{d}$$\n",
+    );
+    let nt = Notation::base();
+    let p = Program::new(document::read(text, "m.md", false, &nt).unwrap(), nt);
+    let r = verify_program(&p, &Samples::random(3, 8, 3), &fresh_samples(3, 8));
+    for id in ["a", "b"] {
+        let why = r.equation(id).unwrap().reason.clone().unwrap_or_default();
+        assert!(why.contains("`\\nabla` with nothing to act on"), "{id}: {why}");
+    }
+    assert_eq!(r.equation("c").unwrap().verdict, Verdict::Holds);
+    assert_eq!(r.equation("d").unwrap().verdict, Verdict::Fails);
+    let line = derivcheck::report::text::no_premise(&r).unwrap();
+    assert!(line.contains("no premise for a, b: each is decided on every scene"), "{line}");
+}
