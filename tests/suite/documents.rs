@@ -143,7 +143,7 @@ fn read_shows_the_reading() {
     assert_eq!(e313["premise"], "ideal");
     assert!(e313["rules"].as_array().unwrap().iter().any(|r| r == "free-index-in-sum"), "{}", e313["rules"]);
     let step = &e313["claims"][0]["steps"][0];
-    assert!(step["canonical"].as_str().unwrap().contains("\\sum_{i}"), "{step}");
+    assert!(step["canonical"].as_str().unwrap().contains("\\sum_{i=1}^{N}"), "{step}");
     assert!(
         e313["bindings"]
             .as_array()

@@ -423,7 +423,8 @@ fn what_is_printed_reads_back_and_read_names_what_verify_refuses() {
         "$$N_\\mu \\equiv \\partial_\\mu T$$\n\n",
         "$$N_\\mu = \\partial_\\nu T \\tag{e3}$$\n\n",
         "$$T = \\tag{p12}$$\n\n",
-        "$$\\partial_\\mu T + \\partial_\\nu T = 0 \\tag{t1}$$\n",
+        "$$\\partial_\\mu T + \\partial_\\nu T = 0 \\tag{t1}$$\n\n",
+        "$$\\sum_{i=1}^{N} \\nu_i W(|\\mathbf{r}-\\mathbf{r}_i|) = \\sigma^* \\tag{ps}$$\n",
     );
     let nt = Notation::base();
     let p = Program::new(document::read(text, "f.md", false, &nt).unwrap(), nt.clone());
@@ -439,6 +440,16 @@ fn what_is_printed_reads_back_and_read_names_what_verify_refuses() {
         let again = derivcheck::read::parse::parse_side(&toks, &printed, &nt, None, &[]).unwrap().0.canonical();
         assert_eq!(again, printed, "{id}");
     }
+    // A particle sum prints with its limits (bare, \\sum_i is over the coordinate i), and its
+    // upper limit N is the base's own reading, not a lenient one.
+    let ps = p.equations.iter().find(|e| e.id == "ps").unwrap();
+    let printed = ps.chains[0].lhs.as_ref().unwrap().expr.canonical();
+    assert!(printed.starts_with("\\sum_{i=1}^{N}"), "{printed}");
+    let toks = derivcheck::read::lex::lex(&printed, 0).unwrap();
+    let again = derivcheck::read::parse::parse_side(&toks, &printed, &nt, None, &[]).unwrap().0.canonical();
+    assert_eq!(again, printed);
+    assert!(ps.lenient.is_empty(), "{:?}", ps.lenient);
+    assert_eq!(r.equation("ps").unwrap().verdict, Verdict::Holds);
     let gx = p.equations.iter().find(|e| e.id == "gx").unwrap().chains[0].lhs.as_ref().unwrap().expr.canonical();
     assert!(gx.contains("_{\\mu x}"), "{gx}");
     // Γ^μ_{μx} = ∂_x ln √−g = 0 in Milne coordinates.

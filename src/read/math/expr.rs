@@ -387,8 +387,9 @@ impl Expr {
                 }
                 s.push_str(r"\right)");
             }
+            // With its limits: a bare \sum_i is a sum over the coordinate index i in the base.
             Kind::SphSum { var, body, .. } => {
-                s.push_str(&format!(r"\sum_{{{}}} ", var_name(*var)));
+                s.push_str(&format!(r"\sum_{{{}=1}}^{{N}} ", var_name(*var)));
                 wrap(s, body);
             }
             Kind::IndexSum { index, body } => {

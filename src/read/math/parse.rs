@@ -1038,7 +1038,9 @@ impl<'a> Parser<'a> {
                 ),
             ));
         }
-        if range.is_some() {
+        if range.is_some() && every_particle {
+            self.bind(index_span, format!("a sum over the particles (`{name}` is also a spatial index: its upper limit makes it the particles')"));
+        } else if range.is_some() {
             // A lenient reading, shown by `read` at its position (not among the report's rules,
             // so the excerpt's records keep their prose).
             self.bind(
