@@ -834,3 +834,17 @@ fn a_document_copied_as_written_is_verbatim() {
     );
     assert!(!with_macro.map.is_verbatim());
 }
+
+/// An equation environment with nothing in it is numbered as LaTeX numbers it (2 here, not
+/// `display-2`), and the numbers after it are unchanged; an unnumbered empty one has none.
+#[test]
+fn an_empty_numbered_display_keeps_its_number() {
+    let doc = tex(concat!(
+        "\\begin{equation}\nT = T\n\\end{equation}\n",
+        "\\begin{equation}\n\\end{equation}\n",
+        "\\begin{equation*}\n\\end{equation*}\n",
+        "\\begin{equation}\nT = 2 T\n\\end{equation}\n",
+    ));
+    let ids: Vec<&str> = doc.equations.iter().map(|e| e.id.as_str()).collect();
+    assert_eq!(ids, ["1", "2", "display-3", "3"]);
+}

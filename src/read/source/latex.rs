@@ -817,7 +817,10 @@ impl DisplayRead {
                 let span = Span { start: self.rows[g.0].span.start, end: self.rows[g.1].span.end };
                 let toks: Vec<crate::read::math::lex::Token> =
                     tokens.iter().filter(|t| span.start <= t.span.start && t.span.start < span.end).cloned().collect();
-                self.equation(text, g, toks, None, id_row(g), whole)
+                // A display with no mathematics keeps the number LaTeX prints beside it.
+                let numbered_row = || self.rows.iter().position(|r| r.number.is_some());
+                let id = if toks.is_empty() { id_row(g).or_else(numbered_row) } else { id_row(g) };
+                self.equation(text, g, toks, None, id, whole)
             })
             .collect()
     }
