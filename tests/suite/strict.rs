@@ -485,6 +485,10 @@ fn what_is_printed_reads_back_and_read_names_what_verify_refuses() {
 fn pass_eleven_misses_each_pinned() {
     let e = derivcheck::read::lex::lex("X_{;\\mu}", 0).unwrap_err();
     assert_eq!((e.span.start, e.span.end), (3, 4));
+    // A word's token spans the command and its braced word (the splice of a correction keeps
+    // the text around it by these spans).
+    let t = derivcheck::read::lex::lex("\\text{and} x", 0).unwrap();
+    assert_eq!((t[0].span.start, t[0].span.end), (0, 10));
 
     let text = concat!(
         "$$\\nabla_x = T \\tag{a}$$\n\n",
