@@ -160,3 +160,29 @@ fn chart_writes_every_svg() {
         assert!(svg.starts_with("<svg") && svg.contains("</svg>") && !svg.contains("NaN"), "{f}");
     }
 }
+
+/// A reader that stops early (`derivcheck read | head`): the process ends as a Unix filter
+/// does, by the pipe's signal, never by a panic.
+#[test]
+fn a_closed_pipe_ends_the_process_without_a_panic() {
+    use std::io::Read;
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_derivcheck"))
+        .arg("read")
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = [0u8; 16];
+    child.stdout.as_mut().unwrap().read_exact(&mut first).unwrap();
+    drop(child.stdout.take());
+    let mut err = String::new();
+    child.stderr.take().unwrap().read_to_string(&mut err).unwrap();
+    let status = child.wait().unwrap();
+    assert!(!err.contains("panicked"), "{err}");
+    #[cfg(unix)]
+    {
+        use std::os::unix::process::ExitStatusExt;
+        assert_eq!(status.signal(), Some(libc::SIGPIPE), "{status:?}");
+    }
+}
