@@ -24,6 +24,7 @@ mod latex;
 mod layout;
 mod links;
 mod normal;
+mod outside;
 mod parser;
 mod snapshots;
 mod stability;
