@@ -228,15 +228,32 @@ impl Program {
         let mut of_manifest = None;
         let mut out = Vec::with_capacity(files.len());
         for f in &files {
-            let nt = match (&named, manifest) {
+            let listed = manifest.filter(|m| m.lists(f));
+            let nt = match (&named, listed) {
                 (Some(n), _) => n.clone(),
-                (None, Some(m)) if m.lists(f) => match &of_manifest {
+                (None, Some(Manifest { notation: Some(file), .. })) => match &of_manifest {
                     Some(n) => Clone::clone(n),
-                    None => of_manifest.insert(Notation::load(&m.path(&m.notation))?).clone(),
+                    None => of_manifest.insert(Notation::load(&listed.expect("listed").path(file))?).clone(),
                 },
                 (None, _) => Notation::base(),
             };
-            out.push(Program::new(crate::read::document::load(f, &nt)?, nt));
+            let mut doc = crate::read::document::load(f, &nt)?;
+            // The manifest's premise, for the equations no premise line puts under one.
+            if let Some((m, premise)) = listed.and_then(|m| m.premise.as_ref().map(|p| (m, p))) {
+                if !nt.premises.contains_key(premise) {
+                    return Err(LoadError::Manifest(crate::read::manifest::ManifestError::Malformed {
+                        file: m.file.clone(),
+                        message: format!(
+                            "premise `{premise}` is not one the notation declares ({})",
+                            nt.premises.keys().cloned().collect::<Vec<_>>().join(", ")
+                        ),
+                    }));
+                }
+                for e in doc.equations.iter_mut().filter(|e| e.premise.is_none()) {
+                    e.premise = Some(premise.clone());
+                }
+            }
+            out.push(Program::new(doc, nt));
         }
         Ok(out)
     }
@@ -604,7 +621,7 @@ pub enum LoadError {
     #[error(transparent)]
     Manifest(#[from] crate::read::manifest::ManifestError),
     #[error(
-        "{0}, and no manifest to take it from: run from a checkout (derivations/derivcheck.toml), or give --manifest FILE"
+        "{0}, and no manifest to take it from: run where a derivcheck.toml is (`derivcheck init` writes one), or give --manifest FILE"
     )]
     NoManifest(&'static str),
 }

@@ -1,11 +1,12 @@
-//! The command line: `verify` (the default), `read`, `check`, `eval`, `normals`, `chart`,
-//! `gubser`, `surface` (docs/commands.md). Exit codes: 0 success (a report with failing
+//! The command line: `verify` (the default), `read`, `fix`, `init`, `check`, `eval`,
+//! `normals`, `chart`, `gubser`, `surface` (docs/commands.md). Exit codes: 0 success (a report with failing
 //! equations is still a success), 1 the errata gate found an unlisted failure or a stale
 //! entry (or `surface` found the normals inconsistent), 2 bad input.
 
 mod eval;
 mod fix;
 mod gubser;
+pub mod init;
 mod normals;
 mod progress;
 mod read;
@@ -20,7 +21,8 @@ use std::path::PathBuf;
 #[command(name = "derivcheck", version, about = "Checks the SPH freeze-out normal derivation numerically")]
 pub struct Cli {
     /// The run's manifest: the documents checked when none is given, their notation, the
-    /// records (default: derivations/derivcheck.toml in the current folder, when there).
+    /// records (default: derivcheck.toml, else derivations/derivcheck.toml, in the current
+    /// folder, when there).
     #[arg(long, global = true)]
     pub manifest: Option<PathBuf>,
     #[command(subcommand)]
@@ -110,6 +112,16 @@ pub enum Command {
     /// Writes the document with each correction that holds on fresh scenes applied, prints
     /// the diff of the source, and verifies the copy again.
     Fix(FixArgs),
+    /// Makes a paper's folder ready: writes derivcheck.toml (the documents found there), an
+    /// overlay notation skeleton and an empty errata list; never overwrites a file.
+    Init {
+        /// The paper's folder (default: the current one).
+        #[arg(default_value = ".")]
+        dir: PathBuf,
+        /// The premise of the equations no premise line states.
+        #[arg(long, default_value = "general")]
+        premise: String,
+    },
     /// The same verdicts on one scene, at given points (default: the particles at τ0).
     Check {
         #[arg(long)]
@@ -166,13 +178,13 @@ pub struct VerifyArgs {
 /// The manifest a run reads: the one named, or the default path when it exists (None when
 /// there is none: a run on named files needs none).
 pub fn manifest(named: Option<&std::path::Path>) -> Result<Option<crate::read::manifest::Manifest>, Failure> {
-    use crate::read::manifest::{DEFAULT_PATH, Manifest};
+    use crate::read::manifest::{DEFAULT_PATHS, Manifest};
     match named {
         Some(p) => Ok(Some(Manifest::load(p)?)),
-        None if std::path::Path::new(DEFAULT_PATH).is_file() => {
-            Ok(Some(Manifest::load(std::path::Path::new(DEFAULT_PATH))?))
-        }
-        None => Ok(None),
+        None => match DEFAULT_PATHS.iter().map(std::path::Path::new).find(|p| p.is_file()) {
+            Some(p) => Ok(Some(Manifest::load(p)?)),
+            None => Ok(None),
+        },
     }
 }
 
@@ -248,6 +260,7 @@ where
         Some(Command::Eval { scene, at, json }) => eval::run(&scene, &at, json, cli.manifest.as_deref()),
         Some(Command::Verify(args)) => verify::run(&VerifyArgs { manifest: cli.manifest.clone(), ..args }),
         Some(Command::Fix(args)) => fix::run(&args, cli.manifest.as_deref()),
+        Some(Command::Init { dir, premise }) => init::run(&dir, &premise),
         Some(Command::Normals { scene, method, json, timings }) => normals::run(&scene, method, json, timings),
         Some(Command::Check { scene, equations, notation, at, json }) => {
             verify::check(&scene, equations.as_deref(), notation.as_deref(), &at, json, cli.manifest.as_deref())

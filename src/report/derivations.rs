@@ -126,7 +126,7 @@ pub fn records(report: &Report, m: &Manifest) -> Vec<(String, String)> {
     let source = format!(
         "Read from {} through `{}` (paths beside the manifest, `{}`).",
         m.documents.iter().map(|d| format!("`{d}`")).collect::<Vec<_>>().join(" and "),
-        m.notation,
+        m.notation.as_deref().unwrap_or("the base notation"),
         std::path::Path::new(&m.file).file_name().map_or(m.file.clone(), |f| f.to_string_lossy().into_owned())
     );
     m.records

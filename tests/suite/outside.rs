@@ -86,3 +86,95 @@ fn an_overlay_beside_the_paper_adds_to_the_base() {
     assert!(out.contains("a             holds"), "{out}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `derivcheck init` in a paper's folder (issue 32 §2): the manifest names the documents it
+/// finds (not the parts they `\input`), and `verify`, `read` and the gate then take it from the
+/// folder; a second `init` keeps every file; the overlay skeleton, uncommented, is a notation.
+#[test]
+fn init_makes_a_paper_folder_ready_and_never_overwrites() {
+    let dir = paper_folder("init");
+    std::fs::write(dir.join("notes.md"), "Notes.\n\n$$\\sigma^* = \\sigma^* \\tag{n}$$\n").unwrap();
+    std::fs::write(dir.join("README.md"), "No displays here.\n").unwrap();
+    let (code, out, err) = run_in(&dir, &["init", "--premise", "ideal"]);
+    assert_eq!(code, 0, "{err}");
+    for f in ["derivcheck.toml", "derivcheck-notation.toml", "derivcheck-errata.toml"] {
+        assert!(out.contains(&format!("wrote   ./{f}")), "{out}");
+    }
+    assert!(out.contains("documents: main.tex, notes.md"), "{out}");
+
+    let (code, out, err) = run_in(&dir, &["verify", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let all: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let (_, out, _) = run_in(&dir, &["verify", "--json", "main.tex"]);
+    let one: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let listed = verdicts(&all);
+    assert_eq!(listed[..verdicts(&one).len()], verdicts(&one)[..]);
+    // The manifest's premise where no line states one (notes.md), the paper's own elsewhere.
+    let premise =
+        |id: &str| all["equations"].as_array().unwrap().iter().find(|e| e["id"] == id).unwrap()["premise"].clone();
+    assert_eq!(premise("n"), "ideal");
+    assert_eq!(premise("3"), "bulk");
+    let (code, out, _) = run_in(&dir, &["read"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("notes.md: 1 displays"), "{out}");
+
+    // The gate: the two planted errors are unlisted, then accepted.
+    let (code, _, err) = run_in(&dir, &["verify", "--gate", "derivcheck-errata.toml"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("fails but not listed: 3, 8"), "{err}");
+    std::fs::write(dir.join("derivcheck-errata.toml"), "errata = [\"3\", \"8\"]\n").unwrap();
+    let (code, _, err) = run_in(&dir, &["verify", "--gate", "derivcheck-errata.toml"]);
+    assert_eq!(code, 0, "{err}");
+
+    let manifest = std::fs::read_to_string(dir.join("derivcheck.toml")).unwrap();
+    let (code, out, _) = run_in(&dir, &["init"]);
+    assert_eq!(code, 0);
+    assert_eq!(out.matches("kept    ").count(), 3, "{out}");
+    assert_eq!(std::fs::read_to_string(dir.join("derivcheck.toml")).unwrap(), manifest);
+    assert_eq!(std::fs::read_to_string(dir.join("derivcheck-errata.toml")).unwrap(), "errata = [\"3\", \"8\"]\n");
+
+    // Every commented table of the skeleton is one the notation reads.
+    let skeleton = std::fs::read_to_string(dir.join("derivcheck-notation.toml")).unwrap();
+    let uncommented: String = skeleton
+        .lines()
+        .filter_map(|l| match l.strip_prefix("# ") {
+            Some(t) if t.starts_with('[') || t.contains(" = ") => Some(t.to_string()),
+            Some(_) => None,
+            None => Some(l.to_string()),
+        })
+        .map(|l| l + "\n")
+        .collect();
+    let path = dir.join("uncommented.toml");
+    std::fs::write(&path, &uncommented).unwrap();
+    let nt = derivcheck::read::Notation::load(&path);
+    assert!(nt.is_ok(), "{uncommented}\n{:?}", nt.err());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Bad input to `init`: a folder with no document, a premise the base does not declare, a
+/// manifest premise the notation does not declare; each a named error and exit code 2.
+#[test]
+fn init_refuses_what_it_cannot_do() {
+    let dir = std::env::temp_dir().join(format!("derivcheck-outside-empty-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let (code, _, err) = run_in(&dir, &["init"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("no document found"), "{err}");
+    std::fs::write(dir.join("a.md"), "$$T = T \\tag{a}$$\n").unwrap();
+    let (code, _, err) = run_in(&dir, &["init", "--premise", "viscous"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--premise `viscous` is not one the base notation declares"), "{err}");
+    assert!(!dir.join("derivcheck.toml").exists());
+    std::fs::write(dir.join("derivcheck.toml"), "documents = [\"a.md\"]\npremise = \"viscous\"\n").unwrap();
+    let (code, _, err) = run_in(&dir, &["verify"]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("derivcheck.toml: malformed manifest: premise `viscous` is not one the notation declares"),
+        "{err}"
+    );
+    let (code, out, err) = run_in(&dir, &["init", "no-such-folder"]);
+    assert_eq!(code, 2, "{out}");
+    assert!(err.contains("no-such-folder: not a folder"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

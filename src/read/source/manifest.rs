@@ -2,7 +2,8 @@
 //! through, the errata list the gate holds them to, and the records `--write-derivations`
 //! writes (a file and a title each, and the premises or sections whose equations go there).
 //! Paths are relative to the manifest's folder. The binary knows only that a run has one;
-//! the repository's is `derivations/derivcheck.toml`.
+//! the repository's is `derivations/derivcheck.toml`, a paper's (`derivcheck init`)
+//! `derivcheck.toml`.
 
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -10,8 +11,13 @@ use std::path::{Path, PathBuf};
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Manifest {
-    /// The notation file.
-    pub notation: String,
+    /// The notation file (none: the base notation, built in).
+    #[serde(default)]
+    pub notation: Option<String>,
+    /// The premise of the documents' equations that no premise line states (`derivcheck init`
+    /// writes one; none: such equations are decided on every scene).
+    #[serde(default)]
+    pub premise: Option<String>,
     /// The documents a default run checks, read as one report, in order.
     pub documents: Vec<String>,
     /// The errata list (`errata = ["307", …]`) the gate compares the verdicts with.
@@ -48,9 +54,10 @@ pub enum ManifestError {
     Malformed { file: String, message: String },
 }
 
-/// Where a run looks for its manifest when none is named: `derivations/derivcheck.toml` in
-/// the current folder (a checkout's root).
-pub const DEFAULT_PATH: &str = "derivations/derivcheck.toml";
+/// Where a run looks for its manifest when none is named, in the current folder: a paper's
+/// own `derivcheck.toml` (as `derivcheck init` writes it), else a checkout's
+/// `derivations/derivcheck.toml`.
+pub const DEFAULT_PATHS: [&str; 2] = ["derivcheck.toml", "derivations/derivcheck.toml"];
 
 impl Manifest {
     pub fn load(path: &Path) -> Result<Manifest, ManifestError> {

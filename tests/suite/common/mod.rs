@@ -123,7 +123,7 @@ pub fn c_dt(coordinate: &str) -> String {
 
 /// The repository's manifest, as a run from the checkout's root reads it (the tests run there).
 pub fn manifest() -> derivcheck::read::manifest::Manifest {
-    derivcheck::read::manifest::Manifest::load(std::path::Path::new(derivcheck::read::manifest::DEFAULT_PATH))
+    derivcheck::read::manifest::Manifest::load(std::path::Path::new(derivcheck::read::manifest::DEFAULT_PATHS[1]))
         .expect("the repository's manifest")
 }
 
@@ -132,7 +132,8 @@ pub fn notation() -> derivcheck::read::Notation {
     static N: std::sync::OnceLock<derivcheck::read::Notation> = std::sync::OnceLock::new();
     N.get_or_init(|| {
         let m = manifest();
-        derivcheck::read::Notation::load(&m.path(&m.notation)).expect("the repository's notation")
+        derivcheck::read::Notation::load(&m.path(m.notation.as_deref().expect("the repository names its notation")))
+            .expect("the repository's notation")
     })
     .clone()
 }
