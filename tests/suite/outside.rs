@@ -178,3 +178,71 @@ fn init_refuses_what_it_cannot_do() {
     assert!(err.contains("no-such-folder: not a folder"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// The script the Action and the hook run (.ci/paper-gate), in a paper's folder after `init`.
+fn gate_script(dir: &Path) -> (i32, String, String) {
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join(".ci/paper-gate");
+    let out = Command::new("bash")
+        .arg(script)
+        .env("DERIVCHECK", env!("CARGO_BIN_EXE_derivcheck"))
+        .current_dir(dir)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
+}
+
+/// A paper's own CI (issue 32 §3): on a clean paper the gate passes and the JUnit report is
+/// written; on one with a planted erratum it fails with an annotation at the file and line of
+/// each failure; the hook's command does the same; the hook manifest is one pre-commit accepts.
+#[test]
+fn a_papers_ci_gate_passes_a_clean_paper_and_annotates_a_planted_erratum() {
+    let clean = std::env::temp_dir().join(format!("derivcheck-outside-clean-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&clean);
+    std::fs::create_dir_all(&clean).unwrap();
+    std::fs::write(
+        clean.join("paper.tex"),
+        "\\documentclass{article}\n\\begin{document}\n\\begin{equation}\n\\Gamma^\\tau_{\\eta\\eta} = \\tau \\label{eq:g}\n\\end{equation}\n\\end{document}\n",
+    )
+    .unwrap();
+    assert_eq!(run_in(&clean, &["init"]).0, 0);
+    let (code, out, err) = gate_script(&clean);
+    assert_eq!(code, 0, "{out}{err}");
+    let junit = std::fs::read_to_string(clean.join("derivcheck-report.xml")).unwrap();
+    assert!(junit.contains("<testsuite") && junit.contains("tests=\"1\""), "{junit}");
+
+    let planted = paper_folder("ci");
+    assert_eq!(run_in(&planted, &["init"]).0, 0);
+    let (code, out, err) = gate_script(&planted);
+    assert_eq!(code, 1, "{out}{err}");
+    assert!(out.contains("::error file=main.tex,line=19,col=26,title=derivcheck%3A Eq. 3::"), "{out}");
+    assert!(out.contains("::error file=sections/normal.tex,line=14,"), "{out}");
+    assert!(std::fs::read_to_string(planted.join("derivcheck-report.xml")).unwrap().contains("<failure"));
+
+    // The hook's own command, as .pre-commit-hooks.yaml gives it.
+    let hooks = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(".pre-commit-hooks.yaml")).unwrap();
+    let entry = hooks.lines().find_map(|l| l.trim().strip_prefix("entry: ")).unwrap();
+    let words: Vec<&str> = entry.split_whitespace().collect();
+    assert_eq!(words[0], "derivcheck");
+    assert_eq!(run_in(&planted, &words[1..]).0, 1);
+    assert_eq!(run_in(&clean, &words[1..]).0, 0);
+
+    // pre-commit's own check of the hook manifest, where pre-commit is installed (.ci/run
+    // installs it where it can, and sets DERIVCHECK_CI so that it must be there).
+    let validate = Command::new("pre-commit")
+        .args(["validate-manifest", ".pre-commit-hooks.yaml"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output();
+    match validate {
+        Ok(o) => assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stdout)),
+        Err(_) if std::env::var_os("DERIVCHECK_CI").is_none() => {
+            eprintln!("pre-commit is not installed: the hook manifest was not validated by it")
+        }
+        Err(e) => panic!("DERIVCHECK_CI is set but pre-commit cannot run: {e}"),
+    }
+    std::fs::remove_dir_all(&clean).unwrap();
+    std::fs::remove_dir_all(&planted).unwrap();
+}
