@@ -70,7 +70,10 @@ fn decide(c: &Compiled, p: &Program, samples: &Samples, fresh: &Samples) -> Equa
     let mut r = EquationReport::new(&c.id, c.numbered, &c.latex, decided_on);
     r.premise = c.premise.clone();
     r.section = c.section.clone();
-    let (file, at) = author_line_col(p, c.span.start);
+    // Where the equation's own text starts (an align row's span opens with the line break
+    // before it).
+    let text = p.doc.text.get(c.span.start..c.span.end).unwrap_or("");
+    let (file, at) = author_line_col(p, c.span.start + (text.len() - text.trim_start().len()));
     r.file = file;
     r.at = at;
     r.claim = c.claim.clone().unwrap_or_default();

@@ -157,7 +157,7 @@ pub struct VerifyArgs {
     #[arg(long)]
     pub show_scenes: bool,
     /// How the report is printed: text, json, github (GitHub Actions annotations at each
-    /// failing row's line), junit (a JUnit XML report).
+    /// failing row's line), junit (a JUnit XML report), html (one page, each equation rendered).
     #[arg(long, value_enum, default_value = "text")]
     pub format: Format,
     /// Errata file (TOML: errata = ["307", ...]): exit 1 on an unlisted failure or a stale entry.
@@ -167,7 +167,7 @@ pub struct VerifyArgs {
     /// the manifest's folder, or `--out DIR`.
     #[arg(long)]
     pub write_derivations: bool,
-    /// Where `--write-derivations` writes.
+    /// Where `--write-derivations` writes (a folder), or the file `--format html` writes.
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// The manifest (set from the global option).
@@ -196,6 +196,8 @@ pub enum Format {
     Json,
     Github,
     Junit,
+    /// One self-contained HTML page: each equation rendered as MathML (to stdout, or `--out FILE`).
+    Html,
 }
 
 #[derive(clap::Args, Debug)]

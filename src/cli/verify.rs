@@ -68,6 +68,25 @@ pub fn run(args: &VerifyArgs) -> Result<(), Failure> {
         }
         super::Format::Github => print!("{}", crate::report::ci::github(&reports, errata.as_deref())),
         super::Format::Junit => print!("{}", crate::report::ci::junit(&reports, errata.as_deref())),
+        super::Format::Html => {
+            let page = crate::report::html::page(&reports);
+            match (&args.out, args.write_derivations) {
+                (Some(_), true) => {
+                    return Err(Failure {
+                        message:
+                            "--out names the records' folder with --write-derivations; print the HTML page with > FILE"
+                                .into(),
+                        code: 2,
+                    });
+                }
+                (Some(file), false) => {
+                    std::fs::write(file, page)
+                        .map_err(|e| Failure { message: format!("{}: {e}", file.display()), code: 2 })?;
+                    eprintln!("derivcheck: wrote {}", file.display());
+                }
+                (None, _) => print!("{page}"),
+            }
+        }
     }
     if args.write_derivations {
         let dir = match (&args.out, &manifest) {

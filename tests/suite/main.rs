@@ -18,6 +18,7 @@ mod extrapolation;
 mod fidelity;
 mod fuzz;
 mod gubser;
+mod html;
 mod index_notation;
 mod kernel;
 mod latex;

@@ -231,17 +231,22 @@ fn a_papers_ci_gate_passes_a_clean_paper_and_annotates_a_planted_erratum() {
     assert_eq!(run_in(&clean, &words[1..]).0, 0);
 
     // pre-commit's own check of the hook manifest, where pre-commit is installed (.ci/run
-    // installs it where it can, and sets DERIVCHECK_CI so that it must be there).
+    // installs it where it can, and lists it in DERIVCHECK_CI_HAS, so that it must run).
     let validate = Command::new("pre-commit")
         .args(["validate-manifest", ".pre-commit-hooks.yaml"])
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output();
     match validate {
         Ok(o) => assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stdout)),
-        Err(_) if std::env::var_os("DERIVCHECK_CI").is_none() => {
+        Err(_)
+            if !std::env::var("DERIVCHECK_CI_HAS")
+                .unwrap_or_default()
+                .split_whitespace()
+                .any(|t| t == "pre-commit") =>
+        {
             eprintln!("pre-commit is not installed: the hook manifest was not validated by it")
         }
-        Err(e) => panic!("DERIVCHECK_CI is set but pre-commit cannot run: {e}"),
+        Err(e) => panic!("DERIVCHECK_CI_HAS lists pre-commit but pre-commit cannot run: {e}"),
     }
     std::fs::remove_dir_all(&clean).unwrap();
     std::fs::remove_dir_all(&planted).unwrap();
