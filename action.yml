@@ -8,8 +8,8 @@ inputs:
     description: The documents to check, space separated (default: those derivcheck.toml names)
     default: ""
   gate:
-    description: The errata list the gate holds the verdicts to
-    default: derivcheck-errata.toml
+    description: The errata list the gate holds the verdicts to (default, empty, the one derivcheck.toml names)
+    default: ""
   format:
     description: How the gate's report is printed (github annotations, text, json, junit)
     default: github

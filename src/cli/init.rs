@@ -56,7 +56,7 @@ pub fn run(dir: &Path, premise: &str) -> Result<(), Failure> {
     println!("\ndocuments: {}", documents.join(", "));
     println!("next, in {}:", dir.display());
     println!("  derivcheck verify                            # the report on every document listed");
-    println!("  derivcheck verify --gate {ERRATA}   # exit 1 on a failure the errata list does not name");
+    println!("  derivcheck verify --gate                     # exit 1 on a failure {ERRATA} does not name");
     println!("  derivcheck read                              # how each equation was read");
     Ok(())
 }
@@ -78,7 +78,8 @@ fn find_documents(root: &Path, dir: &Path, out: &mut Vec<String>) -> std::io::Re
             continue;
         }
         let is = |ext: &str| path.extension().is_some_and(|e| e == ext);
-        if !(is("tex") || is("md")) || [MANIFEST, OVERLAY, ERRATA].contains(&name.as_str()) {
+        // `fix`'s copies (main.fixed.tex) are not the paper.
+        if !(is("tex") || is("md")) || name.contains(".fixed.") {
             continue;
         }
         let Ok(text) = std::fs::read_to_string(&path) else { continue };
@@ -112,8 +113,8 @@ notation = \"{OVERLAY}\"
 # in time; tensor: tensor identities over random 4-velocities.
 premise = \"{premise}\"
 
-# The errata the gate accepts: `derivcheck verify --gate {ERRATA}` exits 1 on a failing
-# equation this list does not name, or on a listed one that holds.
+# The errata the gate accepts: `derivcheck verify --gate` exits 1 on a failing equation this
+# list does not name, or on a listed one that holds.
 errata = \"{ERRATA}\"
 "
     )

@@ -161,8 +161,9 @@ pub struct VerifyArgs {
     #[arg(long, value_enum, default_value = "text")]
     pub format: Format,
     /// Errata file (TOML: errata = ["307", ...]): exit 1 on an unlisted failure or a stale entry.
-    #[arg(long)]
-    pub gate: Option<PathBuf>,
+    /// Bare `--gate`: the errata list the manifest names.
+    #[arg(long, num_args = 0..=1)]
+    pub gate: Option<Option<PathBuf>>,
     /// Write the records of this run (as the manifest groups them, or one per document) into
     /// the manifest's folder, or `--out DIR`.
     #[arg(long)]

@@ -57,6 +57,11 @@ pub fn run(
 /// The sides' free indices as printed, where they differ (index notation's rule: both sides
 /// carry the same free indices; verify refuses such a line when it evaluates it).
 fn free_indices_differ(lhs: &crate::read::Expr, rhs: &crate::read::Expr) -> Option<String> {
+    // A bare 0 is the zero tensor of the other side's indices (`D_\lambda g_{\mu\nu} = 0`).
+    let zero = |e: &crate::read::Expr| matches!(e.kind, crate::read::Kind::Num(x) if x == 0.0);
+    if zero(lhs) || zero(rhs) {
+        return None;
+    }
     let (a, b) = (crate::read::tree::free_indices(lhs)?, crate::read::tree::free_indices(rhs)?);
     let show = |v: &[(String, bool)]| {
         let names: Vec<String> = v.iter().map(crate::eval::index::pos_name).collect();

@@ -27,12 +27,33 @@ pub fn run(args: &VerifyArgs) -> Result<(), Failure> {
         return Err(Failure { message: "--scenes must be at least 1".into(), code: 2 });
     }
     // Read the gate file and the documents first: malformed input is bad input, before any work.
-    let errata = args.gate.as_deref().map(gate::load).transpose()?;
-    let manifest = if args.files.is_empty() || args.notation.is_none() || args.write_derivations {
+    let bare_gate = matches!(args.gate, Some(None));
+    let manifest = if args.files.is_empty() || args.notation.is_none() || args.write_derivations || bare_gate {
         super::manifest(args.manifest.as_deref())?
     } else {
         None
     };
+    // A bare `--gate`: the errata list the manifest names.
+    let gate_path = match (&args.gate, &manifest) {
+        (Some(Some(g)), _) => Some(g.clone()),
+        (Some(_), Some(m)) => match &m.errata {
+            Some(e) => Some(m.path(e)),
+            None => {
+                return Err(Failure {
+                    message: format!("--gate: the manifest {} names no errata list", m.file),
+                    code: 2,
+                });
+            }
+        },
+        (Some(_), None) => {
+            return Err(Failure {
+                message: "--gate with no file: no manifest here to name the errata list (give --gate FILE)".into(),
+                code: 2,
+            });
+        }
+        (None, _) => None,
+    };
+    let errata = gate_path.as_deref().map(gate::load).transpose()?;
     let programs = crate::check::program::Program::load(&args.files, args.notation.as_deref(), manifest.as_ref())?;
     for p in programs.iter().filter(|p| p.equations.is_empty()) {
         // Inline `$…$` math is prose: a document of it alone has nothing to check.
@@ -55,6 +76,13 @@ pub fn run(args: &VerifyArgs) -> Result<(), Failure> {
     if let Some(s) = spinner {
         s.finish_and_clear();
     }
+    // An erratum may name an equation by its LaTeX `\label` (or another of its rows' numbers):
+    // the gate and the CI formats judge by the number the report shows.
+    let errata: Option<Vec<String>> = errata.map(|list| {
+        list.iter()
+            .map(|x| programs.iter().find_map(|p| p.doc.named(x)).map_or_else(|| x.clone(), |e| e.id.clone()))
+            .collect()
+    });
     let format = if args.json { super::Format::Json } else { args.format };
     match format {
         super::Format::Json if reports.len() > 1 => {
@@ -111,14 +139,8 @@ pub fn run(args: &VerifyArgs) -> Result<(), Failure> {
             .map_err(|e| Failure { message: format!("{}: {e}", dir.display()), code: 2 })?;
         eprintln!("derivcheck: wrote {} record(s) into {}", records.len(), dir.display());
     }
-    if let (Some(errata), Some(path)) = (errata, &args.gate) {
+    if let (Some(errata), Some(path)) = (errata, &gate_path) {
         let file = path.display().to_string();
-        // An erratum may name an equation by its LaTeX `\label` (or another of its rows'
-        // numbers): the gate judges by the number the report shows.
-        let errata: Vec<String> = errata
-            .iter()
-            .map(|x| programs.iter().find_map(|p| p.doc.named(x)).map_or_else(|| x.clone(), |e| e.id.clone()))
-            .collect();
         let mut outcome = gate::GateOutcome::default();
         for r in &reports {
             let o = gate::judge(r, &errata);
@@ -134,13 +156,14 @@ pub fn run(args: &VerifyArgs) -> Result<(), Failure> {
         }
         if !outcome.passed() {
             let (unlisted, stale) = (&outcome.unlisted_failures, &outcome.stale);
-            let mut msg = format!("errata gate {file} failed:");
+            let mut parts = Vec::new();
             if !unlisted.is_empty() {
-                msg += &format!(" fails but not listed: {};", unlisted.join(", "));
+                parts.push(format!("fails but not listed: {}", unlisted.join(", ")));
             }
             if !stale.is_empty() {
-                msg += &format!(" listed but no longer fails (stale): {};", stale.join(", "));
+                parts.push(format!("listed but no longer fails (stale): {}", stale.join(", ")));
             }
+            let msg = format!("errata gate {file} failed: {}", parts.join("; "));
             return Err(Failure { message: msg, code: 1 });
         }
         eprintln!("derivcheck: errata gate {file} passed ({} known errata)", errata.len());

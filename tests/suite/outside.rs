@@ -119,17 +119,31 @@ fn init_makes_a_paper_folder_ready_and_never_overwrites() {
     assert!(out.contains("notes.md: 1 displays"), "{out}");
 
     // The gate: the two planted errors are unlisted, then accepted.
-    let (code, _, err) = run_in(&dir, &["verify", "--gate", "derivcheck-errata.toml"]);
+    let (code, _, err) = run_in(&dir, &["verify", "--gate"]);
     assert_eq!(code, 1, "{err}");
-    assert!(err.contains("fails but not listed: 3, 8"), "{err}");
+    assert!(err.ends_with("errata gate derivcheck-errata.toml failed: fails but not listed: 3, 8\n"), "{err}");
     std::fs::write(dir.join("derivcheck-errata.toml"), "errata = [\"3\", \"8\"]\n").unwrap();
-    let (code, _, err) = run_in(&dir, &["verify", "--gate", "derivcheck-errata.toml"]);
+    let (code, _, err) = run_in(&dir, &["verify", "--gate"]);
     assert_eq!(code, 0, "{err}");
+    // An erratum named by its label is judged as the gate judges it in the CI formats too; a
+    // stale one by label is warned of.
+    std::fs::write(dir.join("derivcheck-errata.toml"), "errata = [\"eq:g3\", \"eq:box2\", \"eq:g1\"]\n").unwrap();
+    let (code, out, _) = run_in(&dir, &["verify", "--format", "github", "--gate"]);
+    assert_eq!(code, 1);
+    assert!(!out.contains("::error"), "{out}");
+    assert!(out.contains("::warning file=main.tex,line=12,") && out.contains("Eq. 1"), "{out}");
+    let (_, out, _) = run_in(&dir, &["verify", "--format", "junit", "--gate"]);
+    assert!(out.contains("failures=\"1\""), "{out}");
+    std::fs::write(dir.join("derivcheck-errata.toml"), "errata = [\"3\", \"8\"]\n").unwrap();
+    // fix's copy is not a document of the paper.
+    assert_eq!(run_in(&dir, &["fix", "main.tex"]).0, 0);
+    assert!(dir.join("main.fixed.tex").exists());
 
     let manifest = std::fs::read_to_string(dir.join("derivcheck.toml")).unwrap();
     let (code, out, _) = run_in(&dir, &["init"]);
     assert_eq!(code, 0);
     assert_eq!(out.matches("kept    ").count(), 3, "{out}");
+    assert!(out.contains("documents: main.tex, notes.md\n"), "{out}");
     assert_eq!(std::fs::read_to_string(dir.join("derivcheck.toml")).unwrap(), manifest);
     assert_eq!(std::fs::read_to_string(dir.join("derivcheck-errata.toml")).unwrap(), "errata = [\"3\", \"8\"]\n");
 
@@ -173,6 +187,9 @@ fn init_refuses_what_it_cannot_do() {
         err.contains("derivcheck.toml: malformed manifest: premise `viscous` is not one the notation declares"),
         "{err}"
     );
+    let (code, _, err) = run_in(&std::env::temp_dir(), &["verify", "a.md", "--gate"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--gate with no file: no manifest here"), "{err}");
     let (code, out, err) = run_in(&dir, &["init", "no-such-folder"]);
     assert_eq!(code, 2, "{out}");
     assert!(err.contains("no-such-folder: not a folder"), "{err}");
@@ -221,6 +238,14 @@ fn a_papers_ci_gate_passes_a_clean_paper_and_annotates_a_planted_erratum() {
     assert!(out.contains("::error file=main.tex,line=19,col=26,title=derivcheck%3A Eq. 3::"), "{out}");
     assert!(out.contains("::error file=sections/normal.tex,line=14,"), "{out}");
     assert!(std::fs::read_to_string(planted.join("derivcheck-report.xml")).unwrap().contains("<failure"));
+    // Accepted in the errata list, the planted errors pass the gate, and the JUnit report
+    // the script writes (with the list) has no failure.
+    std::fs::write(planted.join("derivcheck-errata.toml"), "errata = [\"3\", \"eq:box2\"]\n").unwrap();
+    let (code, out, err) = gate_script(&planted);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(!out.contains("::error"), "{out}");
+    assert!(std::fs::read_to_string(planted.join("derivcheck-report.xml")).unwrap().contains("failures=\"0\""));
+    std::fs::write(planted.join("derivcheck-errata.toml"), "errata = []\n").unwrap();
 
     // The hook's own command, as .pre-commit-hooks.yaml gives it.
     let hooks = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(".pre-commit-hooks.yaml")).unwrap();

@@ -424,7 +424,8 @@ fn what_is_printed_reads_back_and_read_names_what_verify_refuses() {
         "$$N_\\mu = \\partial_\\nu T \\tag{e3}$$\n\n",
         "$$T = \\tag{p12}$$\n\n",
         "$$\\partial_\\mu T + \\partial_\\nu T = 0 \\tag{t1}$$\n\n",
-        "$$\\sum_{i=1}^{N} \\nu_i W(|\\mathbf{r}-\\mathbf{r}_i|) = \\sigma^* \\tag{ps}$$\n",
+        "$$\\sum_{i=1}^{N} \\nu_i W(|\\mathbf{r}-\\mathbf{r}_i|) = \\sigma^* \\tag{ps}$$\n\n",
+        "$$D_\\lambda g_{\\mu\\nu} = 0 \\tag{z}$$\n",
     );
     let nt = Notation::base();
     let p = Program::new(document::read(text, "f.md", false, &nt).unwrap(), nt.clone());
@@ -474,6 +475,9 @@ fn what_is_printed_reads_back_and_read_names_what_verify_refuses() {
     );
     assert!(eq("e3")["claims"][0]["steps"][0]["ill_formed"].as_str().unwrap().contains("{\\nu↓} on the right"));
     assert!(eq("m19")["claims"][0]["steps"][0]["ill_formed"].is_null());
+    // A bare 0 is the zero tensor of the other side's indices, in read as in verify.
+    assert!(eq("z")["claims"][0]["steps"][0]["ill_formed"].is_null());
+    assert_eq!(r.equation("z").unwrap().verdict, Verdict::Holds);
     assert_eq!(eq("display-4")["kind"], "definition");
     assert_eq!(eq("e2")["kind"], "chain");
 }
