@@ -514,3 +514,18 @@ fn pass_eleven_misses_each_pinned() {
     let line = derivcheck::report::text::no_premise(&r).unwrap();
     assert!(line.contains("no premise for a, b: each is decided on every scene"), "{line}");
 }
+
+/// Pass 11's misses after the first twelve: a label with a nested brace is taken out whole;
+/// Markdown's displays are `$$` only; `\mathrm{d}` is a derivative's d, not a word; a size
+/// error's span is where the size command is, at any offset.
+#[test]
+fn pass_eleven_later_misses_each_pinned() {
+    assert_eq!(derivcheck::report::view::as_shown("x = y \\label{eq:{a}b} "), "x = y");
+    let nt = Notation::base();
+    let doc = document::read("Prose \\[T = 2 T\\] and\n\n$$T = T \\tag{a}$$\n", "m.md", false, &nt).unwrap();
+    assert_eq!(doc.equations.iter().map(|e| e.id.as_str()).collect::<Vec<_>>(), ["a"]);
+    let toks = derivcheck::read::lex::lex("\\frac{\\mathrm{d} T}{\\mathrm{d}\\tau}", 0).unwrap();
+    assert!(!toks.iter().any(|t| matches!(t.tok, derivcheck::read::lex::Tok::Text(_))), "{toks:?}");
+    let e = derivcheck::read::lex::lex("\\big s", 10).unwrap_err();
+    assert_eq!((e.span.start, e.span.end), (10, 14));
+}
