@@ -529,3 +529,15 @@ fn pass_eleven_later_misses_each_pinned() {
     let e = derivcheck::read::lex::lex("\\big s", 10).unwrap_err();
     assert_eq!((e.span.start, e.span.end), (10, 14));
 }
+
+/// An equation about particle a, checked at r = r_a, may print the field point r beside a
+/// summed particle's r_b (only an r beside r_a itself is ambiguous, and refused).
+#[test]
+fn the_field_point_beside_a_summed_particle_is_read() {
+    let text = "$$\\sigma^*_a = \\sum_b \\nu_b W(|\\mathbf{r} - \\mathbf{r}_b|) \\tag{a}$$\n\n$$\\sigma^*_a = 2 \\sum_b \\nu_b W(|\\mathbf{r} - \\mathbf{r}_b|) \\tag{b}$$\n";
+    let nt = Notation::base();
+    let p = Program::new(document::read(text, "f.md", false, &nt).unwrap(), nt);
+    let r = verify_program(&p, &Samples::random(3, 6, 2), &fresh_samples(3, 6));
+    assert_eq!(r.equation("a").unwrap().verdict, Verdict::Holds, "{:?}", r.equation("a").unwrap().reason);
+    assert_eq!(r.equation("b").unwrap().verdict, Verdict::Fails);
+}
