@@ -166,8 +166,10 @@ fn chart_writes_every_svg() {
 #[test]
 fn a_closed_pipe_ends_the_process_without_a_panic() {
     use std::io::Read;
+    // `read --json` of the excerpt is ~110 KB, more than a pipe holds (64 KB on Linux): the
+    // child is still writing when the pipe closes, however fast it runs.
     let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_derivcheck"))
-        .arg("read")
+        .args(["read", "--json"])
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .stdout(std::process::Stdio::piped())
         .stderr(std::process::Stdio::piped())
