@@ -9,12 +9,12 @@ use derivcheck::check::program::Program;
 use derivcheck::check::samples::Samples;
 use derivcheck::check::verify::{DEFAULT_SCENES, DEFAULT_SEED, POINTS_PER_SCENE, fresh_samples, verify_program};
 use derivcheck::read::document;
-use derivcheck::read::manifest::{DEFAULT_PATH, Manifest};
+use derivcheck::read::manifest::{DEFAULT_PATHS, Manifest};
 use std::hint::black_box;
 use std::path::Path;
 
 fn programs() -> Vec<(&'static str, Vec<Program>)> {
-    let m = Manifest::load(Path::new(DEFAULT_PATH)).expect("the repository's manifest");
+    let m = Manifest::load(Path::new(DEFAULT_PATHS[1])).expect("the repository's manifest");
     let defaults = Program::load(&[], None, Some(&m)).expect("the manifest's documents");
     let nt = defaults[0].notation.clone();
     let one = |file: &str| {
