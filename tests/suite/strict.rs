@@ -340,6 +340,14 @@ fn an_undeclared_tensor_an_exclusion_and_a_vector_kernel_are_said_plainly() {
     let a = reason("a");
     assert!(a.contains("line 1, column 3: `A` is not declared, and its superscript is an index"), "{a}");
     assert!(a.contains("`A^{\\mu} \\equiv …`") && !a.contains("unbound"), "{a}");
+    // A declared symbol that is no tensor (a coordinate, an EOS constant) takes no index.
+    for (sym, id) in [("x", "ax"), ("\\kappa", "ak")] {
+        let nt = Notation::base();
+        let doc = document::read(&format!("$${sym}^\\mu = 0 \\tag{{{id}}}$$\n"), "x.md", false, &nt).unwrap();
+        let q = Program::new(doc, nt);
+        let e = q.equations[0].chains[0].lhs.as_ref().unwrap_err().message.clone();
+        assert!(e.starts_with(&format!("`{sym}` takes no index, and its superscript is an index")), "{e}");
+    }
     // A power of an undeclared symbol is still an unbound symbol, not a tensor.
     let a2 = reason("a2");
     assert!(a2.contains("unbound symbol `A^2`: the notation does not declare `A`"), "{a2}");

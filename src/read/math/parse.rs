@@ -799,12 +799,17 @@ impl<'a> Parser<'a> {
                     let at = self.toks[self.pos].span;
                     return Err(ReadError::new(at, self.field_takes_no_index(&key, &f.field, &name)));
                 }
-                // A^μ of an A nothing declares: say what a tensor needs, not that μ is unbound.
-                if !self.declares(&key) && self.index_scripts_ahead(true) {
+                // A^μ of a symbol that is no tensor: say what a tensor needs, not that μ is unbound.
+                if self.index_scripts_ahead(true) {
+                    let what = if self.declares(&key) {
+                        format!("`{key}` takes no index, and its superscript is an index")
+                    } else {
+                        format!("`{key}` is not declared, and its superscript is an index")
+                    };
                     return Err(ReadError::new(
                         start.join(self.toks[self.pos].span),
                         format!(
-                            "`{key}` is not declared, and its superscript is an index: a tensor is one the notation declares or one the document defines before its use (`{key}^{{\\mu}} \\equiv …`)"
+                            "{what}: a tensor is one the notation declares or one the document defines before its use (`{key}^{{\\mu}} \\equiv …`)"
                         ),
                     ));
                 }
