@@ -27,6 +27,41 @@ pub struct Samples {
     pub projector: Vec<TensorCtx>,
     /// What the samples are, for the report.
     pub description: String,
+    /// The run's seed, and how many flows a flow premise's equations are decided on.
+    pub seed: u64,
+    pub flow_count: usize,
+    /// The flows of each flow premise, solved when an equation first asks for them (keyed by
+    /// the notation's identity and the premise's name).
+    flows: Arc<std::sync::Mutex<Vec<((u64, String), Arc<Result<Vec<SphSample>, String>>)>>>,
+}
+
+/// Flows drawn at random, their τ-derivatives solved from `premise`'s equations of motion.
+pub fn flow_samples(seed: u64, count: usize, name: &str, nt: &crate::read::Notation) -> Result<Vec<SphSample>, String> {
+    use crate::model::{Conformal, Eos};
+    let premise = nt.premises.get(name).ok_or_else(|| format!("no premise `{name}`"))?;
+    let eqs = nt.flow_equations.get(name).ok_or_else(|| format!("premise `{name}` has no equations of motion"))?;
+    let (_, defs) = crate::read::define::notation_symbols(nt)?;
+    let constants: Vec<(String, f64, f64)> =
+        nt.flow.constants.iter().map(|(k, [lo, hi])| (k.clone(), *lo, *hi)).collect();
+    // The premise's name picks the stream, so two premises' flows differ.
+    let kind = name.bytes().fold(4u64, |h, b| h.wrapping_mul(31).wrapping_add(u64::from(b)));
+    (0..count)
+        .into_par_iter()
+        .map(|i| {
+            let s = scene_seed(seed, i, kind);
+            let mut r = rng(s);
+            let eos = Eos::Conformal(Conformal { kappa: r.random_range(0.5..5.0) });
+            let data = crate::model::flow::random_data(&mut r, eos, premise.evolved(), &constants);
+            let flow = crate::eval::flow::solve(data, eqs, &defs)?;
+            let sample = Sample::flow(flow);
+            Ok(SphSample {
+                origin: format!("{name} flow {i} (flow seed {s})"),
+                scene: sample.scene.clone(),
+                point: sample.point,
+                sample,
+            })
+        })
+        .collect()
 }
 
 /// Speeds up to 0.95, up to 24 particles: large enough for overlapping kernels and
@@ -87,6 +122,18 @@ fn projector_samples(seed: u64, count: usize) -> Vec<TensorCtx> {
 }
 
 impl Samples {
+    /// The flows of the flow premise `name` of `nt` (solved once per run and notation).
+    pub fn flows(&self, name: &str, nt: &crate::read::Notation) -> Arc<Result<Vec<SphSample>, String>> {
+        let key = (nt.tensor_defs_id, name.to_string());
+        let mut memo = self.flows.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some((_, f)) = memo.iter().find(|(k, _)| *k == key) {
+            return f.clone();
+        }
+        let f = Arc::new(flow_samples(self.seed, self.flow_count.max(1), name, nt));
+        memo.push((key, f.clone()));
+        f
+    }
+
     pub fn random(seed: u64, scenes: usize, points_per_scene: usize) -> Samples {
         let (ideal, bulk) = rayon::join(
             || sph_samples(seed, scenes, points_per_scene, false),
@@ -102,6 +149,9 @@ impl Samples {
             ideal,
             bulk,
             projector: projector_samples(seed, scenes * points_per_scene),
+            seed,
+            flow_count: scenes,
+            flows: Arc::default(),
         }
     }
 
@@ -138,6 +188,9 @@ impl Samples {
                 ideal,
                 bulk: samples,
                 projector: projector_samples(seed, projector),
+                seed,
+                flow_count: projector,
+                flows: Arc::default(),
             },
             skipped,
         )

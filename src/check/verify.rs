@@ -110,8 +110,23 @@ fn decide(c: &Compiled, p: &Program, samples: &Samples, fresh: &Samples) -> Equa
             return r;
         }
     }
-    let (keep, broken) = split_by_premise(samples, premise);
-    let (fresh_keep, _) = split_by_premise(fresh, premise);
+    // A flow premise: its equations are decided on flows that obey its equations of motion.
+    let on_flows = premise.filter(|x| x.scenes == Scenes::Flow).map(|_| {
+        let name = c.premise.as_deref().unwrap_or("");
+        (samples.flows(name, &p.notation), fresh.flows(name, &p.notation))
+    });
+    if let Some((Err(why), _) | (_, Err(why))) = on_flows.as_ref().map(|(a, b)| (a.as_ref(), b.as_ref())) {
+        r.reason = Some(format!("the flows of premise `{}` cannot be made: {why}", c.premise.as_deref().unwrap_or("")));
+        return r;
+    }
+    let (keep, broken) = match on_flows.as_ref().map(|(a, _)| a.as_ref()) {
+        Some(Ok(f)) => (refs(f), Vec::new()),
+        _ => split_by_premise(samples, premise),
+    };
+    let (fresh_keep, _) = match on_flows.as_ref().map(|(_, b)| b.as_ref()) {
+        Some(Ok(f)) => (refs(f), Vec::new()),
+        _ => split_by_premise(fresh, premise),
+    };
     // An equation about every particle: at each particle of those scenes instead. Where the
     // premise breaks, the equation as read without what the premise sets.
     let unset = c.without_premise();

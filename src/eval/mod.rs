@@ -9,6 +9,7 @@
 //! (`diff::dual`, the generic definitions on a 3-direction num-dual), the kernel by its
 //! generic `w_of_d2` on a second-order num-dual, σ_i and dσ_i/dτ by a one-direction dual.
 
+pub mod flow;
 pub mod index;
 pub mod num;
 pub mod sample;
@@ -22,7 +23,7 @@ pub use sample::Sample;
 
 use crate::read::expr::Function;
 use crate::read::symbols::Definition;
-use crate::read::{Expr, Kind, Span, expr::ParticleQ};
+use crate::read::{Expr, Kind, Span, TensorKind, expr::ParticleQ};
 use std::collections::BTreeMap;
 
 #[derive(Clone, Debug, PartialEq)]
@@ -207,6 +208,11 @@ impl<'a> Env<'a> {
 
     fn eval_inner(&mut self, e: &Expr) -> Result<Val, EvalError> {
         let s = self.sample;
+        if s.flow.is_some()
+            && matches!(e.kind, Kind::Particle(..) | Kind::At { .. } | Kind::SphSum { .. } | Kind::Kernel(_))
+        {
+            return Err(unsupported(e.span, ON_A_FLOW));
+        }
         Ok(match &e.kind {
             Kind::Num(x) => Val::S(Num::constant(*x)),
             Kind::Coord(k) => Val::S(Num::variable(s.point[*k], *k)),
@@ -246,15 +252,28 @@ impl<'a> Env<'a> {
                 };
                 inexact(env.eval_inner(of)?)
             }
-            Kind::Constant { name, latex } => match s.scene.eos.parameter(name) {
-                Some(x) => Val::S(Num::constant(x)),
-                None => {
-                    return Err(unsupported(
-                        e.span,
-                        format!("`{latex}`: the scene's EOS ({}) has no constant {name}", s.scene.eos.kind_name()),
-                    ));
+            Kind::Constant { name, latex } => {
+                match s.flow.as_ref().and_then(|f| f.flow.constant(name)).or_else(|| s.scene.eos.parameter(name)) {
+                    Some(x) => Val::S(Num::constant(x)),
+                    None if s.flow.is_none()
+                        && !crate::model::Eos::parameters(s.scene.eos.kind_name())
+                            .is_some_and(|p| p.contains(&name.as_str())) =>
+                    {
+                        return Err(unsupported(
+                            e.span,
+                            format!(
+                                "`{latex}` is a constant of flows (a premise with scenes = \"flow\"); an SPH scene has none"
+                            ),
+                        ));
+                    }
+                    None => {
+                        return Err(unsupported(
+                            e.span,
+                            format!("`{latex}`: the scene's EOS ({}) has no constant {name}", s.scene.eos.kind_name()),
+                        ));
+                    }
                 }
-            },
+            }
             Kind::Def { symbol, key, args, indices } => {
                 let Some(def) = self.defs.get(key) else {
                     return Err(unsupported(
@@ -473,8 +492,63 @@ impl<'a> Env<'a> {
                 Val::S(g)
             }
             Kind::Underbrace(a, _) => self.eval_inner(a)?,
+            Kind::Tensor { symbol, indices, ranges, kind: TensorKind::Velocity } if s.flow.is_some() => {
+                let u = s.flow.as_ref().expect("a flow").u.map(|n| n.capped(self.current));
+                spacetime::velocity(&u, symbol, indices, ranges, &self.metric(), e.span)?
+            }
+            Kind::Tensor { symbol, indices, ranges, kind: TensorKind::Defined } => {
+                // A tensor the notation defines (Δ^{μν}), read through its definition.
+                let key = crate::read::symbols::defined_tensor_key(symbol, indices.len());
+                let Some(def) = self.defs.get(&key) else {
+                    return Err(unsupported(
+                        e.span,
+                        format!(
+                            "`{symbol}` with {} indices: the notation defines it on the fields with no such rank (or with an index name index notation on the fields does not declare)",
+                            indices.len()
+                        ),
+                    ));
+                };
+                let use_indices = spacetime::field_indices(symbol, indices, ranges, e.span)?;
+                let body = def.body(s.scene.eos.kind_name()).expect("a tensor's definition is for every EOS");
+                let saved = std::mem::take(&mut self.vars);
+                self.def_depth += 1;
+                let v = self.eval_inner(body);
+                self.def_depth -= 1;
+                self.vars = saved;
+                self.defined_tensor(v?, &def.indices, &use_indices, symbol, e.span)?
+            }
             Kind::Tensor { symbol, indices, ranges, kind } => {
                 spacetime::symbol(*kind, symbol, indices, ranges, &self.metric(), e.span)?
+            }
+            Kind::FlowField { var, latex } => match &s.flow {
+                Some(f) => Val::S(f.vars[*var].capped(self.current)),
+                None => {
+                    return Err(unsupported(
+                        e.span,
+                        format!(
+                            "`{latex}`, unsubscripted, is a field of flows (a premise with scenes = \"flow\"): the SPH scenes have none (a particle's quantity takes its particle's subscript)"
+                        ),
+                    ));
+                }
+            },
+            Kind::Comoving { of, op } => {
+                let Some(f) = &s.flow else {
+                    return Err(unsupported(
+                        e.span,
+                        format!(
+                            "`{op}` = u^mu D_mu: the SPH scenes have no four-velocity field; it is read on flows (a premise with scenes = \"flow\")"
+                        ),
+                    ));
+                };
+                let (lifted, names) = spacetime::lift_components(of)?;
+                let x = self.eval_inner(&lifted)?;
+                let t = spacetime::covariant(x, COMOVING_INDEX, &self.metric(), e.span)?;
+                let u = index::Indexed::from_fn(vec![(COMOVING_INDEX.to_string(), true)], |at| {
+                    f.u[at[0]].capped(self.current)
+                });
+                let t = index::Indexed::product(vec![u, t], &[e.span, of.span], e.span)?;
+                let t = spacetime::select_lifted(t, &names);
+                Val::from(t)
             }
             Kind::MetricDet { .. } => Val::S(self.metric().determinant()),
             Kind::Partial { of, index } | Kind::Covariant { of, index, .. } => {
@@ -614,7 +688,8 @@ fn derivative_depth_in(e: &Expr, defs: &BTreeMap<String, Definition>, guard: usi
         | Kind::Deriv { of, .. }
         | Kind::Partial { of, .. }
         | Kind::Covariant { of, .. }
-        | Kind::Div { of, .. } => 1 + inner(of),
+        | Kind::Div { of, .. }
+        | Kind::Comoving { of, .. } => 1 + inner(of),
         Kind::EosDeriv | Kind::ThermoDeriv { .. } => 1,
         Kind::Def { key, .. } if guard < 8 => defs
             .get(key)
@@ -638,6 +713,12 @@ pub fn beyond_order(e: &Expr, defs: &BTreeMap<String, Definition>) -> Option<Spa
     });
     found
 }
+
+/// The contracted index of D X = u^μ D_μ X: a name no document can print.
+const COMOVING_INDEX: &str = "#comoving";
+
+/// What a flow has no reading of.
+const ON_A_FLOW: &str = "a flow has no particles: an SPH sum, a particle's quantity or the kernel, in an equation decided on flows (a document mixing a flow's fields with SPH sums is not checkable)";
 
 /// ∇_a of another particle's density: two readings, and the notation decides neither.
 const AMBIGUOUS_GRADIENT: &str = "∇ of another particle's density σ_b in an equation about particle a: the SPH derivative ∂σ_b/∂r_a (= ν_a ∇_a W_ab) or the field-point gradient (0, as a sum over i reads σ_i)? The notation decides neither: write the terms out";

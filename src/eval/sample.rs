@@ -32,6 +32,45 @@ pub struct Sample {
     second: Arc<std::sync::OnceLock<Result<SecondOrder, String>>>,
     /// The fields are an exact solution's (`with_fields`), given to first order only.
     given_fields: bool,
+    /// A flow's sample (`Sample::flow`): its fields to second order, and no particles.
+    pub flow: Option<Arc<FlowFields>>,
+}
+
+/// A flow's fields at the point, as numbers to second order with their rounding scales:
+/// the flow's variables (`model::flow::FLOW_VARIABLES`), u^μ = (u^τ, u^x, u^y, 0) with
+/// u^τ = √(1 + (u^x)² + (u^y)²), and the six fields of the scene model made from them
+/// (T; s = s(T) along the EOS; s* = τγs; σ* = τγσ; ṽ = |u⃗|/u^τ; γ = u^τ).
+#[derive(Clone, Debug)]
+pub struct FlowFields {
+    pub flow: crate::model::flow::Flow,
+    pub vars: [Num; 5],
+    pub u: [Num; 4],
+    pub fields: [Num; 6],
+}
+
+impl FlowFields {
+    pub fn new(flow: crate::model::flow::Flow) -> FlowFields {
+        use crate::model::EquationOfState;
+        use crate::model::flow::{SIGMA, T, UX, UY};
+        let vars: [Num; 5] = std::array::from_fn(|k| {
+            let (j, sc) = (flow.jets[k], flow.scales[k]);
+            Num::second_order(j.v, j.d, j.h, sc.v, sc.d, sc.h)
+        });
+        let one = Num::constant(1.0);
+        let transverse2 = vars[UX].mul(&vars[UX]).add(&vars[UY].mul(&vars[UY]));
+        let ut = one.add(&transverse2).powf(0.5).expect("1 + u² > 0");
+        let u = [ut, vars[UX], vars[UY], Num::constant(0.0)];
+        let t = vars[T];
+        let s = {
+            let d = flow.eos.entropy_density(num_dual::Dual3_64::from_re(t.v).derivative());
+            t.unary(d.re, d.v1, d.v2, d.v3)
+        };
+        let tau = Num::variable(flow.point[0], 0);
+        let tau_gamma = tau.mul(&ut);
+        let speed = Num::norm(&[vars[UX], vars[UY]]).map_or(Num::constant(0.0).capped(0), |n| n.mul(&ut.recip()));
+        let fields = [t, s, tau_gamma.mul(&s), tau_gamma.mul(&vars[SIGMA]), speed, ut];
+        FlowFields { flow, vars, u, fields }
+    }
 }
 
 #[derive(Clone, Debug)]
@@ -73,7 +112,37 @@ impl Sample {
             elsewhere: Arc::default(),
             second: Arc::default(),
             given_fields: false,
+            flow: None,
         })
+    }
+
+    /// A flow's sample at its point: the fields are the flow's (to second order), and there
+    /// are no particles (the evaluator refuses SPH constructs on it).
+    pub fn flow(flow: crate::model::flow::Flow) -> Sample {
+        let ff = FlowFields::new(flow);
+        let point = ff.flow.point;
+        let scene = Arc::new(Scene::without_particles(point[0], ff.flow.eos));
+        let mut fields = FieldGradients { values: [0.0; 6], grads: [[0.0; 3]; 6] };
+        let mut rounding = [[0.0; 3]; 6];
+        for (k, n) in ff.fields.iter().enumerate() {
+            fields.values[k] = n.v;
+            fields.grads[k] = n.d;
+            rounding[k] = n.sd;
+        }
+        Sample {
+            scene,
+            point,
+            fields,
+            rounding,
+            support: Vec::new(),
+            cached: Vec::new(),
+            assignment: Vec::new(),
+            point_particle: None,
+            elsewhere: Arc::default(),
+            second: Arc::default(),
+            given_fields: false,
+            flow: Some(Arc::new(ff)),
+        }
     }
 
     /// The same sample with other field values and derivatives (an exact solution's), so
@@ -114,6 +183,9 @@ impl Sample {
     }
 
     pub fn describe(&self) -> String {
+        if let Some(f) = &self.flow {
+            return format!("the flow at {}", f.flow.describe());
+        }
         let [t, x, y] = self.point;
         match self.point_particle {
             Some(a) => format!("(tau, x, y) = ({t}, {x}, {y}), at particle {a}"),
@@ -154,6 +226,9 @@ impl Sample {
     /// Field k carried to `order` (1: the dual path with the analytic path's rounding
     /// scales; 2: `second`).
     pub fn field_at(&self, k: usize, order: u8) -> Result<Num, String> {
+        if let Some(f) = &self.flow {
+            return Ok(f.fields[k].capped(order.max(1)));
+        }
         if order < 2 {
             return Ok(self.field(k));
         }
@@ -174,6 +249,9 @@ impl Sample {
 
     /// Field k at the point with its derivatives (dual path) and their rounding scales.
     pub fn field(&self, k: usize) -> Num {
+        if let Some(f) = &self.flow {
+            return f.fields[k].capped(1);
+        }
         let (v, d) = (self.fields.values[k], self.fields.grads[k]);
         Num::first_order(v, d, v.abs(), [0, 1, 2].map(|c| d[c].abs() + self.rounding[k][c]))
     }

@@ -327,6 +327,47 @@ pub fn raise_first(t: FieldTensor, g: &Metric) -> FieldTensor {
     t.moved(0, true, &g.up)
 }
 
+/// A use's indices with their ranges on the fields (each must be declared).
+pub fn field_indices(
+    symbol: &str,
+    indices: &[(String, bool)],
+    ranges: &[Option<IndexRange>],
+    span: Span,
+) -> Result<Vec<FieldIndex>, EvalError> {
+    let mut fi = Vec::with_capacity(indices.len());
+    for ((name, up), range) in indices.iter().zip(ranges) {
+        let Some(range) = range else {
+            return Err(unsupported(
+                span,
+                format!(
+                    "`{name}` in `{symbol}` is not an index the notation's index notation declares (on the fields)"
+                ),
+            ));
+        };
+        fi.push(FieldIndex { name: name.clone(), up: *up, range: *range });
+    }
+    Ok(fi)
+}
+
+/// A flow's four-velocity u^μ (components (u^τ, u^x, u^y, 0)) with the use's index: lowered
+/// through the metric where it is printed down.
+pub fn velocity(
+    u: &[Num; 4],
+    symbol: &str,
+    indices: &[(String, bool)],
+    ranges: &[Option<IndexRange>],
+    g: &Metric,
+    span: Span,
+) -> Result<Val, EvalError> {
+    let fi = field_indices(symbol, indices, ranges, span)?;
+    let work = working(&fi);
+    let mut t = Indexed::from_fn(vec![(work[0].0.clone(), true)], |at| u[at[0]]);
+    if !work[0].1 {
+        t = t.moved(0, false, &g.down);
+    }
+    finish(t, &fi, &work, span)
+}
+
 /// A tensor of the notation at the field point, with the use's indices.
 pub fn symbol(
     kind: TensorKind,

@@ -7,6 +7,8 @@ use super::DualF64;
 pub trait EquationOfState {
     fn temperature<D: DualF64>(&self, s: D) -> D;
     fn dtemperature_ds(&self, s: f64) -> f64;
+    /// s as a function of T, the inverse of `temperature` (a flow's fields start from T).
+    fn entropy_density<D: DualF64>(&self, t: D) -> D;
 }
 
 /// s = κ T³, so T = (s/κ)^{1/3} and dT/ds = T/(3s).
@@ -21,6 +23,9 @@ impl EquationOfState for Conformal {
     }
     fn dtemperature_ds(&self, s: f64) -> f64 {
         self.temperature(s) / (3.0 * s)
+    }
+    fn entropy_density<D: DualF64>(&self, t: D) -> D {
+        t * t * t * self.kappa
     }
 }
 
@@ -39,6 +44,11 @@ impl EquationOfState for Eos {
     fn dtemperature_ds(&self, s: f64) -> f64 {
         match self {
             Eos::Conformal(e) => e.dtemperature_ds(s),
+        }
+    }
+    fn entropy_density<D: DualF64>(&self, t: D) -> D {
+        match self {
+            Eos::Conformal(e) => e.entropy_density(t),
         }
     }
 }

@@ -2,6 +2,7 @@
 pub mod columns;
 pub mod eos;
 pub mod fields;
+pub mod flow;
 pub mod gubser;
 pub mod kernel;
 pub mod neighbours;

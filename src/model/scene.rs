@@ -98,6 +98,12 @@ impl Scene {
         Self::validated(tau0, h, eos, particles, "<scene>")
     }
 
+    /// The EOS and time a flow's sample reads, with no particles: a flow is continuum fields,
+    /// and the evaluator refuses every SPH construct (sums, particles, the kernel) on it.
+    pub(crate) fn without_particles(tau0: f64, eos: Eos) -> Self {
+        Scene { tau0, h: 1.0, eos, particles: Vec::new(), kernel: CubicSpline2D::new(1.0), cells: None }
+    }
+
     /// `validated`, for the file readers (`scene_file`, `columns`).
     pub(crate) fn validated_from(
         tau0: f64,

@@ -16,6 +16,7 @@ mod documents;
 mod every_token;
 mod extrapolation;
 mod fidelity;
+mod flows;
 mod fuzz;
 mod gubser;
 mod html;

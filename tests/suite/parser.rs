@@ -237,7 +237,10 @@ fn errors_name_the_symbol_and_its_column() {
     assert_eq!(c, 10);
     let (m, _) = error("\\nu_i");
     assert!(m.contains("bound by no sum"), "{m}");
-    let (m, _) = error("\\sigma");
+    // Unsubscripted σ is a flow's conserved density (the notation's `[flow]`); on the SPH
+    // scenes it is refused when evaluated (tests/suite/flows.rs).
+    assert!(matches!(read("\\sigma").kind, Kind::FlowField { .. }));
+    let (m, _) = error("\\nu");
     assert!(m.contains("outside any sum"), "{m}");
     // An unsubscripted v is the summed particle's only inside a sum (Eq. 319's |v|).
     let (m, c) = error("\\vec{v}");

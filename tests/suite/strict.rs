@@ -58,12 +58,15 @@ fn a_field_takes_no_index() {
     for (id, at, what) in [
         ("t1", "line 35, column 5", "`T` is a scalar field (T) and takes no index: `\\mu`"),
         ("t2", "line 37, column 27", "`\\tilde{v}` is a scalar field (vtilde) and takes no index: `x`"),
-        ("t3", "line 39, column 4", "`T` is a scalar field (T) and takes no index: `\\mu`"),
         ("t4", "line 41, column 17", "`T` is a scalar field (T) and takes no index: `\\mu`"),
     ] {
         let r = refusal(id);
         assert!(r.contains(at) && r.contains(what), "{id}: {r}");
     }
+    // With two indices T is the energy-momentum tensor the base defines for flows: T^μ_μ is
+    // its trace, and on the SPH scenes (no flow) it is refused naming the flow's field.
+    let r = refusal("t3");
+    assert!(r.contains("is a field of flows"), "t3: {r}");
     // A particle's subscript still names its particle.
     assert_eq!(verdict("t5"), Verdict::Holds);
 }

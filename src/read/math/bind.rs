@@ -149,6 +149,8 @@ impl<'a> Parser<'a> {
             || self.nt.definitions.by_equation.contains_key(key)
             || self.nt.functions.contains_key(key)
             || self.nt.tensors.contains_key(key)
+            || self.nt.flow.fields.contains_key(key)
+            || self.nt.flow.constant(key, None).is_some()
             || self.syms.with_base(key).next().is_some()
     }
 
@@ -191,6 +193,25 @@ impl<'a> Parser<'a> {
             let e =
                 Expr::new(Kind::Tensor { symbol: pres.key.clone(), indices: indices.clone(), ranges, kind }, pres.span);
             return Ok((e, false));
+        }
+        // A tensor the notation defines over a field's letter (T^{\mu\nu}, T the
+        // temperature): the index scripts decide.
+        if pres.indices.is_some() && !self.nt.tensors.contains_key(&pres.key) {
+            if let Some(bound) = self.bind_defined(pres)? {
+                return Ok(bound);
+            }
+        }
+        if let Some(name) = self.nt.flow.constant(&pres.key, pres.sub.as_ref().map(|s| s.0.as_str())) {
+            let name = name.to_string();
+            self.rule("flow");
+            self.bind(pres.span, format!("the flow constant {name} (drawn per flow)"));
+            return Ok((Expr::new(Kind::Constant { name: name.clone(), latex: name }, pres.span), false));
+        }
+        if let (Some(f), None) = (self.nt.flow.fields.get(&pres.key), &pres.sub) {
+            let var = crate::model::flow::FLOW_FIELD_NAMES.iter().find(|(n, _)| n == f).expect("validated").1;
+            self.rule("flow");
+            self.bind(pres.span, format!("the flow field {f}"));
+            return Ok((Expr::new(Kind::FlowField { var, latex: pres.key.clone() }, pres.span), false));
         }
         if let Some(inner) = pres.key.strip_prefix("\\dot{").and_then(|k| k.strip_suffix('}')) {
             return self.dotted_symbol(pres, inner).map(|e| (e, false));

@@ -61,7 +61,10 @@ pub fn read_definition(
     };
     let d = super::parse::definiendum(&toks[..k], latex, nt).map_err(|e| format!("`{latex}`: {}", e.message))?;
     let sub = pattern(d.sub.as_ref().map(|s| s.0.as_str()), nt);
-    if let Some(what) = bound_by_notation(&d.base, &sub, nt) {
+    // A tensor over a field's letter (T^{μν}, T the temperature): its index scripts tell
+    // it from the field.
+    let over_field = !d.indices.is_empty() && nt.fields.contains_key(&d.base);
+    if let Some(what) = bound_by_notation(&d.base, &sub, nt).filter(|_| !over_field) {
         return Err(format!("`{latex}`: `{}` is already {what} in the notation", d.base));
     }
     let point = super::parse::point_indices(&toks, latex, nt);
@@ -138,6 +141,22 @@ pub fn notation_symbols(
                 syms.entries.push(entry);
             }
         }
+    }
+    // The notation's tensors' definitions (Δ^{μν}), for the fields: each rank whose indices
+    // index notation on the fields declares.
+    for t in &nt.tensor_defs {
+        let ranges: Option<Vec<_>> = t.indices.iter().map(|(n, _)| nt.index_notation.range(n)).collect();
+        let Some(ranges) = ranges else { continue };
+        let indices = t
+            .indices
+            .iter()
+            .zip(ranges)
+            .map(|((name, up), range)| super::expr::FieldIndex { name: name.clone(), up: *up, range })
+            .collect();
+        defs.insert(
+            super::symbols::defined_tensor_key(&t.symbol, t.indices.len()),
+            Definition { symbol: t.symbol.clone(), params: Vec::new(), bodies: vec![(None, t.rhs.clone())], indices },
+        );
     }
     Ok((syms, defs))
 }

@@ -83,6 +83,17 @@ pub enum Kind {
     Coord(usize),
     /// A field at the field point, by index into `model::FIELD_NAMES`.
     Field(usize),
+    /// A field of a flow besides T and u (Π, the conserved σ), by index into
+    /// `model::flow::FLOW_VARIABLES`, as printed.
+    FlowField {
+        var: usize,
+        latex: String,
+    },
+    /// D X = u^μ D_μ X, the derivative along the flow (comoving), `op` as printed.
+    Comoving {
+        of: Box<Expr>,
+        op: String,
+    },
     /// r, the field point (x, y).
     Point,
     /// A quantity of the particle bound by the sum with this variable id.
@@ -218,6 +229,7 @@ impl Expr {
             Kind::SphSum { body, .. } | Kind::IndexSum { body, .. } => vec![body],
             Kind::Grad { of, .. } | Kind::Deriv { of, .. } | Kind::At { of, .. } => vec![of],
             Kind::Partial { of, .. } | Kind::Covariant { of, .. } | Kind::Div { of, .. } => vec![of],
+            Kind::Comoving { of, .. } => vec![of],
             Kind::Func { arg, .. } => vec![arg],
             _ => vec![],
         }
@@ -234,6 +246,7 @@ impl Expr {
             Kind::SphSum { body, .. } | Kind::IndexSum { body, .. } => vec![body],
             Kind::Grad { of, .. } | Kind::Deriv { of, .. } | Kind::At { of, .. } => vec![of],
             Kind::Partial { of, .. } | Kind::Covariant { of, .. } | Kind::Div { of, .. } => vec![of],
+            Kind::Comoving { of, .. } => vec![of],
             Kind::Func { arg, .. } => vec![arg],
             _ => vec![],
         }
@@ -271,6 +284,15 @@ impl Expr {
             Kind::Coord(k) => s.push_str(COORD_LATEX[*k]),
             Kind::Field(k) => s.push_str(FIELD_LATEX[*k].1),
             Kind::Point => s.push_str(r"\mathbf{r}"),
+            Kind::FlowField { latex, .. } => {
+                s.push_str(latex);
+                s.push(' ');
+            }
+            Kind::Comoving { of, op } => {
+                s.push_str(op);
+                s.push(' ');
+                wrap(s, of);
+            }
             Kind::Particle(q, var) => {
                 s.push_str(q.latex());
                 s.push_str(&format!("_{{{}}}", var_name(*var)));

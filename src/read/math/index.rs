@@ -185,6 +185,31 @@ impl Parser<'_> {
         Ok(Expr::new(Kind::Covariant { of: Box::new(of), index, op }, span))
     }
 
+    /// `D X` (a symbol the notation declares comoving, with no index): u^μ D_μ X.
+    pub(super) fn comoving(&mut self, op: String) -> Result<Expr, ReadError> {
+        let start = self.bump().span;
+        if self.at_terminator() || self.is_cmd("cdot") {
+            return Err(ReadError::new(start, format!("`{op}` with nothing to act on")));
+        }
+        self.rule("comoving");
+        let of = self.factor()?;
+        let span = start.join(of.span);
+        self.bind(start, format!("the derivative along the flow, {op} X = u^mu D_mu X"));
+        Ok(Expr::new(Kind::Comoving { of: Box::new(of), op }, span))
+    }
+
+    /// Whether a comoving-derivative symbol without an index starts here (`D \epsilon`).
+    pub(super) fn comoving_ahead(&self) -> Option<String> {
+        let name = match self.toks.get(self.pos).map(|t| &t.tok) {
+            Some(Tok::Letter(c)) => c.to_string(),
+            Some(Tok::Cmd(c)) => format!("\\{c}"),
+            _ => return None,
+        };
+        let declared = self.nt.flow.comoving.iter().any(|c| *c == name);
+        let scripted = matches!(self.toks.get(self.pos + 1).map(|t| &t.tok), Some(Tok::Under | Tok::Caret));
+        (declared && !scripted).then_some(name)
+    }
+
     /// The one index of an operator's script (`_\mu`, `^{\nu}`).
     fn one_index(&mut self, op: Span) -> Result<FieldIndex, ReadError> {
         let here = self.here();

@@ -34,7 +34,8 @@ impl Notation {
         n.layers = layers;
         n.validate().map_err(malformed)?;
         read_tensor_defs(&mut n).map_err(malformed)?;
-        super::define::notation_symbols(&n).map_err(|m| malformed(format!("definitions: {m}")))?;
+        let (syms, _) = super::define::notation_symbols(&n).map_err(|m| malformed(format!("definitions: {m}")))?;
+        n.flow_equations = read_flow_equations(&n, &syms).map_err(malformed)?;
         Ok(n)
     }
 
@@ -121,4 +122,32 @@ fn read_tensor_defs(n: &mut Notation) -> Result<(), String> {
     static READ: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
     n.tensor_defs_id = READ.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     Ok(())
+}
+
+/// Each flow premise's equations of motion, read through the parser with the notation's
+/// symbols (T^{μν}, θ): an equation that does not read is refused, naming it.
+fn read_flow_equations(
+    n: &Notation,
+    syms: &super::symbols::Symbols,
+) -> Result<std::collections::BTreeMap<String, Vec<super::notation::FlowEquation>>, String> {
+    let mut out = std::collections::BTreeMap::new();
+    for (name, p) in n.premises.iter().filter(|(_, p)| p.scenes == super::notation::Scenes::Flow) {
+        let mut eqs = Vec::new();
+        for text in &p.equations {
+            let at = |m: String| format!("premises.{name}.equations: `{text}`: {m}");
+            let toks = lex(text, 0).map_err(|e| at(e.message))?;
+            let eqs_at: Vec<usize> =
+                toks.iter().enumerate().filter(|(_, t)| t.tok == Tok::Eq).map(|(k, _)| k).collect();
+            let [eq] = eqs_at[..] else {
+                return Err(at("an equation of motion is one `A = B`".into()));
+            };
+            let cx = parse::Context { nt: n, premise: None, point: &[], syms, at: usize::MAX };
+            let read =
+                |part: &[Token]| parse::parse_side_in(part, text, &cx).map(|(e, _)| e).map_err(|e| at(e.message));
+            let (lhs, rhs) = (read(&toks[..eq])?, read(&toks[eq + 1..])?);
+            eqs.push(super::notation::FlowEquation { latex: text.clone(), lhs, rhs });
+        }
+        out.insert(name.clone(), eqs);
+    }
+    Ok(out)
 }

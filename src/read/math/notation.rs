@@ -61,6 +61,48 @@ pub struct Notation {
     /// The layers it was read from, base first (`base`, then the overlay's file).
     #[serde(skip)]
     pub layers: Vec<String>,
+    /// Flows (continuum fields obeying a premise's equations of motion): their fields
+    /// besides T and u, and the constants their premises' equations use.
+    #[serde(default)]
+    pub flow: FlowNotation,
+    /// Each flow premise's equations of motion, read through the parser when the notation
+    /// loads (`premises.*.equations`): (LaTeX, left side, right side).
+    #[serde(skip)]
+    pub flow_equations: BTreeMap<String, Vec<FlowEquation>>,
+}
+
+/// What flows add to the notation: printed symbol → flow field (`bulk_pressure`, Π;
+/// `density`, the conserved σ), and printed constant → the range it is drawn from, per flow
+/// (ζ, τ_Π), log-uniformly.
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FlowNotation {
+    #[serde(default)]
+    pub fields: BTreeMap<String, String>,
+    #[serde(default)]
+    pub constants: BTreeMap<String, [f64; 2]>,
+    /// Printed symbols of the derivative along the flow, D X = u^μ D_μ X (bare: no index).
+    #[serde(default)]
+    pub comoving: Vec<String>,
+}
+
+impl FlowNotation {
+    /// The constant printed as `key` with subscript `sub` (`\tau_\Pi`, `\zeta`), by its printed name.
+    pub fn constant(&self, key: &str, sub: Option<&str>) -> Option<&str> {
+        let forms: Vec<String> = match sub {
+            None => vec![key.to_string()],
+            Some(s) => vec![format!("{key}_{s}"), format!("{key}_{{{s}}}")],
+        };
+        self.constants.keys().find(|k| forms.contains(k)).map(String::as_str)
+    }
+}
+
+/// One equation of motion of a flow premise, as read.
+#[derive(Clone, Debug)]
+pub struct FlowEquation {
+    pub latex: String,
+    pub lhs: super::Expr,
+    pub rhs: super::Expr,
 }
 
 /// Index notation on the fields (∂_μ T, g_{μν}, Γ^λ_{μν}, D_μ V^μ): the coordinates are
@@ -296,6 +338,8 @@ pub enum Scenes {
     All,
     /// Only the scenes where what the premise `sets` holds ((s/σ)_i = 1 with no rate).
     Ideal,
+    /// Flows that obey the premise's `equations` (no SPH scene).
+    Flow,
 }
 
 #[derive(Clone, Debug, Deserialize)]
@@ -310,6 +354,36 @@ pub struct Premise {
     /// Equations under this premise are not read: the reason.
     #[serde(default)]
     pub not_read: Option<String>,
+    /// For `scenes = "flow"`: the flow's variables it evolves (`T`, `u`, `bulk_pressure`,
+    /// `density`; the others are zero), and its equations of motion in LaTeX, each `A = B`,
+    /// with free indices for a component per equation.
+    #[serde(default)]
+    pub evolves: Vec<String>,
+    #[serde(default)]
+    pub equations: Vec<String>,
+}
+
+impl Premise {
+    /// The flow variables (`model::flow::FLOW_VARIABLES` order) this premise evolves.
+    pub fn evolved(&self) -> [bool; 5] {
+        use crate::model::flow;
+        let mut out = [false; 5];
+        for v in &self.evolves {
+            match v.as_str() {
+                "T" => out[flow::T] = true,
+                "u" => {
+                    out[flow::UX] = true;
+                    out[flow::UY] = true;
+                }
+                name => {
+                    if let Some((_, k)) = flow::FLOW_FIELD_NAMES.iter().find(|(n, _)| *n == name) {
+                        out[*k] = true;
+                    }
+                }
+            }
+        }
+        out
+    }
 }
 
 impl Premise {
@@ -446,10 +520,49 @@ impl Notation {
             if let Some(q) = p.sets.keys().find(|q| *q != "s_over_sigma") {
                 return Err(format!("premises.{name}.sets: `{q}` is not a quantity a premise can set (s_over_sigma)"));
             }
+            if p.scenes == Scenes::Flow {
+                if p.equations.is_empty() {
+                    return Err(format!("premises.{name}: scenes = \"flow\" needs its `equations` of motion"));
+                }
+                let known =
+                    |v: &str| v == "T" || v == "u" || crate::model::flow::FLOW_FIELD_NAMES.iter().any(|(n, _)| *n == v);
+                if let Some(v) = p.evolves.iter().find(|v| !known(v)) {
+                    return Err(format!(
+                        "premises.{name}.evolves: `{v}` is not a flow variable (T, u, bulk_pressure, density)"
+                    ));
+                }
+                if !p.evolves.iter().any(|v| v == "T") || !p.evolves.iter().any(|v| v == "u") {
+                    return Err(format!("premises.{name}.evolves: a flow evolves at least T and u"));
+                }
+                if !p.sets.is_empty() {
+                    return Err(format!("premises.{name}: a flow premise sets nothing (`sets` is for SPH scenes)"));
+                }
+                continue;
+            }
+            if !p.equations.is_empty() || !p.evolves.is_empty() {
+                return Err(format!(
+                    "premises.{name}: `equations` and `evolves` belong to scenes = \"flow\" (equations of motion)"
+                ));
+            }
             // The ideal scenes are those that keep what the premise sets, and only those.
             if (p.scenes == Scenes::Ideal) == p.sets.is_empty() {
                 return Err(format!(
                     "premises.{name}: scenes = \"ideal\" goes with `sets` (what holds on those scenes), scenes = \"all\" without"
+                ));
+            }
+        }
+        for (sym, f) in &self.flow.fields {
+            if !crate::model::flow::FLOW_FIELD_NAMES.iter().any(|(n, _)| n == f) {
+                return Err(format!("flow.fields.\"{sym}\": `{f}` is not a flow field (bulk_pressure, density)"));
+            }
+            if self.fields.contains_key(sym) || self.tensors.contains_key(sym) || self.coordinate(sym).is_some() {
+                return Err(format!("flow.fields.\"{sym}\": `{sym}` is already a field, tensor or coordinate"));
+            }
+        }
+        for (sym, [lo, hi]) in &self.flow.constants {
+            if !(lo.is_finite() && hi.is_finite() && *lo > 0.0 && lo <= hi) {
+                return Err(format!(
+                    "flow.constants.\"{sym}\": the range [{lo}, {hi}] is not 0 < lo <= hi (drawn log-uniformly)"
                 ));
             }
         }

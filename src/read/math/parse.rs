@@ -579,9 +579,10 @@ impl<'a> Parser<'a> {
                     None => self.symbol(),
                 },
             },
-            Tok::Letter(c) if c.is_ascii_alphabetic() => match self.covariant_ahead() {
-                Some(op) => self.covariant(op),
-                None => self.symbol(),
+            Tok::Letter(c) if c.is_ascii_alphabetic() => match (self.covariant_ahead(), self.comoving_ahead()) {
+                (Some(op), _) => self.covariant(op),
+                (None, Some(op)) => self.comoving(op),
+                (None, None) => self.symbol(),
             },
             Tok::Text(w) if w.trim() == "diag" => Err(ReadError::new(
                 span,
@@ -771,9 +772,32 @@ impl<'a> Parser<'a> {
         let defined_tensor =
             self.syms.with_base(&key).any(|e| !e.indices.is_empty()) && self.index_scripts_ahead(false);
         if defined_tensor {
-            let indices = self.field_indices()?.into_iter().map(|i| (i.name, i.up)).collect();
-            let span = start.join(Span { start: start.start, end: self.prev_end() });
-            return Ok(Some(Pres { key, sub: None, power: None, span, indices: Some(indices) }));
+            // Over a field's letter (T^{μν}, T the temperature), only the tensor's own number of
+            // indices makes it the tensor: T_μ is the field with an index (refused below), T_i
+            // a particle's temperature.
+            let over_field = self.nt.fields.contains_key(&key);
+            let (at, reading) = (self.pos, over_field.then(|| self.reading.clone()));
+            let read = self.field_indices();
+            let indices: Option<Vec<(String, bool)>> = match read {
+                Ok(list) => Some(list.into_iter().map(|i| (i.name, i.up)).collect()),
+                Err(_) if over_field => None,
+                Err(e) => return Err(e),
+            };
+            let fits = |ix: &Vec<(String, bool)>| {
+                !over_field || self.syms.with_base(&key).any(|e| e.indices.len() == ix.len())
+            };
+            match indices {
+                Some(indices) if fits(&indices) => {
+                    let span = start.join(Span { start: start.start, end: self.prev_end() });
+                    return Ok(Some(Pres { key, sub: None, power: None, span, indices: Some(indices) }));
+                }
+                _ => {
+                    self.pos = at;
+                    if let Some(r) = reading {
+                        self.reading = r;
+                    }
+                }
+            }
         }
         if self.nt.tensors.contains_key(&key) {
             let indices = self.tensor_indices()?;
@@ -800,7 +824,8 @@ impl<'a> Parser<'a> {
                     return Err(ReadError::new(at, self.field_takes_no_index(&key, &f.field, &name)));
                 }
                 // A^μ of a symbol that is no tensor: say what a tensor needs, not that μ is unbound.
-                if self.index_scripts_ahead(true) {
+                // (Read without powers, the caller decides: ∂/∂x^μ is the coordinate x^μ.)
+                if exponents && self.index_scripts_ahead(true) {
                     let what = if self.declares(&key) {
                         format!("`{key}` takes no index, and its superscript is an index")
                     } else {

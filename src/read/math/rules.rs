@@ -3,7 +3,7 @@
 //! the rules its reading used.
 
 /// Every reading rule, by name.
-pub const RULES: [&str; 24] = [
+pub const RULES: [&str; 26] = [
     "field-subscript",
     "point-index",
     "free-index-in-sum",
@@ -28,4 +28,6 @@ pub const RULES: [&str; 24] = [
     "index-sum",
     "nabla-component",
     "bare-sum-particles",
+    "flow",
+    "comoving",
 ];

@@ -98,6 +98,11 @@ impl Definition {
     }
 }
 
+/// The key of a notation tensor's definition of `rank` (Δ^{μν}) among a program's definitions.
+pub fn defined_tensor_key(symbol: &str, rank: usize) -> String {
+    format!("notation tensor: {symbol} of rank {rank}")
+}
+
 /// A subscript's indices: `ab` → [a, b]; `\alpha\beta` → [\alpha, \beta].
 pub fn split_indices(text: &str) -> Vec<String> {
     let mut out = Vec::new();

@@ -1,0 +1,235 @@
+//! Flows that obey the equations of motion (docs/reading.md, "Flows"): the τ-derivatives the
+//! solver finds from the notation's equations, against exact solutions it never sees —
+//! Bjorken flow (ideal: T ∝ τ^(−1/3); with bulk viscosity, the ODE pair for T and Π
+//! differentiated by hand) and Gubser flow (the closed form of `model::gubser`) — at first
+//! and second order; a perturbed equation of motion is caught by the same comparison; and
+//! the verdicts of tests/documents/flows.md, right steps and planted errors under both
+//! premises.
+
+use derivcheck::eval::flow::solve;
+use derivcheck::model::flow::{Flow, Jet, PI, SIGMA, T, UX, UY};
+use derivcheck::model::gubser::Gubser;
+use derivcheck::model::{Conformal, Eos};
+use derivcheck::read::Notation;
+use derivcheck::read::define::notation_symbols;
+use nalgebra::SVector;
+use num_dual::{Dual2SVec64, DualNum, hessian};
+
+/// The rounding bound of a solved part: 64 ε of its scale (the verdicts' bound).
+fn bound(scale: f64) -> f64 {
+    64.0 * f64::EPSILON * scale
+}
+
+fn solved(flow: Flow, nt: &Notation, premise: &str) -> Result<Flow, String> {
+    let (_, defs) = notation_symbols(nt).unwrap();
+    solve(flow, &nt.flow_equations[premise], &defs)
+}
+
+/// A flow with these jets' spatial parts (τ parts zeroed: the solver's to find).
+fn data(point: [f64; 3], kappa: f64, exact: [Jet; 5], evolved: [bool; 5], constants: Vec<(String, f64)>) -> Flow {
+    let jets = exact.map(|mut j| {
+        j.d[0] = 0.0;
+        for k in 0..3 {
+            j.h[0][k] = 0.0;
+            j.h[k][0] = 0.0;
+        }
+        j
+    });
+    let scales = jets.map(|j| Jet { v: j.v.abs(), d: j.d.map(f64::abs), h: j.h.map(|r| r.map(f64::abs)) });
+    Flow { point, eos: Eos::Conformal(Conformal { kappa }), jets, scales, constants, evolved }
+}
+
+/// Each τ part of the solved flow against the exact one: (worst error / bound, worst error
+/// relative to the largest exact τ part of the same order), over the evolved variables.
+fn compare(solved: &Flow, exact: &[Jet; 5]) -> (f64, f64) {
+    let (mut worst_ratio, mut worst_rel) = (0.0f64, 0.0f64);
+    let first = (0..5).map(|v| exact[v].d[0].abs()).fold(0.0, f64::max);
+    let second = (0..5).flat_map(|v| (0..3).map(move |k| exact[v].h[0][k].abs())).fold(0.0, f64::max);
+    for v in 0..5 {
+        if !solved.evolved[v] {
+            continue;
+        }
+        let parts = [
+            (solved.jets[v].d[0], solved.scales[v].d[0], exact[v].d[0], first),
+            (solved.jets[v].h[0][0], solved.scales[v].h[0][0], exact[v].h[0][0], second),
+            (solved.jets[v].h[0][1], solved.scales[v].h[0][1], exact[v].h[0][1], second),
+            (solved.jets[v].h[0][2], solved.scales[v].h[0][2], exact[v].h[0][2], second),
+        ];
+        for (got, scale, want, size) in parts {
+            let err = (got - want).abs();
+            worst_ratio = worst_ratio.max(err / bound(scale + want.abs()));
+            worst_rel = worst_rel.max(err / size);
+        }
+    }
+    (worst_ratio, worst_rel)
+}
+
+const IDEAL: [bool; 5] = [true, true, true, false, true];
+const BULK: [bool; 5] = [true, true, true, true, true];
+
+/// Bjorken flow: u = (1, 0, 0, 0), T = C τ^(−1/3), σ = C' / τ, uniform in x and y.
+fn bjorken(tau: f64, t0: f64, sigma0: f64) -> [Jet; 5] {
+    let mut j = [Jet::default(); 5];
+    j[T] = Jet {
+        v: t0,
+        d: [-t0 / (3.0 * tau), 0.0, 0.0],
+        h: [[4.0 * t0 / (9.0 * tau * tau), 0.0, 0.0], [0.0; 3], [0.0; 3]],
+    };
+    j[SIGMA] = Jet {
+        v: sigma0,
+        d: [-sigma0 / tau, 0.0, 0.0],
+        h: [[2.0 * sigma0 / (tau * tau), 0.0, 0.0], [0.0; 3], [0.0; 3]],
+    };
+    j
+}
+
+#[test]
+fn bjorken_ideal_tau_derivatives_are_solved_to_rounding() {
+    let nt = Notation::base();
+    for (tau, t0, kappa) in [(0.4, 0.3, 2.5), (1.0, 0.2, 0.7), (3.7, 0.55, 4.1)] {
+        let exact = bjorken(tau, t0, 1.3);
+        let f = solved(data([tau, 0.3, -1.1], kappa, exact, IDEAL, vec![]), &nt, "ideal-hydro").unwrap();
+        let (ratio, rel) = compare(&f, &exact);
+        assert!(ratio <= 1.0, "tau {tau}: error {ratio} times the bound");
+        assert!(rel < 1e-13, "tau {tau}: relative error {rel}");
+    }
+}
+
+/// Bjorken flow with bulk pressure (θ = 1/τ): ε' = −(ε + P + Π)/τ, τ_Π Π' + Π = −ζ/τ;
+/// conformal, ε = 3P = ¾κT⁴, so T' = −(κT⁴ + Π)/(3κT³τ); second derivatives by hand.
+fn bjorken_bulk(tau: f64, t: f64, pi: f64, kappa: f64, zeta: f64, tau_pi: f64) -> [Jet; 5] {
+    let a = kappa * t.powi(4) + pi;
+    let b = 3.0 * kappa * t.powi(3) * tau;
+    let dt = -a / b;
+    let dpi = (-zeta / tau - pi) / tau_pi;
+    let da = 4.0 * kappa * t.powi(3) * dt + dpi;
+    let db = 9.0 * kappa * t * t * dt * tau + 3.0 * kappa * t.powi(3);
+    let ddt = -(da * b - a * db) / (b * b);
+    let ddpi = (zeta / (tau * tau) - dpi) / tau_pi;
+    let mut j = bjorken(tau, t, 0.8);
+    j[T] = Jet { v: t, d: [dt, 0.0, 0.0], h: [[ddt, 0.0, 0.0], [0.0; 3], [0.0; 3]] };
+    j[PI] = Jet { v: pi, d: [dpi, 0.0, 0.0], h: [[ddpi, 0.0, 0.0], [0.0; 3], [0.0; 3]] };
+    j
+}
+
+#[test]
+fn bjorken_bulk_tau_derivatives_match_the_ode_pair() {
+    let nt = Notation::base();
+    for (tau, t, pi, kappa, zeta, tau_pi) in
+        [(0.5, 0.3, -0.004, 2.5, 0.2, 0.6), (2.2, 0.45, 0.01, 1.1, 0.07, 1.7), (1.0, 0.2, 0.0, 3.0, 0.4, 0.3)]
+    {
+        let exact = bjorken_bulk(tau, t, pi, kappa, zeta, tau_pi);
+        let constants = vec![("\\zeta".to_string(), zeta), ("\\tau_\\Pi".to_string(), tau_pi)];
+        let f = solved(data([tau, -0.4, 0.9], kappa, exact, BULK, constants), &nt, "bulk-hydro").unwrap();
+        let (ratio, rel) = compare(&f, &exact);
+        assert!(ratio <= 1.0, "tau {tau}: error {ratio} times the bound");
+        assert!(rel < 1e-12, "tau {tau}: relative error {rel}");
+    }
+}
+
+/// Gubser flow's jets at a point: T, u^x = γv_x, u^y = γv_y, σ = s = κT³ (entropy is
+/// conserved in an ideal flow), by second-order duals of the closed form.
+fn gubser_jets(g: &Gubser, point: [f64; 3]) -> [Jet; 5] {
+    type D = Dual2SVec64<3>;
+    let jet = |f: &dyn Fn(D, D, D) -> D| {
+        let (v, d, h) = hessian(|x: SVector<D, 3>| f(x[0], x[1], x[2]), &SVector::from(point));
+        Jet { v, d: [d[0], d[1], d[2]], h: [0, 1, 2].map(|k| [0, 1, 2].map(|l| h[(k, l)])) }
+    };
+    let gamma = |t: D, x: D, y: D| {
+        let v = g.velocity(t, x, y);
+        (-(v[0] * v[0] + v[1] * v[1]) + 1.0).sqrt().recip()
+    };
+    let mut j = [Jet::default(); 5];
+    j[T] = jet(&|t, x, y| g.temperature(t, x, y));
+    j[UX] = jet(&|t, x, y| gamma(t, x, y) * g.velocity(t, x, y)[0]);
+    j[UY] = jet(&|t, x, y| gamma(t, x, y) * g.velocity(t, x, y)[1]);
+    j[SIGMA] = jet(&|t, x, y| g.entropy(t, x, y));
+    j
+}
+
+#[test]
+fn gubser_tau_derivatives_are_solved_to_rounding_first_and_second_order() {
+    let nt = Notation::base();
+    let g = Gubser { q: 1.0, t_hat0: 1.2, tau0: 1.0, kappa: 2.5 };
+    let mut worst = (0.0f64, 0.0f64);
+    for point in [[0.7, 0.4, -0.9], [1.6, -1.3, 0.2], [2.9, 0.8, 1.7], [0.35, -0.1, 0.05], [1.0, 2.0, 0.0]] {
+        let exact = gubser_jets(&g, point);
+        let f = solved(data(point, g.kappa, exact, IDEAL, vec![]), &nt, "ideal-hydro").unwrap();
+        let (ratio, rel) = compare(&f, &exact);
+        worst = (worst.0.max(ratio), worst.1.max(rel));
+        // The solved spatial parts stay the drawn ones.
+        assert_eq!(f.jets[T].h[1][2], exact[T].h[1][2]);
+    }
+    // The bound holds, and it is not much larger than the error: the worst point's error is
+    // more than a thousandth of it.
+    assert!(worst.0 <= 1.0, "error {} times the bound", worst.0);
+    assert!(worst.0 > 1e-3, "the bound is {} times the worst error: no teeth", 1.0 / worst.0);
+    assert!(worst.1 < 1e-11, "relative error {}", worst.1);
+}
+
+/// A notation whose premise's equations of motion are perturbed: each perturbation is
+/// caught against the exact solution.
+fn perturbed(premise: &str, equations: &[&str]) -> Notation {
+    let list: Vec<String> = equations.iter().map(|e| format!("'{e}'")).collect();
+    let evolves =
+        if premise == "bulk-hydro" { r#"["T", "u", "bulk_pressure", "density"]"# } else { r#"["T", "u", "density"]"# };
+    let text = format!(
+        "extends = \"base\"\n[premises.test-{premise}]\nscenes = \"flow\"\nprose = \"a perturbed premise\"\nevolves = {evolves}\nequations = [{}]\n",
+        list.join(", ")
+    );
+    Notation::parse(&text, "perturbed.toml").unwrap()
+}
+
+#[test]
+fn a_perturbed_equation_of_motion_is_caught_by_the_exact_solutions() {
+    let g = Gubser { q: 1.0, t_hat0: 1.2, tau0: 1.0, kappa: 2.5 };
+    let point = [1.6, -1.3, 0.2];
+    let exact = gubser_jets(&g, point);
+    for eqs in [
+        // The Christoffel terms dropped: ∂ for D.
+        [r"\partial_\mu T^{\mu\nu} = 0", r"D_\mu (\sigma u^\mu) = 0"],
+        // A sign in the energy-momentum tensor.
+        [r"D_\mu ((\epsilon + P) u^\mu u^\nu + P g^{\mu\nu}) = 0", r"D_\mu (\sigma u^\mu) = 0"],
+        // A factor in the conservation law.
+        [r"D_\mu T^{\mu\nu} = 0", r"D_\mu (\sigma u^\mu) = \frac{\sigma}{\tau}"],
+    ] {
+        let nt = perturbed("ideal-hydro", &eqs);
+        let f = solved(data(point, g.kappa, exact, IDEAL, vec![]), &nt, "test-ideal-hydro").unwrap();
+        let (ratio, rel) = compare(&f, &exact);
+        assert!(ratio > 1e6 && rel > 1e-6, "{eqs:?}: not caught (ratio {ratio}, relative {rel})");
+    }
+    // The bulk relaxation equation with a flipped sign, against Bjorken's ODE pair.
+    let (tau, t, pi, kappa, zeta, tau_pi) = (0.8, 0.3, 0.003, 2.0, 0.2, 0.6);
+    let exact = bjorken_bulk(tau, t, pi, kappa, zeta, tau_pi);
+    let constants = vec![("\\zeta".to_string(), zeta), ("\\tau_\\Pi".to_string(), tau_pi)];
+    let nt = perturbed(
+        "bulk-hydro",
+        &[
+            r"D_\mu T^{\mu\nu} = 0",
+            r"\tau_\Pi u^\mu \partial_\mu \Pi + \Pi = \zeta \theta",
+            r"D_\mu (\sigma u^\mu) = 0",
+        ],
+    );
+    let f = solved(data([tau, 0.1, 0.2], kappa, exact, BULK, constants), &nt, "test-bulk-hydro").unwrap();
+    assert!(compare(&f, &exact).0 > 1e6, "the relaxation equation's sign is not caught");
+}
+
+#[test]
+fn equations_the_solver_cannot_handle_are_errors_naming_them() {
+    let g = Gubser { q: 1.0, t_hat0: 1.2, tau0: 1.0, kappa: 2.5 };
+    let point = [1.6, -1.3, 0.2];
+    let exact = gubser_jets(&g, point);
+    let try_with = |eqs: &[&str]| {
+        let nt = perturbed("ideal-hydro", eqs);
+        solved(data(point, g.kappa, exact, IDEAL, vec![]), &nt, "test-ideal-hydro").unwrap_err()
+    };
+    // Not quasi-linear: a square of a τ-derivative.
+    let e = try_with(&[r"D_\mu T^{\mu\nu} = 0", r"(u^\mu \partial_\mu \sigma)^2 = \sigma^2 \theta^2"]);
+    assert!(e.contains("not quasi-linear") && e.contains(r"(u^\mu \partial_\mu \sigma)^2"), "{e}");
+    // Too few equations for what the premise evolves: σ is not determined.
+    let e = try_with(&[r"D_\mu T^{\mu\nu} = 0"]);
+    assert!(e.contains("singular") && e.contains("sigma"), "{e}");
+    // Second order in τ: its derivatives are not carried.
+    let e = try_with(&[r"D_\mu T^{\mu\nu} = 0", r"\partial_\tau \partial_\tau \sigma = 0"]);
+    assert!(e.contains(r"\partial_\tau \partial_\tau \sigma"), "{e}");
+}
