@@ -167,6 +167,18 @@ pub fn check(
     let entering = lines.iter().zip(&outcomes).find(|(l, o)| Some(l.index) == r.enters && !o.holds());
     if let Some((l, Outcome::Residual(rel, at))) = entering {
         let s = samples[*at];
+        if let Some(f) = &s.sample.flow {
+            r.worst = Some(Worst {
+                origin: s.origin.clone(),
+                point: s.point,
+                rel_residual: *rel,
+                particles: 0,
+                shrunk_particles: 0,
+                shrunk_toml: String::new(),
+                flow: Some(f.flow.describe()),
+            });
+            return;
+        }
         let point = s.point;
         // An equation about every particle keeps its particles (and its point at the first).
         let assignment = &s.sample.assignment;
@@ -189,6 +201,7 @@ pub fn check(
             particles: s.scene.particles.len(),
             shrunk_particles: small.particles.len(),
             shrunk_toml: small.to_toml(),
+            flow: None,
         });
     }
 }

@@ -85,6 +85,8 @@ pub struct Worst {
     pub particles: usize,
     pub shrunk_toml: String,
     pub shrunk_particles: usize,
+    /// On a flow: the flow (its point, values and constants); there is no scene to shrink.
+    pub flow: Option<String>,
 }
 
 #[derive(Clone, Debug)]

@@ -259,6 +259,7 @@ pub fn check_normal(
             particles: s.scene.particles.len(),
             shrunk_particles: small.particles.len(),
             shrunk_toml: small.to_toml(),
+            flow: None,
         });
     }
     r.notes.push(format!(

@@ -41,8 +41,19 @@ pub fn flow_samples(seed: u64, count: usize, name: &str, nt: &crate::read::Notat
     let premise = nt.premises.get(name).ok_or_else(|| format!("no premise `{name}`"))?;
     let eqs = nt.flow_equations.get(name).ok_or_else(|| format!("premise `{name}` has no equations of motion"))?;
     let (_, defs) = crate::read::define::notation_symbols(nt)?;
+    // The constants its equations use (ζ and τ_Π in the bulk premise, none in the ideal one).
+    let mut used = Vec::new();
+    for eq in eqs {
+        for side in [&eq.lhs, &eq.rhs] {
+            side.walk(&mut |n| {
+                if let crate::read::Kind::Constant { name, .. } = &n.kind {
+                    used.push(name.clone());
+                }
+            });
+        }
+    }
     let constants: Vec<(String, f64, f64)> =
-        nt.flow.constants.iter().map(|(k, [lo, hi])| (k.clone(), *lo, *hi)).collect();
+        nt.flow.constants.iter().filter(|(k, _)| used.contains(k)).map(|(k, [lo, hi])| (k.clone(), *lo, *hi)).collect();
     // The premise's name picks the stream, so two premises' flows differ.
     let kind = name.bytes().fold(4u64, |h, b| h.wrapping_mul(31).wrapping_add(u64::from(b)));
     (0..count)
@@ -51,7 +62,13 @@ pub fn flow_samples(seed: u64, count: usize, name: &str, nt: &crate::read::Notat
             let s = scene_seed(seed, i, kind);
             let mut r = rng(s);
             let eos = Eos::Conformal(Conformal { kappa: r.random_range(0.5..5.0) });
-            let data = crate::model::flow::random_data(&mut r, eos, premise.evolved(), &constants);
+            let data = crate::model::flow::random_data(
+                &mut r,
+                eos,
+                premise.evolved(),
+                &constants,
+                premise.symmetry.as_deref() == Some("bjorken"),
+            );
             let flow = crate::eval::flow::solve(data, eqs, &defs)?;
             let sample = Sample::flow(flow);
             Ok(SphSample {

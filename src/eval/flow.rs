@@ -156,40 +156,64 @@ fn solve_order(
     }
     let smallest = svd.singular_values.iter().copied().filter(|&s| s > RANK_CUTOFF * largest).fold(largest, f64::min);
     let pinv = svd.pseudo_inverse(RANK_CUTOFF * largest).map_err(|e| e.to_string())?;
-    let x = &pinv * &rhs;
-    for (j, &u) in unknowns.iter().enumerate() {
-        set(flow, u, x[j]);
-        set_scale(flow, u, x[j].abs());
-    }
-    // The solve's own rounding: each row's terms (its scale with the unknowns at their size,
-    // and the matrix's rounding times the unknowns) carried through the pseudo-inverse,
-    // beside the unknown's own size.
-    let after = rows(flow, eqs, defs, order)?;
+    let mut x = &pinv * &rhs;
     let n = unknowns.len();
-    let terms: Vec<f64> =
-        (0..m).map(|i| after[i].1.scale + (0..n).map(|k| jac_scale[(i, k)] * x[k].abs()).sum::<f64>()).collect();
-    // The solve itself is backward stable: its own error in x is at most of the order of
-    // κ(J) ‖x‖ (normwise, in every component), and its residual of ‖J‖ ‖x‖.
+    let set_all = |flow: &mut Flow, x: &DVector<f64>| {
+        for (j, &u) in unknowns.iter().enumerate() {
+            set(flow, u, x[j]);
+            set_scale(flow, u, x[j].abs());
+        }
+    };
+    set_all(flow, &x);
+    let mut after = rows(flow, eqs, defs, order)?;
+    // Each row's terms: its scale with the unknowns at their size, and the matrix's own
+    // rounding times the unknowns.
+    let terms_of = |after: &[(usize, Row)], x: &DVector<f64>| -> Vec<f64> {
+        (0..m).map(|i| after[i].1.scale + (0..n).map(|k| jac_scale[(i, k)] * x[k].abs()).sum::<f64>()).collect()
+    };
+    let within = |after: &[(usize, Row)], terms: &[f64], scales: &[f64], extra: f64| {
+        after
+            .iter()
+            .enumerate()
+            .find(|(i, (_, row))| {
+                let bound = terms[*i] + (0..n).map(|j| jac[(*i, j)].abs() * scales[j]).sum::<f64>() + extra;
+                row.value.abs() > RESIDUAL_ULPS * f64::EPSILON * bound
+            })
+            .map(|(_, (k, row))| (*k, *row))
+    };
+    // Affine, first order in τ: after one solve the rows vanish to the rounding of a
+    // backward-stable solve (normwise: ‖J‖ ‖x‖, and κ(J) ‖x‖ in every unknown).
+    let terms = terms_of(&after, &x);
     let norm_x = x.norm();
-    let scales: Vec<f64> = (0..n)
+    let loose: Vec<f64> = (0..n)
         .map(|j| x[j].abs() + (0..m).map(|i| pinv[(j, i)].abs() * terms[i]).sum::<f64>() + largest / smallest * norm_x)
         .collect();
+    if let Some((k, row)) = within(&after, &terms, &loose, largest * norm_x) {
+        return Err(format!(
+            "the equation of motion `{}` still has residual {:.1e} (scale {:.1e}) after the linear solve of its {}: it is not quasi-linear and first order in τ",
+            eqs[k].latex,
+            row.value,
+            row.scale,
+            if order == 1 { "first τ-derivatives" } else { "second τ-derivatives" }
+        ));
+    }
+    // Refined with the rows as evaluated, the solve's own error is gone: what is left is the
+    // rows' rounding carried through the pseudo-inverse. If a row still exceeds that, the
+    // backward-stable estimate stands.
+    for _ in 0..2 {
+        let r = DVector::from_iterator(m, after.iter().map(|(_, r)| -r.value));
+        x += &pinv * r;
+        set_all(flow, &x);
+        after = rows(flow, eqs, defs, order)?;
+    }
+    // (The matrix's rounding is gone with the refinement: the rows are evaluated, not formed
+    // from the matrix.)
+    let terms: Vec<f64> = after.iter().map(|(_, r)| r.scale).collect();
+    let tight: Vec<f64> =
+        (0..n).map(|j| x[j].abs() + (0..m).map(|i| pinv[(j, i)].abs() * terms[i]).sum::<f64>()).collect();
+    let scales = if within(&after, &terms, &tight, 0.0).is_none() { tight } else { loose };
     for (j, &u) in unknowns.iter().enumerate() {
         set_scale(flow, u, scales[j]);
-    }
-    // Affine, first order in τ: the rows vanish now, to their rounding (the row's own scale
-    // and the unknowns' scales it multiplies).
-    for (i, (k, row)) in after.iter().enumerate() {
-        let bound = terms[i] + (0..n).map(|j| jac[(i, j)].abs() * scales[j]).sum::<f64>() + largest * norm_x;
-        if row.value.abs() > RESIDUAL_ULPS * f64::EPSILON * bound {
-            return Err(format!(
-                "the equation of motion `{}` still has residual {:.1e} (scale {:.1e}) after the linear solve of its {}: it is not quasi-linear and first order in τ",
-                eqs[*k].latex,
-                row.value,
-                row.scale,
-                if order == 1 { "first τ-derivatives" } else { "second τ-derivatives" }
-            ));
-        }
     }
     Ok(())
 }

@@ -52,8 +52,14 @@ pub const MAX_SPEED: f64 = 0.95;
 
 /// Free data for a flow: values and spatial derivatives drawn, τ parts zero (to be solved).
 /// `evolved`: the variables the premise evolves; `constants`: (name, lo, hi) drawn
-/// log-uniformly.
-pub fn random_data(r: &mut ChaCha8Rng, eos: Eos, evolved: [bool; 5], constants: &[(String, f64, f64)]) -> Flow {
+/// log-uniformly; `bjorken`: u^x = u^y = 0 and every spatial derivative zero.
+pub fn random_data(
+    r: &mut ChaCha8Rng,
+    eos: Eos,
+    evolved: [bool; 5],
+    constants: &[(String, f64, f64)],
+    bjorken: bool,
+) -> Flow {
     let point = [r.random_range(0.3..4.0), r.random_range(-2.0..2.0), r.random_range(-2.0..2.0)];
     let temperature: f64 = r.random_range(0.15..0.6);
     let speed = MAX_SPEED * r.random_range(0.0..1.0f64).sqrt();
@@ -84,6 +90,13 @@ pub fn random_data(r: &mut ChaCha8Rng, eos: Eos, evolved: [bool; 5], constants: 
     }
     let constants =
         constants.iter().map(|(n, lo, hi)| (n.clone(), lo * (hi / lo).powf(r.random_range(0.0..1.0)))).collect();
+    // Bjorken's symmetry: at rest in the transverse plane, and uniform in it.
+    if bjorken {
+        for (k, jet) in jets.iter_mut().enumerate() {
+            let v = if k == UX || k == UY { 0.0 } else { jet.v };
+            *jet = Jet { v, ..Jet::default() };
+        }
+    }
     let scales = jets.map(|j| Jet { v: j.v.abs(), d: j.d.map(f64::abs), h: j.h.map(|row| row.map(f64::abs)) });
     Flow { point, eos, jets, scales, constants, evolved }
 }

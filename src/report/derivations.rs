@@ -75,8 +75,15 @@ fn equation(s: &mut String, e: &EquationReport) {
             );
         }
     }
-    if let Some(w) = &v.worst {
-        let _ = writeln!(s, "Evidence: the {}:\n\n```toml\n{}```\n", w.sentence, w.scene_toml);
+    match &v.worst {
+        // On a flow the sentence holds the flow itself: there is no scene file.
+        Some(w) if w.scene_toml.is_empty() => {
+            let _ = writeln!(s, "Evidence: the {}.\n", w.sentence);
+        }
+        Some(w) => {
+            let _ = writeln!(s, "Evidence: the {}:\n\n```toml\n{}```\n", w.sentence, w.scene_toml);
+        }
+        None => {}
     }
     if !v.gamma_profile.is_empty() {
         let _ = writeln!(

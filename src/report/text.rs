@@ -106,7 +106,10 @@ fn details(s: &mut String, e: &EquationReport, opts: Options) {
         let _ = writeln!(s, "  {f}");
     }
     if let Some(w) = &v.worst {
-        if opts.scenes {
+        if w.scene_toml.is_empty() {
+            // A flow: the sentence holds it.
+            let _ = writeln!(s, "  {}", w.sentence);
+        } else if opts.scenes {
             let _ = writeln!(s, "  {}:", w.sentence);
             for l in w.scene_toml.lines() {
                 let _ = writeln!(s, "      {l}");

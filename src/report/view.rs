@@ -138,7 +138,10 @@ pub fn equation(e: &EquationReport) -> EquationView {
     }
     facts.extend(e.notes.iter().map(|n| format!("note: {n}")));
     let worst = e.worst.as_ref().map(|w| WorstView {
-        sentence: format!(
+        sentence: if let Some(flow) = &w.flow {
+            format!("worst sample: {}, {flow}, residual {}", w.origin, sci(w.rel_residual))
+        } else {
+            format!(
             "worst sample: {}, point (tau, x, y) = ({}, {}, {}), residual {}; shrunk from {} to {} particle(s), it still fails",
             w.origin,
             w.point[0],
@@ -147,7 +150,8 @@ pub fn equation(e: &EquationReport) -> EquationView {
             sci(w.rel_residual),
             w.particles,
             w.shrunk_particles
-        ),
+        )
+        },
         scene_toml: w.shrunk_toml.clone(),
     });
     let summary = (e.verdict != Verdict::NotCheckable).then(|| {

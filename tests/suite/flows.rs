@@ -6,6 +6,9 @@
 //! the verdicts of tests/documents/flows.md, right steps and planted errors under both
 //! premises.
 
+use derivcheck::check::program::Program;
+use derivcheck::check::samples::Samples;
+use derivcheck::check::verify::{fresh_samples, verify_program};
 use derivcheck::eval::flow::solve;
 use derivcheck::model::flow::{Flow, Jet, PI, SIGMA, T, UX, UY};
 use derivcheck::model::gubser::Gubser;
@@ -232,4 +235,42 @@ fn equations_the_solver_cannot_handle_are_errors_naming_them() {
     // Second order in τ: its derivatives are not carried.
     let e = try_with(&[r"D_\mu T^{\mu\nu} = 0", r"\partial_\tau \partial_\tau \sigma = 0"]);
     assert!(e.contains(r"\partial_\tau \partial_\tau \sigma"), "{e}");
+}
+
+/// tests/documents/flows.md: every verdict, as the author of each step decided it.
+#[test]
+fn steps_that_use_the_equations_of_motion_get_the_right_verdicts() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/documents/flows.md");
+    let nt = Notation::base();
+    let doc = derivcheck::read::document::load(&path, &nt).unwrap();
+    let report = verify_program(&Program::new(doc, nt), &Samples::random(1, 16, 4), &fresh_samples(1, 16));
+    let expect = |ids: &[&str], want: &str| {
+        for id in ids {
+            let e = report.equation(id).unwrap_or_else(|| panic!("no equation {id}"));
+            assert_eq!(e.verdict.word(), want, "{id}: {:?}", e.reason);
+        }
+    };
+    expect(&["r1", "r2", "r3", "r4", "r5", "r6", "r7", "b2", "r8", "r9", "r10", "r11"], "holds");
+    expect(&["w1", "w2", "w3", "w4", "w6", "b1", "b3", "w8", "w9", "w11"], "fails");
+    expect(&["n1"], "not-checkable");
+    let n1 = report.equation("n1").unwrap().reason.clone().unwrap_or_default();
+    assert!(n1.contains("a flow has no particles"), "{n1}");
+    // Each failing step is decided on flows, and its worst sample names the flow.
+    let w1 = report.equation("w1").unwrap();
+    let worst = w1.worst.as_ref().expect("a worst sample");
+    assert!(worst.origin.contains("ideal-hydro flow") && worst.flow.as_ref().is_some_and(|f| f.contains("u^x")));
+    // ∂ for D in θ: the correction found is the covariant derivative.
+    assert!(w1.corrections.iter().any(|c| c.latex.contains("D_{\\mu} u^\\mu")), "{:?}", w1.corrections);
+    // w4's sign is found and proposed.
+    assert!(!report.equation("w4").unwrap().corrections.is_empty());
+}
+
+/// A planted error of one part in 10^11 is caught on flows (the tolerance has teeth), and
+/// the same step without it holds.
+#[test]
+fn a_small_planted_error_is_caught_on_flows() {
+    let doc = "<!-- derivcheck: premise = ideal-hydro -->\n\n$$D \\epsilon = -1.00000000001 (\\epsilon + P) \\theta \\tag{t1}$$\n\n$$D \\epsilon = -1.0000000000000 (\\epsilon + P) \\theta \\tag{t2}$$\n";
+    let report = crate::common::verify_text(doc, 3, 16);
+    assert_eq!(report.equation("t1").unwrap().verdict.word(), "fails");
+    assert_eq!(report.equation("t2").unwrap().verdict.word(), "holds");
 }

@@ -361,6 +361,10 @@ pub struct Premise {
     pub evolves: Vec<String>,
     #[serde(default)]
     pub equations: Vec<String>,
+    /// For `scenes = "flow"`: a symmetry the drawn data keeps (`bjorken`: no transverse
+    /// velocity, no dependence on x and y).
+    #[serde(default)]
+    pub symmetry: Option<String>,
 }
 
 impl Premise {
@@ -537,11 +541,14 @@ impl Notation {
                 if !p.sets.is_empty() {
                     return Err(format!("premises.{name}: a flow premise sets nothing (`sets` is for SPH scenes)"));
                 }
+                if let Some(sym) = p.symmetry.as_deref().filter(|s| *s != "bjorken") {
+                    return Err(format!("premises.{name}.symmetry: `{sym}` is not a symmetry of flows (bjorken)"));
+                }
                 continue;
             }
-            if !p.equations.is_empty() || !p.evolves.is_empty() {
+            if !p.equations.is_empty() || !p.evolves.is_empty() || p.symmetry.is_some() {
                 return Err(format!(
-                    "premises.{name}: `equations` and `evolves` belong to scenes = \"flow\" (equations of motion)"
+                    "premises.{name}: `equations`, `evolves` and `symmetry` belong to scenes = \"flow\" (equations of motion)"
                 ));
             }
             // The ideal scenes are those that keep what the premise sets, and only those.
