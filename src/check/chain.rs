@@ -110,6 +110,40 @@ fn holds_on(samples: &[&SphSample], p: &Program, lhs: &Expr, rhs: &Expr, pg: boo
 
 type Line<'a> = Step<'a>;
 
+pub const COMOVING_READING: &str = "d/dτ read as the comoving D = u^μ ∂_μ = γ d/dτ (the fluid's proper time)";
+
+/// d/dτ on a flow read as the comoving D = u^μ ∂_μ (γ d/dτ, the derivative in the fluid's
+/// proper time), where the notation names that reading beside the first (a text's d/dt, Eq.
+/// 324): every line evaluated so, on the same flows.
+fn comoving_alternative(lines: &[Line], p: &Program, samples: &[&SphSample]) -> Option<super::findings::Alternative> {
+    if p.notation.flow.alternative.as_deref() != Some("comoving") || !samples.iter().all(|s| s.sample.flow.is_some()) {
+        return None;
+    }
+    let read: Vec<(Expr, Expr)> = lines.iter().map(|l| (comoving(l.lhs), comoving(l.rhs))).collect();
+    if read.iter().zip(lines).all(|((a, b), l)| a == l.lhs && b == l.rhs) {
+        return None;
+    }
+    let outcomes: Vec<Outcome> = read.iter().map(|(a, b)| outcome(samples, p, a, b, false, false)).collect();
+    let worst = outcomes.iter().filter_map(Outcome::residual).fold(0.0f64, f64::max);
+    Some(super::findings::Alternative {
+        name: COMOVING_READING.into(),
+        verdict: if outcomes.iter().all(Outcome::holds) { Verdict::Holds } else { Verdict::Fails },
+        max_rel_residual: worst,
+    })
+}
+
+/// The tree with each d/dτ (a total derivative in τ) replaced by D = u^μ ∂_μ.
+fn comoving(e: &Expr) -> Expr {
+    let mut e = e.clone();
+    if let Kind::Deriv { wrt: 0, of, total: true } = &e.kind {
+        e.kind = Kind::Comoving { of: of.clone(), op: "D".into() };
+    }
+    for c in e.children_mut() {
+        *c = comoving(c);
+    }
+    e
+}
+
 pub fn check(
     r: &mut EquationReport,
     c: &Compiled,
@@ -152,6 +186,9 @@ pub fn check(
     if lines.iter().any(|l| has_gradient_in_sum(l.rhs) || has_gradient_in_sum(l.lhs)) {
         let all_hold = lines.iter().all(|l| holds_on(samples, p, l.lhs, l.rhs, true));
         r.particle_gradient = Some(if all_hold { Verdict::Holds } else { Verdict::Fails });
+    }
+    if let Some(alt) = comoving_alternative(&lines, p, samples) {
+        r.alternatives.push(alt);
     }
     if r.verdict != Verdict::Fails {
         return;

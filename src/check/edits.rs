@@ -106,10 +106,15 @@ pub fn factors(line: &Expr, text: &str, nt: &Notation) -> Vec<Factor> {
         }
     });
     // Listed factors the line does not print are still candidates (Eq. 317 lacks a 1/τ it
-    // never prints), in their plain spelling; not in a tensor identity.
-    let mut tensor = false;
-    line.walk(&mut |n| tensor |= matches!(n.kind, Kind::Tensor { .. }));
-    for name in nt.diagnosis.factors.iter().filter(|_| !tensor) {
+    // never prints), in their plain spelling; not in a tensor identity (a line of tensors
+    // alone: a field or a coordinate beside u^μ, as in Eq. 324, is no identity).
+    let (mut tensor, mut scalar) = (false, false);
+    line.walk(&mut |n| {
+        tensor |= matches!(n.kind, Kind::Tensor { .. });
+        scalar |= matches!(n.kind, Kind::Field(_) | Kind::FlowField { .. } | Kind::Coord(_) | Kind::Particle(..));
+    });
+    let identity = tensor && !scalar;
+    for name in nt.diagnosis.factors.iter().filter(|_| !identity) {
         let (kind, latex) = match name.as_str() {
             "tau" => (Kind::Coord(0), r"\tau".to_string()),
             "sigma" => (Kind::Particle(ParticleQ::Sigma, usize::MAX), r"\sigma_i".to_string()),

@@ -190,6 +190,17 @@ impl EquationReport {
 #[derive(Clone, Debug)]
 pub struct ConventionSummary {
     pub changes: Vec<GradientChange>,
+    /// The equations decided on flows whose d/dτ (a text's d/dt) is read along the flow: the
+    /// reading that decided each, and the verdict of the comoving one where it is checked.
+    pub flow_readings: Vec<FlowReading>,
+}
+
+#[derive(Clone, Debug)]
+pub struct FlowReading {
+    pub id: String,
+    pub premise: String,
+    pub along: Verdict,
+    pub comoving: Option<Verdict>,
 }
 
 #[derive(Clone, Debug)]

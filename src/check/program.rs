@@ -361,7 +361,9 @@ fn parse_side_reading(
 
 fn compile(e: &crate::read::Equation, position: usize, doc: &Document, nt: &Notation, syms: &Symbols) -> Compiled {
     let note = nt.note(&e.id);
-    let premise = e.premise.as_ref().and_then(|p| nt.premises.get(p));
+    // The notation may decide an equation under a premise of its own (Eq. 324 on flows).
+    let premise_name = note.premise.clone().or_else(|| e.premise.clone());
+    let premise = premise_name.as_ref().and_then(|p| nt.premises.get(p));
     let kind = match note.kind {
         Some(NoteKind::Normal) => ClaimKind::Normal { components: note.components.clone() },
         Some(NoteKind::Normalization) => ClaimKind::Normalization { of: note.of.clone().unwrap_or_default() },
@@ -375,7 +377,7 @@ fn compile(e: &crate::read::Equation, position: usize, doc: &Document, nt: &Nota
         span: e.span,
         numbered: e.numbered,
         latex: e.latex.clone(),
-        premise: e.premise.clone(),
+        premise: premise_name.clone(),
         section: e.section.clone(),
         claim: note.claim.clone(),
         kind,

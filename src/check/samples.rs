@@ -158,7 +158,7 @@ impl Samples {
         );
         Samples {
             description: format!(
-                "{scenes} ideal and {scenes} bulk random scenes (seed {seed}), {points_per_scene} points each: {} + {} usable points; {} 4-velocities (γ up to 100, Minkowski and Milne)",
+                "{scenes} ideal and {scenes} bulk random scenes (seed {seed}), {points_per_scene} points each: {} + {} usable points; {} 4-velocities (γ up to 100, Minkowski and Milne); {scenes} flows per flow premise, their τ-derivatives solved from its equations of motion",
                 ideal.len(),
                 bulk.len(),
                 scenes * points_per_scene * 2,

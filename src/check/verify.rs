@@ -3,7 +3,9 @@
 //! properties or its normalization (`normal`), not checkable by declaration — on the
 //! samples its premise allows, into the `findings` every rendering reads.
 
-use super::findings::{ConventionSummary, DecidedOn, EquationReport, GradientChange, Report, Verdict, sci};
+use super::findings::{
+    ConventionSummary, DecidedOn, EquationReport, FlowReading, GradientChange, Report, Verdict, sci,
+};
 use super::program::{ClaimKind, Compiled, Program};
 use super::samples::{Samples, SphSample};
 use super::{chain, normal, tensor};
@@ -21,6 +23,23 @@ fn split_by_premise<'a>(all: &'a Samples, premise: Option<&Premise>) -> (Vec<&'a
         .iter()
         .chain(&all.bulk)
         .partition(|s| premise.is_none_or(|p| p.scenes == Scenes::All || p.broken_by(&s.scene).is_none()))
+}
+
+/// The first particle quantity, SPH sum or kernel the equation's sides read to.
+fn sph_construct(c: &Compiled) -> Option<crate::read::Span> {
+    use crate::read::Kind;
+    let mut found = None;
+    let sides = c.chains.iter().flat_map(|ch| std::iter::once(&ch.lhs).chain(ch.steps.iter().map(|s| &s.2)));
+    for side in sides.filter_map(|x| x.as_ref().ok()) {
+        side.expr.walk(&mut |n| {
+            if found.is_none()
+                && matches!(n.kind, Kind::Particle(..) | Kind::At { .. } | Kind::SphSum { .. } | Kind::Kernel(_))
+            {
+                found = Some(n.span);
+            }
+        });
+    }
+    found
 }
 
 fn reading_prose(c: &Compiled, p: &Program) -> String {
@@ -119,6 +138,16 @@ fn decide(c: &Compiled, p: &Program, samples: &Samples, fresh: &Samples) -> Equa
         r.reason = Some(format!("the flows of premise `{}` cannot be made: {why}", c.premise.as_deref().unwrap_or("")));
         return r;
     }
+    // A flow has no particles: say where the equation asks for one (no sample is about a particle).
+    if let Some(span) = on_flows.as_ref().and(sph_construct(c)) {
+        r.reason = Some(format!(
+            "`{}` ({}): a flow has no particles, so an SPH sum, a particle's quantity or the kernel is not read on the flows of premise `{}` (a document mixing a flow's fields with SPH sums is not checkable)",
+            p.source(span).trim(),
+            p.doc.map.where_is(span.start),
+            c.premise.as_deref().unwrap_or("")
+        ));
+        return r;
+    }
     let (keep, broken) = match on_flows.as_ref().map(|(a, _)| a.as_ref()) {
         Some(Ok(f)) => (refs(f), Vec::new()),
         _ => split_by_premise(samples, premise),
@@ -208,6 +237,18 @@ pub fn verify_programs(ps: &[Program], samples: &Samples, fresh: &Samples) -> Re
             })
         })
         .collect();
+    let flow_readings = ps
+        .iter()
+        .flat_map(|p| p.equations.iter())
+        .zip(&equations)
+        .filter(|(c, _)| c.rules.contains("along-the-flow"))
+        .map(|(c, e)| FlowReading {
+            id: e.id.clone(),
+            premise: c.premise.clone().unwrap_or_default(),
+            along: e.verdict,
+            comoving: e.alternatives.iter().find(|a| a.name == super::chain::COMOVING_READING).map(|a| a.verdict),
+        })
+        .collect();
     let mut premises: Vec<(String, String)> = Vec::new();
     for p in ps {
         for c in &p.equations {
@@ -223,7 +264,7 @@ pub fn verify_programs(ps: &[Program], samples: &Samples, fresh: &Samples) -> Re
         premises,
         samples: samples.description.clone(),
         equations,
-        conventions: ConventionSummary { changes },
+        conventions: ConventionSummary { changes, flow_readings },
     }
 }
 

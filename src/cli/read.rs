@@ -29,6 +29,12 @@ fn decided_on(c: &crate::check::program::Compiled, p: &Program) -> String {
             "the scenes that keep the premise `{}` (and evaluated on the others, to say whether it is used)",
             c.premise.as_deref().unwrap_or("")
         )
+    } else if premise.is_some_and(|x| x.scenes == Scenes::Flow) {
+        let name = c.premise.as_deref().unwrap_or("");
+        let eqs = premise.map(|x| x.equations.join("; ")).unwrap_or_default();
+        let symmetry =
+            premise.and_then(|x| x.symmetry.as_deref()).map(|s| format!(" with {s}'s symmetry")).unwrap_or_default();
+        format!("flows of the premise `{name}`{symmetry}, their τ-derivatives solved from {eqs} (no SPH scene)")
     } else {
         "every scene".into()
     }

@@ -200,7 +200,10 @@ impl<'a> Env<'a> {
         let v = self.eval_inner(e)?;
         if !v.is_finite() {
             return Err(EvalError::Undefined {
-                message: format!("the value overflows or is undefined at this point ({})", self.sample.describe()),
+                message: format!(
+                    "the value overflows, underflows (below the smallest normal number, 2.2e-308) or is undefined at this point ({})",
+                    self.sample.describe()
+                ),
             });
         }
         Ok(v)
@@ -303,7 +306,7 @@ impl<'a> Env<'a> {
                 let v = self.eval_inner(body);
                 self.vars = saved;
                 self.def_depth -= 1;
-                let v = v?;
+                let v = v.map_err(|err| through_definition(err, symbol, e.span))?;
                 if def.indices.is_empty() { v } else { self.defined_tensor(v, &def.indices, indices, symbol, e.span)? }
             }
             Kind::Sum(ts) => {
@@ -471,8 +474,14 @@ impl<'a> Env<'a> {
                     return Err(unsupported(e.span, NOT_DIFFERENTIABLE));
                 }
                 // Along the trajectory of the particle the point sits on: ∂τ + v_a·∇.
-                let along = match (*total, s.point_particle) {
-                    (true, Some(a)) => Some(s.particle(a).velocity),
+                // On a flow, along the flow (the reader reads d/dτ so only there): v^i = u^i/u^τ.
+                let along = match (*total, s.point_particle, &s.flow) {
+                    (true, Some(a), _) => Some(s.particle(a).velocity),
+                    (true, None, Some(f)) if *wrt == 0 => {
+                        let u = f.u.map(|n| n.capped(self.current));
+                        let inv = u[0].recip();
+                        Some([u[1].mul(&inv), u[2].mul(&inv)])
+                    }
                     _ => None,
                 };
                 let d = |n: &Num| match along {
@@ -515,7 +524,8 @@ impl<'a> Env<'a> {
                 let v = self.eval_inner(body);
                 self.def_depth -= 1;
                 self.vars = saved;
-                self.defined_tensor(v?, &def.indices, &use_indices, symbol, e.span)?
+                let v = v.map_err(|err| through_definition(err, symbol, e.span))?;
+                self.defined_tensor(v, &def.indices, &use_indices, symbol, e.span)?
             }
             Kind::Tensor { symbol, indices, ranges, kind } => {
                 spacetime::symbol(*kind, symbol, indices, ranges, &self.metric(), e.span)?
@@ -716,6 +726,17 @@ pub fn beyond_order(e: &Expr, defs: &BTreeMap<String, Definition>) -> Option<Spa
 
 /// The contracted index of D X = u^μ D_μ X: a name no document can print.
 const COMOVING_INDEX: &str = "#comoving";
+
+/// An error inside a definition's body, placed at the use (a notation's definition has no
+/// place in the document; a document's is named by the symbol).
+fn through_definition(err: EvalError, symbol: &str, at: Span) -> EvalError {
+    match err {
+        EvalError::Unsupported { span, message } if !(at.start <= span.start && span.end <= at.end) => {
+            unsupported(at, format!("`{symbol}`, through its definition: {message}"))
+        }
+        other => other,
+    }
+}
 
 /// What a flow has no reading of.
 const ON_A_FLOW: &str = "a flow has no particles: an SPH sum, a particle's quantity or the kernel, in an equation decided on flows (a document mixing a flow's fields with SPH sums is not checkable)";

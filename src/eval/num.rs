@@ -25,6 +25,16 @@ pub struct Num {
 /// The highest order carried.
 pub const MAX_ORDER: u8 = 2;
 
+/// A result of nonzero operands that falls below the smallest normal f64: its digits are gone
+/// (both sides of `x^{10^6} = 2 x^{10^6}` would be 0, and the equation hold), so the value is
+/// made NaN and the sample is undefined.
+fn underflows(result: f64) -> bool {
+    result.abs() < f64::MIN_POSITIVE
+}
+
+const UNDERFLOW: Num =
+    Num { v: f64::NAN, d: [0.0; 3], sv: f64::NAN, sd: [0.0; 3], h: ZERO_H, sh: ZERO_H, order: MAX_ORDER };
+
 fn map2(f: impl Fn(usize, usize) -> f64) -> Hessian {
     [0, 1, 2].map(|k| [0, 1, 2].map(|l| f(k, l)))
 }
@@ -105,6 +115,9 @@ impl Num {
         } else {
             (ZERO_H, ZERO_H)
         };
+        if a.v != 0.0 && b.v != 0.0 && underflows(a.v * b.v) {
+            return UNDERFLOW;
+        }
         Num {
             v: a.v * b.v,
             d: [0, 1, 2].map(|k| a.d[k] * b.v + a.v * b.d[k]),
@@ -175,6 +188,9 @@ impl Num {
                 let c: f64 = (0..j).map(|i| p - f64::from(i)).product();
                 c * x.powi(n - j)
             };
+            if x != 0.0 && underflows(x.powi(n)) {
+                return Some(UNDERFLOW);
+            }
             return Some(self.unary(x.powi(n), der(1), der(2), der(3)));
         }
         // At 0, x^p has a finite derivative of each order carried only for p ≥ that order.
@@ -189,6 +205,9 @@ impl Num {
             let c: f64 = (0..j).map(|i| p - f64::from(i)).product();
             c * x.powf(p - f64::from(j))
         };
+        if underflows(x.powf(p)) {
+            return Some(UNDERFLOW);
+        }
         Some(self.unary(x.powf(p), der(1), der(2), der(3)))
     }
     pub fn abs(&self) -> Option<Num> {
@@ -201,6 +220,9 @@ impl Num {
     /// e^x.
     pub fn exp(&self) -> Num {
         let e = self.v.exp();
+        if underflows(e) {
+            return UNDERFLOW;
+        }
         self.unary(e, e, e, e)
     }
     /// ln x; None for x ≤ 0.

@@ -72,6 +72,11 @@ pub fn render(report: &Report) -> Value {
                 "id": x.id, "field_point": x.field_point.word(), "particle_position": x.particle_position.word(),
             })).collect::<Vec<_>>(),
             "all_hold_with": c.all_hold_with(),
+            "flow_time_derivative": "d/dtau along the flow: d_tau + v^i d_i",
+            "flow_readings": c.flow_readings.iter().map(|x| json!({
+                "id": x.id, "premise": x.premise, "along_the_flow": x.along.word(),
+                "comoving": x.comoving.map(|v| v.word()),
+            })).collect::<Vec<_>>(),
         },
         "samples": report.samples,
         "premises": report.premises.iter().map(|(n, p)| json!({"name": n, "prose": p})).collect::<Vec<_>>(),

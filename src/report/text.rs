@@ -171,6 +171,21 @@ pub fn render_with(report: &Report, opts: Options) -> String {
             let _ = writeln!(s, "             all of these hold with ∇ at the {reading}");
         }
     }
+    if !c.flow_readings.is_empty() {
+        let each: Vec<String> = c
+            .flow_readings
+            .iter()
+            .map(|x| {
+                let comoving = x.comoving.map(|v| format!("; with d/dτ the comoving D = u^μ ∂_μ: {}", v.word()));
+                format!("{} (premise `{}`): {}{}", x.id, x.premise, x.along.word(), comoving.unwrap_or_default())
+            })
+            .collect();
+        let _ = writeln!(
+            s,
+            "\nconventions: on flows, d/dτ (and a text's d/dt) is the derivative along the flow, ∂_τ + v^i ∂_i; it decides {}",
+            each.join(", ")
+        );
+    }
     // Equations decided under a premise that restricts the scenes: which need it.
     let by = |used: bool| -> Vec<String> {
         report

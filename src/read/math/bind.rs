@@ -317,6 +317,31 @@ impl<'a> Parser<'a> {
             self.bind(pres.span, of.into());
             return Ok((Expr::new(Kind::Kernel(Box::new(arg)), span), false));
         }
+        // Declared symbols with a script that makes them no symbol: say which part is wrong.
+        if let Some((sub, sub_span)) = &pres.sub {
+            let ix = &self.nt.index_notation;
+            if ix.covariant.contains(&pres.key) {
+                return Err(ReadError::new(
+                    *sub_span,
+                    format!(
+                        "`{text}`: `{}` takes an index of index notation, and `{sub}` is not one (spacetime: {}; spatial: {}; components: {})",
+                        pres.key,
+                        ix.spacetime.join(" "),
+                        ix.spatial.join(" "),
+                        ix.components.join(" ")
+                    ),
+                ));
+            }
+            if self.nt.flow.fields.contains_key(&pres.key) {
+                return Err(ReadError::new(
+                    pres.span,
+                    format!(
+                        "`{text}`: `{}` is a field of flows, and takes no subscript (a flow has no particles)",
+                        pres.key
+                    ),
+                ));
+            }
+        }
         Err(ReadError::new(pres.span, format!("unbound symbol `{text}`: the notation does not declare `{}`", pres.key)))
     }
 
@@ -499,7 +524,15 @@ impl<'a> Parser<'a> {
             }
         };
         let mut e = Expr::new(
-            Kind::Def { symbol: pres.key.clone() + &literal_sub(&entry), key: entry.key.clone(), args, indices },
+            // c_s^2 is one symbol: its power is part of its name (`read` prints what reads back).
+            Kind::Def {
+                symbol: pres.key.clone()
+                    + &literal_sub(&entry)
+                    + &entry.power.map(|p| format!("^{{{}}}", super::expr::format_num(p))).unwrap_or_default(),
+                key: entry.key.clone(),
+                args,
+                indices,
+            },
             pres.span,
         );
         self.bind(pres.span, format!("defined by {}", entry.origin));

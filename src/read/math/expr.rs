@@ -73,6 +73,27 @@ impl FieldIndex {
     }
 }
 
+/// Indices in printed order, consecutive ones of one position in one script (`^{\mu\nu}`:
+/// `T^{\mu}^{\nu}` would not read back).
+fn write_indices(s: &mut String, indices: &[(String, bool)]) {
+    let mut k = 0;
+    while k < indices.len() {
+        let up = indices[k].1;
+        let mut group = String::new();
+        let mut after_command = false;
+        while k < indices.len() && indices[k].1 == up {
+            // `\mu x`, not `\mux` (a command the reader would not know).
+            if after_command && indices[k].0.starts_with(|c: char| c.is_ascii_alphabetic()) {
+                group.push(' ');
+            }
+            after_command = indices[k].0.starts_with('\\');
+            group.push_str(&indices[k].0);
+            k += 1;
+        }
+        s.push_str(&format!("{}{{{group}}}", if up { "^" } else { "_" }));
+    }
+}
+
 /// The contracted index of `\Box X` = D_μ D^μ X: a name no document can print.
 pub const BOX_INDEX: &str = "\\Box";
 
@@ -311,9 +332,8 @@ impl Expr {
                     let names: Vec<String> = args.iter().map(|(_, v)| var_name(*v)).collect();
                     s.push_str(&format!("_{{{}}}", names.join(" ")));
                 }
-                for i in indices {
-                    s.push_str(&i.script());
-                }
+                let pairs: Vec<(String, bool)> = indices.iter().map(|i| (i.name.clone(), i.up)).collect();
+                write_indices(s, &pairs);
                 s.push(' ');
             }
             Kind::Partial { of, index } => {
@@ -445,21 +465,7 @@ impl Expr {
             }
             Kind::Tensor { symbol, indices, .. } => {
                 s.push_str(symbol);
-                // Consecutive indices of one position in one script.
-                let mut k = 0;
-                while k < indices.len() {
-                    let up = indices[k].1;
-                    let mut group = String::new();
-                    while k < indices.len() && indices[k].1 == up {
-                        // `\mu x`, not `\mux` (a command the reader would not know).
-                        if group.starts_with('\\') && indices[k].0.starts_with(|c: char| c.is_ascii_alphabetic()) {
-                            group.push(' ');
-                        }
-                        group.push_str(&indices[k].0);
-                        k += 1;
-                    }
-                    s.push_str(&format!("{}{{{group}}}", if up { "^" } else { "_" }));
-                }
+                write_indices(s, indices);
                 s.push(' ');
             }
             Kind::Underbrace(a, b) => {

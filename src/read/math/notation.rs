@@ -84,6 +84,10 @@ pub struct FlowNotation {
     /// Printed symbols of the derivative along the flow, D X = u^μ D_μ X (bare: no index).
     #[serde(default)]
     pub comoving: Vec<String>,
+    /// A second reading of d/dτ on a flow, checked beside the first (d/dτ along the flow,
+    /// ∂_τ + v^i ∂_i): `comoving`, D = u^μ ∂_μ = γ d/dτ (the derivative in the fluid's proper
+    /// time, which a text may write d/dt).
+    pub alternative: Option<String>,
 }
 
 impl FlowNotation {
@@ -433,6 +437,9 @@ pub struct EquationNote {
     pub components: Vec<String>,
     /// For `normalization`: the equation whose vector it normalizes.
     pub of: Option<String>,
+    /// The premise this equation is decided under, in place of its section's (an equation
+    /// of Section VIII that rests on the equations of motion: decided on flows).
+    pub premise: Option<String>,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -519,6 +526,17 @@ impl Notation {
         }
         if self.gradient.alternative.is_some_and(|a| a != GradientReading::ParticlePosition) {
             return Err("gradient.alternative: only particle-position is known".into());
+        }
+        if let Some(a) = self.flow.alternative.as_deref().filter(|a| *a != "comoving") {
+            return Err(format!("flow.alternative: `{a}` is not known (only comoving)"));
+        }
+        for (id, note) in &self.equations {
+            if let Some(p) = note.premise.as_deref().filter(|p| !self.premises.contains_key(*p)) {
+                let known: Vec<&String> = self.premises.keys().collect();
+                return Err(format!(
+                    "equations.\"{id}\".premise: unknown premise `{p}` (the notation declares {known:?})"
+                ));
+            }
         }
         for (name, p) in &self.premises {
             if let Some(q) = p.sets.keys().find(|q| *q != "s_over_sigma") {

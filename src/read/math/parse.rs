@@ -1506,6 +1506,15 @@ impl<'a> Parser<'a> {
                 return Err(ReadError::new(var.span, "d/dx and d/dy are not declared; write ∂/∂x"));
             }
             let of = operand(self, of)?;
+            let on_flows = self.premise.is_some_and(|p| p.scenes == super::notation::Scenes::Flow);
+            if total && on_flows {
+                // A flow has a velocity at every point: d/dτ follows it (DESIGN: d/dτ along
+                // the flow = ∂_τ + v^i ∂_i).
+                self.rule("along-the-flow");
+                self.bind(frac_span, format!("d/d{var_text} along the flow, ∂_τ + v^i ∂_i with v^i = u^i/u^τ (D/γ)"));
+                let span = frac_span.join(of.span);
+                return Ok(Expr::new(Kind::Deriv { wrt, of: Box::new(of), total }, span));
+            }
             if total && depends_on_field_point(&of) {
                 return Err(ReadError::new(
                     of.span,

@@ -3,7 +3,7 @@
 //! the rules its reading used.
 
 /// Every reading rule, by name.
-pub const RULES: [&str; 26] = [
+pub const RULES: [&str; 27] = [
     "field-subscript",
     "point-index",
     "free-index-in-sum",
@@ -30,4 +30,5 @@ pub const RULES: [&str; 26] = [
     "bare-sum-particles",
     "flow",
     "comoving",
+    "along-the-flow",
 ];

@@ -246,6 +246,13 @@ fn quantifier(w: &str) -> bool {
     .any(|q| w == q.trim_end_matches('s'))
 }
 
+/// A word that makes what follows a condition on the claim.
+fn condition(w: &str) -> bool {
+    let first = w.trim().split_whitespace().next().unwrap_or("").trim_end_matches(',');
+    ["if", "iff", "when", "whenever", "where", "unless", "provided", "assuming", "given", "since", "because"]
+        .contains(&first.to_lowercase().as_str())
+}
+
 fn claims(toks: Vec<Token>) -> Result<(Vec<Token>, Vec<Claim>), ReadError> {
     let all = toks.clone();
     let toks: Vec<Token> = toks
@@ -312,6 +319,14 @@ fn claims(toks: Vec<Token>) -> Result<(Vec<Token>, Vec<Claim>), ReadError> {
             }
             if clause.is_empty() {
                 continue;
+            }
+            // `A = B \text{ if } C = D`: a condition makes the claim another claim; the sides
+            // around it are not read apart (B = C would be checked as if it were printed).
+            if let Some(&k) = top_level(&clause, |t| matches!(t, Tok::Text(w) if condition(w))).first() {
+                return Err(ReadError::new(
+                    clause[k].span,
+                    "a condition in words (if, when, where, unless, …): the claim it qualifies is not read apart from it; state the claim alone, or choose a premise that holds it",
+                ));
             }
             let eqs = top_level(&clause, is_relation);
             let sides = split_at(&clause, &eqs);
