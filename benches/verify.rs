@@ -1,6 +1,7 @@
 //! Speed of a whole check, measured (never asserted in tests): `verify` over the manifest's
 //! documents, twenty first-order equations, and twenty in index notation on the fields
-//! (second derivatives, Christoffel symbols, covariant derivatives). Each run builds its
+//! (second derivatives, Christoffel symbols, covariant derivatives), and the steps of
+//! tests/documents/flows.md under the equations of motion, on flows. Each run builds its
 //! samples afresh, so that the second-order fields, computed lazily on first use, are
 //! counted. Ratios are read off one run (docs/performance.md, "Index notation").
 
@@ -21,7 +22,17 @@ fn programs() -> Vec<(&'static str, Vec<Program>)> {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/documents").join(file);
         vec![Program::new(document::load(&path, &nt).expect("a bench document"), nt.clone())]
     };
-    vec![("defaults", defaults), ("first_order_20", one("first_order.md")), ("index_notation_20", one("index.md"))]
+    // Steps under the equations of motion, decided on flows (solved per premise on first use,
+    // so counted in each run): the test document, read through the base.
+    let base = derivcheck::read::Notation::base();
+    let flows_path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/documents/flows.md");
+    let flows = vec![Program::new(document::load(&flows_path, &base).expect("the flows document"), base.clone())];
+    vec![
+        ("defaults", defaults),
+        ("first_order_20", one("first_order.md")),
+        ("index_notation_20", one("index.md")),
+        ("flows", flows),
+    ]
 }
 
 fn verify(c: &mut Criterion) {

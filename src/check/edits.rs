@@ -107,11 +107,11 @@ pub fn factors(line: &Expr, text: &str, nt: &Notation) -> Vec<Factor> {
     });
     // Listed factors the line does not print are still candidates (Eq. 317 lacks a 1/τ it
     // never prints), in their plain spelling; not in a tensor identity (a line of tensors
-    // alone: a field or a coordinate beside u^μ, as in Eq. 324, is no identity).
+    // and coordinates: a field beside u^μ, as in Eq. 324, is no identity).
     let (mut tensor, mut scalar) = (false, false);
     line.walk(&mut |n| {
         tensor |= matches!(n.kind, Kind::Tensor { .. });
-        scalar |= matches!(n.kind, Kind::Field(_) | Kind::FlowField { .. } | Kind::Coord(_) | Kind::Particle(..));
+        scalar |= matches!(n.kind, Kind::Field(_) | Kind::FlowField { .. } | Kind::Particle(..));
     });
     let identity = tensor && !scalar;
     for name in nt.diagnosis.factors.iter().filter(|_| !identity) {

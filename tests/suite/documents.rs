@@ -151,11 +151,19 @@ fn read_shows_the_reading() {
             .iter()
             .any(|b| b["meaning"].as_str().unwrap().contains("field gamma") && b["column"].is_u64())
     );
+    // Eq. 324 is read on bulk flows: its d/dt along the flow, named where it stands, and the
+    // flows it is decided on.
     let e324 = eqs.iter().find(|e| e["id"] == "324").unwrap();
+    assert_eq!(e324["premise"], "bulk-hydro");
+    assert!(e324["claims"][0]["lhs"]["error"].is_null(), "{e324}");
     assert!(
-        e324["claims"][0]["lhs"]["error"].is_string() || e324["claims"][0]["steps"][0]["error"].is_string(),
+        e324["bindings"].as_array().unwrap().iter().any(|b| b["text"] == "\\frac{d}{dt}"
+            && b["meaning"].as_str().unwrap().contains("along the flow")
+            && b["column"] == 3),
         "{e324}"
     );
+    assert!(e324["decided_on"].as_str().unwrap().starts_with("flows of the premise `bulk-hydro`"), "{e324}");
+    assert!(e324["rules"].as_array().unwrap().iter().any(|r| r == "time-derivative"), "{e324}");
     // Text: a document with an unbound symbol names it with its line and column.
     let (code, out) = run(&["read", "--notation", "derivations/notation.toml", "tests/documents/steps.md"]);
     assert_eq!(code, Some(0));
@@ -241,6 +249,9 @@ fn unprinted_factors_are_offered_only_outside_tensor_identities() {
     let tensor = described("\\tau u^\\mu u_\\mu + \\Delta^{\\mu}_{\\mu}");
     let by: Vec<&String> = tensor.iter().filter(|d| d.contains(" by ")).collect();
     assert!(!by.is_empty() && by.iter().all(|d| d.ends_with("by \\tau")), "{tensor:?}");
+    // A field beside u^μ (Eq. 324's right side) is no tensor identity: τ, never printed, is offered.
+    let mixed = described("\\frac{1}{T} \\partial_\\mu u^\\mu");
+    assert!(mixed.iter().any(|d| d.ends_with("by \\tau")), "{mixed:?}");
 }
 
 /// Each candidate edit of `src` (a side that is the whole text) that `keep` keeps, spliced
@@ -699,13 +710,14 @@ fn an_equation_under_a_premise_not_read_is_not_compiled() {
     assert!(c.chains.is_empty(), "{:?}", c.chains.len());
 }
 
-/// The README's own examples (Checking your own derivation; In index notation), each pasted
+/// The README's own examples (Checking your own derivation; In index notation; Under the
+/// equations of motion), each pasted
 /// into a file and run through the binary, print every line the README shows of their output.
 #[test]
 fn the_readme_example_prints_what_the_readme_says() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
-    for heading in ["## Checking your own derivation", "## In index notation"] {
+    for heading in ["## Checking your own derivation", "## In index notation", "## Under the equations of motion"] {
         let section = &readme[readme.find(heading).unwrap()..];
         let block = |fence: &str| {
             let start = section.find(fence).unwrap() + fence.len();

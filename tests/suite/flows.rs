@@ -274,3 +274,116 @@ fn a_small_planted_error_is_caught_on_flows() {
     assert_eq!(report.equation("t1").unwrap().verdict.word(), "fails");
     assert_eq!(report.equation("t2").unwrap().verdict.word(), "holds");
 }
+
+/// d/dτ on a flow (the excerpt's d/dt, Eq. 324) is the derivative along the flow, ∂_τ + v^i ∂_i,
+/// and the overlay checks the comoving D = u^μ ∂_μ beside it: each reading decides the
+/// statement that is true under it, and only that one.
+#[test]
+fn the_rate_along_the_flow_and_the_comoving_rate_are_told_apart() {
+    let doc = concat!(
+        "<!-- derivcheck: premise = bulk-hydro -->\n\n",
+        // From T D_μ(s u^μ) = −Πθ and D_μ(σ u^μ) = 0: D(s/σ) = −Πθ/(Tσ); d/dτ = D/γ, σ* = τγσ.
+        "$$\\frac{d}{dt} \\left(\\frac{s}{\\sigma} \\right) = -\\frac{\\tau}{T} \\frac{\\Pi}{\\sigma^*} \\theta \\tag{a1}$$\n\n",
+        "$$\\frac{d}{dt} \\left(\\frac{s}{\\sigma} \\right) = -\\frac{1}{T} \\frac{\\Pi}{\\sigma} \\theta \\tag{a2}$$\n\n",
+        "$$\\frac{d}{dt} \\left(\\frac{s}{\\sigma} \\right) = -\\frac{1}{T} \\frac{\\Pi}{\\sigma^*} \\partial_\\mu u^\\mu \\tag{a3}$$\n\n",
+        "$$\\frac{d T}{d\\tau} = \\partial_\\tau T + \\frac{u^x}{u^\\tau} \\partial_x T + \\frac{u^y}{u^\\tau} \\partial_y T \\tag{a4}$$\n\n",
+        "$$\\frac{d T}{d\\tau} = \\partial_\\tau T + \\frac{u^x}{u^\\tau} \\partial_x T - \\frac{u^y}{u^\\tau} \\partial_y T \\tag{a5}$$\n\n",
+        "$$\\gamma \\frac{d T}{d\\tau} = D T \\tag{a6}$$\n\n",
+        "$$\\left(\\frac{s}{\\sigma} \\right) = \\frac{s}{\\sigma} \\tag{a7}$$\n",
+    );
+    let report = crate::common::verify_text(doc, 5, 16);
+    let verdicts = |id: &str| {
+        let e = report.equation(id).unwrap_or_else(|| panic!("{id}"));
+        let alt = e.alternatives.iter().find(|a| a.name.contains("comoving")).map(|a| a.verdict.word());
+        (e.verdict.word(), alt)
+    };
+    assert_eq!(verdicts("a1"), ("holds", Some("fails")));
+    assert_eq!(verdicts("a2"), ("fails", Some("holds")));
+    assert_eq!(verdicts("a3"), ("fails", Some("fails")));
+    assert_eq!(verdicts("a4"), ("holds", Some("fails")));
+    assert_eq!(verdicts("a5"), ("fails", Some("fails")));
+    assert_eq!(verdicts("a6"), ("holds", Some("fails")));
+    // No d/dτ: no second reading.
+    assert_eq!(verdicts("a7"), ("holds", None));
+    // Eq. 324 as printed: the factor τ and θ for ∂_μu^μ, found together.
+    let a3 = report.equation("a3").unwrap();
+    assert!(
+        a3.corrections.iter().any(|c| c.latex.contains("\\tau") && c.latex.contains("D_{\\mu} u^\\mu")),
+        "{:?}",
+        a3.corrections
+    );
+    // The conventions section names the reading that decided each.
+    let along: Vec<&str> = report.conventions.flow_readings.iter().map(|x| x.id.as_str()).collect();
+    assert_eq!(along, ["a1", "a2", "a3", "a4", "a5", "a6"]);
+    assert!(report.conventions.flow_readings.iter().all(|x| x.premise == "bulk-hydro"));
+}
+
+/// Without the overlay's alternative (the base), d/dτ on a flow has one reading; on the SPH
+/// scenes d/dτ of a field stays refused (along what?).
+#[test]
+fn the_base_reads_d_dtau_on_flows_only() {
+    let flows = "<!-- derivcheck: premise = ideal-hydro -->\n\n$$\\frac{d T}{d\\tau} = \\partial_\\tau T + \\frac{u^x}{u^\\tau} \\partial_x T + \\frac{u^y}{u^\\tau} \\partial_y T \\tag{f1}$$\n";
+    let scenes = "$$\\frac{d T}{d\\tau} = \\partial_\\tau T \\tag{s1}$$\n";
+    let nt = Notation::base();
+    for (text, id, want) in [(flows, "f1", "holds"), (scenes, "s1", "not-checkable")] {
+        let doc = derivcheck::read::document::read(text, "t.md", false, &nt).unwrap();
+        let r = verify_program(&Program::new(doc, nt.clone()), &Samples::random(2, 8, 2), &fresh_samples(2, 8));
+        let e = r.equation(id).unwrap();
+        assert_eq!(e.verdict.word(), want, "{id}: {:?}", e.reason);
+        assert!(e.alternatives.is_empty());
+    }
+}
+
+/// A value below the smallest normal number has lost its digits: the sample is undefined,
+/// never a pass (both sides of x^{10^6} = 2 x^{10^6} are 0); above it, verdicts as usual.
+#[test]
+fn an_underflow_is_no_pass() {
+    let doc = concat!(
+        "<!-- derivcheck: premise = ideal-hydro -->\n\n",
+        "$$T^{1000000} = 2 T^{1000000} \\tag{u1}$$\n\n",
+        "$$\\exp(-10000 T) = 2 \\exp(-10000 T) \\tag{u2}$$\n\n",
+        // Each factor a normal number, their product not: the product underflows.
+        "$$10^{-200} T \\cdot 10^{-200} = 2 \\cdot 10^{-200} T \\cdot 10^{-200} \\tag{u3}$$\n\n",
+        "$$T^{300} = 2 T^{300} \\tag{u4}$$\n\n",
+        "$$T^{100} T^{100} = T^{200} \\tag{u5}$$\n",
+    );
+    let report = crate::common::verify_text(doc, 4, 8);
+    for id in ["u1", "u2", "u3"] {
+        let e = report.equation(id).unwrap();
+        assert_eq!(e.verdict.word(), "not-checkable", "{id}");
+        let why = e.reason.clone().unwrap_or_default();
+        assert!(why.contains("underflows"), "{id}: {why}");
+    }
+    // T in [0.15, 0.6]: T^300 ≥ 1e-248 is a normal number, and the false step fails.
+    assert_eq!(report.equation("u4").unwrap().verdict.word(), "fails");
+    assert_eq!(report.equation("u5").unwrap().verdict.word(), "holds");
+}
+
+/// What a flow cannot read, and a flow's symbol misused, are said where they stand.
+#[test]
+fn what_a_flow_cannot_read_is_said_where() {
+    let doc = concat!(
+        "<!-- derivcheck: premise = ideal-hydro -->\n\n",
+        "$$D \\sigma_a = 0 \\tag{p1}$$\n\n",
+        "$$\\sum_b \\nu_b W_{ab} = \\sigma_a \\tag{p2}$$\n\n",
+        "$$D_\\alpha u^\\alpha = \\theta \\tag{p3}$$\n\n",
+        "$$\\Pi_a = 0 \\tag{p4}$$\n\n",
+        "$$D T = 0 \\text{ if } \\theta = 0 \\tag{p5}$$\n\n",
+        "<!-- derivcheck: premise = bulk -->\n\n",
+        "$$D_\\mu T^{\\mu\\nu} = 0 \\tag{p6}$$\n",
+    );
+    let nt = Notation::base();
+    let d = derivcheck::read::document::read(doc, "t.md", false, &nt).unwrap();
+    let report = verify_program(&Program::new(d, nt), &Samples::random(2, 8, 2), &fresh_samples(2, 8));
+    let why = |id: &str| {
+        let e = report.equation(id).unwrap();
+        assert_eq!(e.verdict.word(), "not-checkable", "{id}");
+        e.reason.clone().unwrap_or_default()
+    };
+    assert!(why("p1").contains("`\\sigma_a` (line 3, column 5): a flow has no particles"), "{}", why("p1"));
+    assert!(why("p2").contains("(line 5, column 3): a flow has no particles"), "{}", why("p2"));
+    assert!(why("p3").contains("`\\alpha` is not one"), "{}", why("p3"));
+    assert!(why("p4").contains("is a field of flows, and takes no subscript"), "{}", why("p4"));
+    assert!(why("p5").contains("line 11, column 11: a condition in words"), "{}", why("p5"));
+    assert!(why("p6").contains("through its definition: `\\Pi`"), "{}", why("p6"));
+}

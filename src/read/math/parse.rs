@@ -1498,7 +1498,12 @@ impl<'a> Parser<'a> {
                 }
             }
         };
-        if let Some(wrt) = self.nt.coordinate(&var.key) {
+        // d/dt where the notation names t the time argument ((s/σ)_i(t)): t is τ there.
+        let time_argument = var.sub.is_none() && self.nt.indices.time_argument.as_deref() == Some(var.key.as_str());
+        if time_argument {
+            self.rule("time-derivative");
+        }
+        if let Some(wrt) = self.nt.coordinate(&var.key).or(time_argument.then_some(0)) {
             if var.sub.is_some() {
                 return Err(ReadError::new(var.span, format!("∂/∂{var_text}: the coordinate takes no subscript")));
             }

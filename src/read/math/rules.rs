@@ -3,7 +3,7 @@
 //! the rules its reading used.
 
 /// Every reading rule, by name.
-pub const RULES: [&str; 27] = [
+pub const RULES: [&str; 28] = [
     "field-subscript",
     "point-index",
     "free-index-in-sum",
@@ -31,4 +31,5 @@ pub const RULES: [&str; 27] = [
     "flow",
     "comoving",
     "along-the-flow",
+    "time-derivative",
 ];
