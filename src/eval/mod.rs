@@ -370,7 +370,9 @@ impl<'a> Env<'a> {
             Kind::Pow(a, b) => {
                 let x = self.eval_inner(a)?;
                 let Val::S(p) = self.eval_inner(b)? else { return Err(shape(b.span, "a vector exponent")) };
-                if p.d != [0.0; 3] {
+                // A derivative within the rounding of its scale is zero: a constant the EOS
+                // computes (c_s^2 = 1/3, conformal) is a constant exponent.
+                if (0..3).any(|k| p.d[k].abs() > EXPONENT_ULPS * f64::EPSILON * p.sd[k]) {
                     return Err(unsupported(b.span, "an exponent that varies: only constant exponents are read"));
                 }
                 // (A value with no free index is a scalar: `Val::from`.)
@@ -737,6 +739,9 @@ fn through_definition(err: EvalError, symbol: &str, at: Span) -> EvalError {
         other => other,
     }
 }
+
+/// The rounding, in units of ε of its scale, under which an exponent's derivative is zero.
+const EXPONENT_ULPS: f64 = 64.0;
 
 /// What a flow has no reading of.
 const ON_A_FLOW: &str = "a flow has no particles: an SPH sum, a particle's quantity or the kernel, in an equation decided on flows (a document mixing a flow's fields with SPH sums is not checkable)";

@@ -387,3 +387,56 @@ fn what_a_flow_cannot_read_is_said_where() {
     assert!(why("p5").contains("line 11, column 11: a condition in words"), "{}", why("p5"));
     assert!(why("p6").contains("through its definition: `\\Pi`"), "{}", why("p6"));
 }
+
+/// tests/documents/hydro: 121 steps a new user wrote and decided by hand (expected.tsv: TRUE
+/// must hold, FALSE fail), under the three flow premises, in Markdown and LaTeX; and their
+/// ill-formed inputs, each refused.
+#[test]
+fn a_new_users_hydrodynamics_gets_the_hand_verdicts() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/documents/hydro");
+    let table = std::fs::read_to_string(dir.join("expected.tsv")).unwrap();
+    let nt = Notation::base();
+    let mut reports = std::collections::BTreeMap::new();
+    let mut checked = 0;
+    for row in table.lines().skip(1) {
+        let cols: Vec<&str> = row.split('\t').collect();
+        let (file, id, hand) = (cols[0], cols[1], cols[2]);
+        let report = reports.entry(file.to_string()).or_insert_with(|| {
+            let doc = derivcheck::read::document::load(&dir.join(file), &nt).unwrap();
+            verify_program(&Program::new(doc, nt.clone()), &Samples::random(1, 16, 4), &fresh_samples(1, 16))
+        });
+        let e = report.equation(id).unwrap_or_else(|| panic!("{file}: no equation {id}"));
+        let want = if hand == "TRUE" { "holds" } else { "fails" };
+        assert_eq!(e.verdict.word(), want, "{file} {id}: {:?}", e.reason);
+        checked += 1;
+    }
+    assert_eq!(checked, 121);
+    let doc = derivcheck::read::document::load(&dir.join("errors.md"), &nt).unwrap();
+    let report = verify_program(&Program::new(doc, nt), &Samples::random(1, 8, 2), &fresh_samples(1, 8));
+    for e in &report.equations {
+        let want = if e.id == "E17" { "holds" } else { "not-checkable" };
+        assert_eq!(e.verdict.word(), want, "errors.md {}: {:?}", e.id, e.reason);
+        assert!(e.verdict.word() == "holds" || e.reason.as_ref().is_some_and(|r| !r.is_empty()));
+    }
+    assert_eq!(report.equations.len(), 18);
+}
+
+/// An exponent the EOS makes constant (c_s^2 = 1/3, conformal) is read as one; a varying one
+/// is refused; and a wrong constant exponent fails.
+#[test]
+fn a_constant_of_the_eos_is_a_constant_exponent() {
+    let doc = concat!(
+        "<!-- derivcheck: premise = bjorken-hydro -->\n\n",
+        "$$\\frac{\\partial}{\\partial \\tau} \\left( \\tau^{c_s^2} T \\right) = 0 \\tag{x1}$$\n\n",
+        "$$\\frac{\\partial}{\\partial \\tau} \\left( \\tau^{c_s^2 + 0.1} T \\right) = 0 \\tag{x2}$$\n\n",
+        "$$\\frac{\\partial}{\\partial \\tau} \\left( \\tau^{T} \\right) = 0 \\tag{x3}$$\n",
+    );
+    let nt = Notation::base();
+    let d = derivcheck::read::document::read(doc, "t.md", false, &nt).unwrap();
+    let report = verify_program(&Program::new(d, nt), &Samples::random(2, 8, 2), &fresh_samples(2, 8));
+    assert_eq!(report.equation("x1").unwrap().verdict.word(), "holds");
+    assert_eq!(report.equation("x2").unwrap().verdict.word(), "fails");
+    let x3 = report.equation("x3").unwrap();
+    assert_eq!(x3.verdict.word(), "not-checkable");
+    assert!(x3.reason.as_ref().is_some_and(|r| r.contains("an exponent that varies")), "{:?}", x3.reason);
+}
