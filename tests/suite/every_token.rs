@@ -258,6 +258,12 @@ fn every_changed_token_of_every_test_document_changes_its_tree_or_is_refused() {
         "tests/documents/index.md",
         "tests/documents/steps.md",
         "tests/documents/vocabulary.md",
+        "tests/documents/flows.md",
+        "tests/documents/hydro/ideal.md",
+        "tests/documents/hydro/subtle.md",
+        "tests/documents/hydro/bulk.md",
+        "tests/documents/hydro/bulk2.md",
+        "tests/documents/hydro/extra.md",
     ] {
         let per_token = if path.ends_with("strict.md") { 9 } else { 3 };
         let p = probe(path, &base, per_token);
@@ -271,8 +277,8 @@ fn every_changed_token_of_every_test_document_changes_its_tree_or_is_refused() {
         );
         total += p.probed;
     }
-    // Every script token of the four documents, 9 names each in strict.md and 3 elsewhere
-    // (2,627 changes when this was written).
+    // Every script token of the documents, 9 names each in strict.md and 3 elsewhere (2,627
+    // changes in the first four when this was written; the flow documents add theirs).
     assert!(total > 2500, "{total} changes probed");
 }
 
