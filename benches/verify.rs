@@ -59,5 +59,47 @@ fn verify(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, verify);
+/// `derivcheck watch`: a 200-equation document (the twenty first-order equations ten times)
+/// re-reported after an edit to one equation, with the memo of the run before, against a full
+/// `verify` of the same edited document; both read the text afresh, as watch does.
+fn watch(c: &mut Criterion) {
+    use derivcheck::check::verify::{Memo, verify_programs, verify_programs_memo};
+    let base = derivcheck::read::Notation::base();
+    let twenty =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/documents/first_order.md"))
+            .expect("the bench document");
+    let copies: Vec<String> = (0..10).map(|k| twenty.replace("\\tag{", &format!("\\tag{{{k}."))).collect();
+    let doc = copies.join("\n");
+    // A sign slip in one equation of the last copy.
+    let at = doc.rfind("\\nabla T = \\frac{\\partial T}{\\partial s} \\nabla s").expect("an equation to edit");
+    let edited = format!("{}-{}", &doc[..at + "\\nabla T = ".len()], &doc[at + "\\nabla T = ".len()..]);
+    let read =
+        |text: &str| vec![Program::new(document::read(text, "watch.md", false, &base).expect("reads"), base.clone())];
+    assert_eq!(read(&doc)[0].equations.len(), 200);
+    let samples = Samples::random(DEFAULT_SEED, DEFAULT_SCENES, POINTS_PER_SCENE);
+    let fresh = fresh_samples(DEFAULT_SEED, DEFAULT_SCENES);
+    let mut group = c.benchmark_group("watch");
+    group.sample_size(10);
+    group.bench_function("full_verify_200", |b| {
+        b.iter(|| black_box(verify_programs(&read(&edited), &samples, &fresh).equations.len()))
+    });
+    group.bench_function("one_edit_200", |b| {
+        b.iter_batched(
+            || {
+                let mut memo = Memo::default();
+                verify_programs_memo(&read(&doc), &samples, &fresh, &mut memo);
+                memo
+            },
+            |mut memo| {
+                let r = verify_programs_memo(&read(&edited), &samples, &fresh, &mut memo);
+                assert_eq!(memo.decided, 1);
+                black_box(r.equations.len())
+            },
+            BatchSize::PerIteration,
+        )
+    });
+    group.finish();
+}
+
+criterion_group!(benches, verify, watch);
 criterion_main!(benches);

@@ -225,6 +225,11 @@ pub fn verify_programs(ps: &[Program], samples: &Samples, fresh: &Samples) -> Re
         .par_iter()
         .map(|(p, c)| check_compiled(c, p, samples, fresh))
         .collect();
+    assemble(ps, samples, equations)
+}
+
+/// The report of the documents from their equations' reports, in document order.
+fn assemble(ps: &[Program], samples: &Samples, equations: Vec<EquationReport>) -> Report {
     // The equations whose verdict the reading of ∇ inside sums decides.
     let changes = equations
         .iter()
@@ -270,6 +275,78 @@ pub fn verify_programs(ps: &[Program], samples: &Samples, fresh: &Samples) -> Re
 
 pub fn verify_program(p: &Program, samples: &Samples, fresh: &Samples) -> Report {
     verify_programs(std::slice::from_ref(p), samples, fresh)
+}
+
+/// Equations already decided, by what decides them (`derivcheck watch`): an equation whose
+/// printed text, place, premise, section and claim are unchanged, in a document whose
+/// definitions read as before and on the same samples, keeps its report; any other is decided
+/// afresh. The place is the author's line and column, so that an edit that moves the lines
+/// below it re-decides them (their reports name lines). The notation is known by its layers'
+/// names: when a notation file's content changes, the caller clears the memo.
+#[derive(Default)]
+pub struct Memo {
+    entries: std::collections::HashMap<String, EquationReport>,
+    /// Of the last run: equations whose report was kept, and those decided.
+    pub kept: usize,
+    pub decided: usize,
+}
+
+impl Memo {
+    /// Forget every report (the notation changed, say).
+    pub fn clear(&mut self) {
+        self.entries.clear();
+    }
+}
+
+/// What an equation's report depends on beyond its own text: the document's definitions as
+/// read (every body's canonical form, and where each is defined), the notation's layers and
+/// the samples.
+fn definitions_fingerprint(p: &Program, samples: &Samples) -> String {
+    let mut f = format!("{}|{:?}|", samples.description, p.notation.layers);
+    for (key, d) in &p.defs {
+        f += key;
+        for (kind, body) in &d.bodies {
+            f += &format!("[{kind:?}:{}]", body.canonical());
+        }
+    }
+    for e in &p.symbols.entries {
+        f += &format!("{}@{:?};", e.key, e.at);
+    }
+    f
+}
+
+fn memo_key(c: &Compiled, p: &Program, fingerprint: &str) -> String {
+    let (file, at) = author_line_col(p, c.span.start);
+    format!(
+        "{}|{}|{file}:{at:?}|{:?}|{:?}|{:?}|{:?}|{}|{fingerprint}",
+        c.id, c.numbered, c.premise, c.section, c.claim, c.kind, c.latex
+    )
+}
+
+/// `verify_programs`, keeping the reports `memo` holds for equations that have not changed.
+pub fn verify_programs_memo(ps: &[Program], samples: &Samples, fresh: &Samples, memo: &mut Memo) -> Report {
+    let mut keys = Vec::new();
+    for p in ps {
+        let fingerprint = definitions_fingerprint(p, samples);
+        keys.extend(p.equations.iter().map(|c| memo_key(c, p, &fingerprint)));
+    }
+    let todo: Vec<(usize, &Program, &Compiled)> = ps
+        .iter()
+        .flat_map(|p| p.equations.iter().map(move |c| (p, c)))
+        .enumerate()
+        .filter(|(k, _)| !memo.entries.contains_key(&keys[*k]))
+        .map(|(k, (p, c))| (k, p, c))
+        .collect();
+    let decided: Vec<(usize, EquationReport)> =
+        todo.par_iter().map(|(k, p, c)| (*k, check_compiled(c, p, samples, fresh))).collect();
+    memo.decided = decided.len();
+    memo.kept = keys.len() - decided.len();
+    let mut fresh_reports: std::collections::HashMap<usize, EquationReport> = decided.into_iter().collect();
+    let equations: Vec<EquationReport> =
+        (0..keys.len()).map(|k| fresh_reports.remove(&k).unwrap_or_else(|| memo.entries[&keys[k]].clone())).collect();
+    // Only the current document's equations are kept: the memo does not grow with each edit.
+    memo.entries = keys.into_iter().zip(&equations).map(|(k, e)| (k, e.clone())).collect();
+    assemble(ps, samples, equations)
 }
 
 /// Defaults of `derivcheck verify`.

@@ -12,6 +12,7 @@ mod progress;
 mod read;
 mod surface;
 mod verify;
+mod watch;
 
 use crate::error::PointError;
 use clap::{Parser, Subcommand};
@@ -98,6 +99,9 @@ pub enum Command {
     },
     /// The report over built-in random scenes (the default command).
     Verify(VerifyArgs),
+    /// Verify again on every save of the documents (or the notation), printing the summary and
+    /// what changed since the last run; an equation whose reading is unchanged keeps its result.
+    Watch(WatchArgs),
     /// How each equation of a document is read: its tree in canonical form, each symbol's
     /// binding, the rules used, and every error with its line and column.
     Read {
@@ -174,6 +178,23 @@ pub struct VerifyArgs {
     /// The manifest (set from the global option).
     #[arg(skip)]
     pub manifest: Option<PathBuf>,
+}
+
+#[derive(clap::Args, Debug, Clone)]
+pub struct WatchArgs {
+    /// Markdown or LaTeX documents (default: the manifest's).
+    pub files: Vec<PathBuf>,
+    /// The notation file (default: the base notation, built in; for a document the manifest lists, the manifest's).
+    #[arg(long)]
+    pub notation: Option<PathBuf>,
+    /// Random scenes per case (ideal and bulk each).
+    #[arg(long, default_value_t = crate::check::verify::DEFAULT_SCENES)]
+    pub scenes: usize,
+    #[arg(long, default_value_t = crate::check::verify::DEFAULT_SEED)]
+    pub seed: u64,
+    /// Stop after this many reports (the first, then one per save): for scripts and tests.
+    #[arg(long)]
+    pub runs: Option<usize>,
 }
 
 /// The manifest a run reads: the one named, or the default path when it exists (None when
@@ -263,6 +284,7 @@ where
         Some(Command::Eval { scene, at, json }) => eval::run(&scene, &at, json, cli.manifest.as_deref()),
         Some(Command::Verify(args)) => verify::run(&VerifyArgs { manifest: cli.manifest.clone(), ..args }),
         Some(Command::Fix(args)) => fix::run(&args, cli.manifest.as_deref()),
+        Some(Command::Watch(args)) => watch::run(&args, cli.manifest.as_deref()),
         Some(Command::Init { dir, premise }) => init::run(&dir, &premise),
         Some(Command::Normals { scene, method, json, timings }) => normals::run(&scene, method, json, timings),
         Some(Command::Check { scene, equations, notation, at, json }) => {

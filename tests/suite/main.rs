@@ -35,3 +35,4 @@ mod surface;
 mod tightness;
 mod verdicts;
 mod vocabulary;
+mod watch;
