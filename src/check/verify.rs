@@ -218,14 +218,28 @@ fn decide(c: &Compiled, p: &Program, samples: &Samples, fresh: &Samples) -> Equa
 
 /// The report on several documents read as one (a manifest's, say).
 pub fn verify_programs(ps: &[Program], samples: &Samples, fresh: &Samples) -> Report {
-    let equations: Vec<EquationReport> = ps
-        .iter()
-        .flat_map(|p| p.equations.iter().map(move |c| (p, c)))
-        .collect::<Vec<_>>()
-        .par_iter()
-        .map(|(p, c)| check_compiled(c, p, samples, fresh))
-        .collect();
+    let all: Vec<(&Program, &Compiled)> = ps.iter().flat_map(|p| p.equations.iter().map(move |c| (p, c))).collect();
+    solve_flows(&all, samples, fresh);
+    let equations: Vec<EquationReport> = all.par_iter().map(|(p, c)| check_compiled(c, p, samples, fresh)).collect();
     assemble(ps, samples, equations)
+}
+
+/// The flows of every flow premise these equations are decided under, solved before the
+/// equations are (each premise's flows in parallel): solved inside an equation's check, they
+/// would hold the cache's lock while the other checks wait on it.
+fn solve_flows(equations: &[(&Program, &Compiled)], samples: &Samples, fresh: &Samples) {
+    let mut wanted: Vec<(&Program, &str)> = Vec::new();
+    for (p, c) in equations {
+        let Some(name) = c.premise.as_deref() else { continue };
+        let on_flows = p.notation.premises.get(name).is_some_and(|x| x.scenes == Scenes::Flow);
+        if on_flows && !wanted.iter().any(|(q, n)| *n == name && q.notation.tensor_defs_id == p.notation.tensor_defs_id)
+        {
+            wanted.push((p, name));
+        }
+    }
+    wanted.par_iter().for_each(|(p, name)| {
+        rayon::join(|| samples.flows(name, &p.notation), || fresh.flows(name, &p.notation));
+    });
 }
 
 /// The report of the documents from their equations' reports, in document order.
@@ -337,6 +351,8 @@ pub fn verify_programs_memo(ps: &[Program], samples: &Samples, fresh: &Samples, 
         .filter(|(k, _)| !memo.entries.contains_key(&keys[*k]))
         .map(|(k, (p, c))| (k, p, c))
         .collect();
+    let pairs: Vec<(&Program, &Compiled)> = todo.iter().map(|(_, p, c)| (*p, *c)).collect();
+    solve_flows(&pairs, samples, fresh);
     let decided: Vec<(usize, EquationReport)> =
         todo.par_iter().map(|(k, p, c)| (*k, check_compiled(c, p, samples, fresh))).collect();
     memo.decided = decided.len();

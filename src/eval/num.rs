@@ -247,6 +247,14 @@ impl Num {
         }
         n2.powf(0.5)
     }
+    /// Zero with every part and scale zero (a term it multiplies adds nothing, not even rounding).
+    pub fn is_zero(&self) -> bool {
+        self.v == 0.0
+            && self.sv == 0.0
+            && self.d == [0.0; 3]
+            && self.sd == [0.0; 3]
+            && (self.order < 2 || (self.h == ZERO_H && self.sh == ZERO_H))
+    }
     pub fn is_finite(&self) -> bool {
         let second = self.order < 2 || self.h.iter().chain(&self.sh).flatten().all(|x| x.is_finite());
         second && self.v.is_finite() && self.sv.is_finite() && self.d.iter().chain(&self.sd).all(|x| x.is_finite())

@@ -22,9 +22,29 @@ pub fn d(n: &Num, k: usize) -> Num {
 
 /// The Milne metric at proper time `tau` (a coordinate, with its derivatives): g_{μν} and
 /// g^{μν} as arrays of components.
+type Gamma = [[[Num; 4]; 4]; 4];
+type TauKey = [u64; 27];
+
+fn key_of(n: &Num) -> TauKey {
+    let mut k = [0u64; 27];
+    let all = [n.v, n.sv]
+        .into_iter()
+        .chain(n.d)
+        .chain(n.sd)
+        .chain(n.h.into_iter().flatten())
+        .chain(n.sh.into_iter().flatten());
+    for (slot, x) in k.iter_mut().zip(all) {
+        *slot = x.to_bits();
+    }
+    k[26] = u64::from(n.order);
+    k
+}
+
 pub struct Metric {
     pub down: [[Num; 4]; 4],
     pub up: [[Num; 4]; 4],
+    /// The τ it is made from (its Christoffel symbols are kept by it).
+    tau: Num,
 }
 
 impl Metric {
@@ -42,7 +62,7 @@ impl Metric {
             }
             m
         };
-        Metric { down: make(diag_down), up: make(diag_up) }
+        Metric { down: make(diag_down), up: make(diag_up), tau: *tau }
     }
 
     /// The determinant of g_{μν}.
@@ -52,18 +72,44 @@ impl Metric {
 
     /// Γ^λ_{μν}, indices (λ up, μ down, ν down) named by `names`.
     pub fn christoffel(&self, names: [String; 3]) -> FieldTensor {
+        let gamma = self.christoffel_components();
+        let idx = vec![(names[0].clone(), true), (names[1].clone(), false), (names[2].clone(), false)];
+        Indexed::from_fn(idx, |at| gamma[at[0]][at[1]][at[2]])
+    }
+
+    /// Γ^λ_{μν} = ½ g^{λσ}(∂_μ g_{σν} + ∂_ν g_{σμ} − ∂_σ g_{μν}), every component. The same
+    /// metric comes back at every evaluation at a point (a flow's solve evaluates its equations
+    /// some twenty times there): the last few are kept per thread, by the bits of the τ the
+    /// Milne metric is made from (its value, parts, scales and order).
+    fn christoffel_components(&self) -> std::sync::Arc<Gamma> {
+        thread_local! {
+            static KEPT: std::cell::RefCell<Vec<(TauKey, std::sync::Arc<Gamma>)>> = const { std::cell::RefCell::new(Vec::new()) };
+        }
+        let key = key_of(&self.tau);
+        if let Some(g) = KEPT.with(|k| k.borrow().iter().find(|(k, _)| *k == key).map(|(_, g)| g.clone())) {
+            return g;
+        }
         let half = Num::constant(0.5);
         let g = &self.down;
-        let idx = vec![(names[0].clone(), true), (names[1].clone(), false), (names[2].clone(), false)];
-        Indexed::from_fn(idx, |at| {
-            let (l, m, n) = (at[0], at[1], at[2]);
+        let component = |l: usize, m: usize, n: usize| {
             let mut acc = Num::constant(0.0).capped(g[0][0].order.saturating_sub(1));
             for s in 0..4 {
                 let bracket = d(&g[s][n], m).add(&d(&g[s][m], n)).add(&d(&g[m][n], s).neg());
                 acc = acc.add(&self.up[l][s].mul(&bracket));
             }
             half.mul(&acc)
-        })
+        };
+        let gamma = std::sync::Arc::new(std::array::from_fn(|l| {
+            std::array::from_fn(|m| std::array::from_fn(|n| component(l, m, n)))
+        }));
+        KEPT.with(|k| {
+            let mut k = k.borrow_mut();
+            if k.len() >= 8 {
+                k.remove(0);
+            }
+            k.push((key, gamma.clone()));
+        });
+        gamma
     }
 
     /// The metric as a tensor with the use's index positions (mixed: δ).
@@ -312,9 +358,13 @@ pub fn covariant(x: Val, name: &str, g: &Metric, span: Span) -> Result<FieldTens
             for l in 0..4 {
                 at_x.copy_from_slice(&at[1..]);
                 at_x[s] = l;
+                let g = if *up { gamma.get(&[at[1 + s], m, l]) } else { gamma.get(&[l, m, at[1 + s]]) };
+                // Most of Milne's Γ vanish with all their parts and scales: their terms add nothing.
+                if g.is_zero() {
+                    continue;
+                }
                 let x = t.get(&at_x);
-                let term =
-                    if *up { gamma.get(&[at[1 + s], m, l]).mul(x) } else { gamma.get(&[l, m, at[1 + s]]).mul(x).neg() };
+                let term = if *up { g.mul(x) } else { g.mul(x).neg() };
                 *c = c.add(&term);
             }
         }
