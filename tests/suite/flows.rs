@@ -429,7 +429,9 @@ fn a_constant_of_the_eos_is_a_constant_exponent() {
         "<!-- derivcheck: premise = bjorken-hydro -->\n\n",
         "$$\\frac{\\partial}{\\partial \\tau} \\left( \\tau^{c_s^2} T \\right) = 0 \\tag{x1}$$\n\n",
         "$$\\frac{\\partial}{\\partial \\tau} \\left( \\tau^{c_s^2 + 0.1} T \\right) = 0 \\tag{x2}$$\n\n",
-        "$$\\frac{\\partial}{\\partial \\tau} \\left( \\tau^{T} \\right) = 0 \\tag{x3}$$\n",
+        "$$\\frac{\\partial}{\\partial \\tau} \\left( \\tau^{T} \\right) = 0 \\tag{x3}$$\n\n",
+        // A small exponent that varies all the same: its derivative is far above its rounding.
+        "$$\\tau^{10^{-8} T} = \\tau^{10^{-8} T} \\tag{x4}$$\n",
     );
     let nt = Notation::base();
     let d = derivcheck::read::document::read(doc, "t.md", false, &nt).unwrap();
@@ -439,4 +441,6 @@ fn a_constant_of_the_eos_is_a_constant_exponent() {
     let x3 = report.equation("x3").unwrap();
     assert_eq!(x3.verdict.word(), "not-checkable");
     assert!(x3.reason.as_ref().is_some_and(|r| r.contains("an exponent that varies")), "{:?}", x3.reason);
+    let x4 = report.equation("x4").unwrap();
+    assert!(x4.reason.as_ref().is_some_and(|r| r.contains("an exponent that varies")), "{:?}", x4.reason);
 }
