@@ -24,14 +24,25 @@ pub struct Outcome {
     pub id: String,
     pub verdict: Verdict,
     pub enters: Option<usize>,
+    /// The worst residual as the summary prints it.
+    pub residual: Option<String>,
 }
 
 pub fn outcomes(report: &Report) -> Vec<Outcome> {
-    report.equations.iter().map(|e| Outcome { id: e.id.clone(), verdict: e.verdict, enters: e.enters }).collect()
+    report
+        .equations
+        .iter()
+        .map(|e| Outcome {
+            id: e.id.clone(),
+            verdict: e.verdict,
+            enters: e.enters,
+            residual: e.max_rel_residual.map(crate::check::findings::sci),
+        })
+        .collect()
 }
 
 /// What changed between two runs, one line each: a verdict that flipped, a failing line that
-/// moved, an equation new or gone.
+/// moved, a worst residual that changed, an equation new or gone.
 pub fn changes(before: &[Outcome], now: &[Outcome]) -> Vec<String> {
     let line = |o: &Outcome| o.enters.map(|k| format!(" (the error enters at line {k})")).unwrap_or_default();
     let mut out = Vec::new();
@@ -44,6 +55,13 @@ pub fn changes(before: &[Outcome], now: &[Outcome]) -> Vec<String> {
             Some(b) if b.enters != o.enters => {
                 out.push(format!("{}: {} now at another line{}", o.id, o.verdict.word(), line(o)))
             }
+            Some(b) if b.residual != o.residual => out.push(format!(
+                "{}: {}, its worst residual {} → {}",
+                o.id,
+                o.verdict.word(),
+                b.residual.as_deref().unwrap_or("-"),
+                o.residual.as_deref().unwrap_or("-")
+            )),
             Some(_) => {}
         }
     }
@@ -84,8 +102,10 @@ pub fn run(args: &WatchArgs, manifest: Option<&Path>) -> Result<(), Failure> {
     let mut files = read_files(&first, &args.files, args.notation.as_deref());
     let samples = Samples::random(args.seed, args.scenes, POINTS_PER_SCENE);
     let fresh = fresh_samples(args.seed, args.scenes);
-    let mut memo = Memo::default();
-    let mut last: Option<Vec<Outcome>> = None;
+    // Named files are reported each on its own, as `verify` does; the manifest's as one.
+    let one_report = args.files.is_empty();
+    let mut memos: Vec<Memo> = Vec::new();
+    let mut last: Vec<Option<Vec<Outcome>>> = Vec::new();
     let mut programs = Some(first);
     let mut notation = notation_text(&files, &args.files);
     for run in 1.. {
@@ -105,28 +125,35 @@ pub fn run(args: &WatchArgs, manifest: Option<&Path>) -> Result<(), Failure> {
         match loaded {
             Ok(ps) => {
                 files = read_files(&ps, &args.files, args.notation.as_deref());
-                let report = verify_programs_memo(&ps, &samples, &fresh, &mut memo);
-                let now = outcomes(&report);
-                println!(
-                    "derivcheck watch: run {run}, {}: {} re-checked, {} kept ({:.2} s)",
-                    report.document,
-                    memo.decided,
-                    memo.kept,
-                    started.elapsed().as_secs_f64()
-                );
-                if let Some(before) = &last {
-                    let changed = changes(before, &now);
-                    if changed.is_empty() {
-                        println!("no verdict changed");
-                    } else {
-                        println!("changed since the last run:");
-                        for c in changed {
-                            println!("  {c}");
+                let groups: Vec<&[Program]> =
+                    if one_report { vec![&ps[..]] } else { ps.iter().map(std::slice::from_ref).collect() };
+                memos.resize_with(groups.len(), Memo::default);
+                last.resize(groups.len(), None);
+                for (k, group) in groups.into_iter().enumerate() {
+                    let memo = &mut memos[k];
+                    let report = verify_programs_memo(group, &samples, &fresh, memo);
+                    let now = outcomes(&report);
+                    println!(
+                        "derivcheck watch: run {run}, {}: {} re-checked, {} kept ({:.2} s)",
+                        report.document,
+                        memo.decided,
+                        memo.kept,
+                        started.elapsed().as_secs_f64()
+                    );
+                    if let Some(before) = &last[k] {
+                        let changed = changes(before, &now);
+                        if changed.is_empty() {
+                            println!("nothing changed");
+                        } else {
+                            println!("changed since the last run:");
+                            for c in changed {
+                                println!("  {c}");
+                            }
                         }
                     }
+                    print!("{}", crate::report::text::summary_table(&report));
+                    last[k] = Some(now);
                 }
-                print!("{}", crate::report::text::summary_table(&report));
-                last = Some(now);
             }
             // A save mid-edit may not read: say so and wait for the next.
             Err(e) => println!("derivcheck watch: run {run}: {e} (waiting for the next save)"),
@@ -140,7 +167,7 @@ pub fn run(args: &WatchArgs, manifest: Option<&Path>) -> Result<(), Failure> {
         // The notation is read afresh with the documents; a change to it keeps no report.
         let text = notation_text(&files, &args.files);
         if text != notation {
-            memo.clear();
+            memos.iter_mut().for_each(Memo::clear);
             notation = text;
         }
     }

@@ -430,8 +430,15 @@ fn an_entropy_that_underflows_to_zero_is_named() {
 /// Documents and notation files: each bad one is a named error with exit code 2.
 #[test]
 fn bad_documents_and_notations_are_named_errors() {
-    let cases: [(&str, &str, &[&str], &str); 5] = [
+    let cases: [(&str, &str, &[&str], &str); 6] = [
         ("unclosed.md", "$$ s = \\gamma\n", &[], "is never closed"),
+        // A `$$` left open before other displays: named where it opens, not at the last one.
+        (
+            "open.md",
+            "$$s = s \\tag{1}$$\n\n$$\\epsilon = 3 P\n\nText.\n\n$$s = s \\tag{2}$$\n\n$$s = s \\tag{3}$$\n",
+            &[],
+            "line 3, column 1: `$$` is not closed before the blank line at line 4",
+        ),
         ("premise.md", "<!-- derivcheck: premise = fluffy -->\n$$s = s \\tag{1}$$\n", &[], "unknown premise `fluffy`"),
         ("twice.md", "$$s = s \\tag{1}$$ $$s = s \\tag{1}$$\n", &[], "numbered twice"),
         ("directive.md", "<!-- derivcheck: shrug -->\n", &[], "the only directive"),

@@ -111,3 +111,49 @@ fn watch_reports_again_on_save_with_what_changed() {
     assert!(rest.contains("changed since the last run:\n  2: holds → fails (the error enters at line 1)"), "{rest}");
     assert!(rest.lines().any(|l| l.starts_with("2 ") && l.contains("fails")), "{rest}");
 }
+
+/// Files named together are reported each on its own (as `verify` reports them), and a
+/// residual that changes with the same verdict is said.
+#[test]
+fn watch_reports_each_file_and_a_changed_residual() {
+    let dir = std::env::temp_dir().join(format!("derivcheck-watch-two-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (a, b) = (dir.join("a.md"), dir.join("b.md"));
+    std::fs::write(&a, DOC).unwrap();
+    std::fs::write(&b, DOC.replace("= -s \\nabla T", "= s \\nabla T")).unwrap();
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_derivcheck"))
+        .args(["watch", a.to_str().unwrap(), b.to_str().unwrap(), "--runs", "2", "--scenes", "8"])
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    use std::io::{BufRead, BufReader};
+    let mut out = BufReader::new(child.stdout.take().unwrap());
+    let mut text = String::new();
+    while !(text.contains("run 1, ") && text.contains("b.md: ")) {
+        let mut line = String::new();
+        assert!(out.read_line(&mut line).unwrap() > 0, "watch ended before its first reports: {text}");
+        text += &line;
+    }
+    // Only b changes: 2 still fails, by another amount.
+    std::fs::write(&b, DOC.replace("= -s \\nabla T", "= 2 s \\nabla T")).unwrap();
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let mut rest = String::new();
+        let _ = std::io::Read::read_to_string(&mut out, &mut rest);
+        let _ = tx.send(rest);
+    });
+    let rest = match rx.recv_timeout(std::time::Duration::from_secs(300)) {
+        Ok(rest) => rest,
+        Err(_) => {
+            let _ = child.kill();
+            panic!("no report after the save: {text}");
+        }
+    };
+    assert!(child.wait().unwrap().success());
+    std::fs::remove_dir_all(&dir).unwrap();
+    let a_part = &rest[rest.find("a.md: ").unwrap()..rest.find("b.md: ").unwrap()];
+    assert!(a_part.contains("0 re-checked, 5 kept") && a_part.contains("nothing changed"), "{rest}");
+    let b_part = &rest[rest.find("b.md: ").unwrap()..];
+    assert!(b_part.contains("1 re-checked, 4 kept"), "{rest}");
+    assert!(b_part.contains("  2: fails, its worst residual "), "{rest}");
+}

@@ -1516,7 +1516,10 @@ impl<'a> Parser<'a> {
                 // A flow has a velocity at every point: d/dτ follows it (DESIGN: d/dτ along
                 // the flow = ∂_τ + v^i ∂_i).
                 self.rule("along-the-flow");
-                self.bind(frac_span, format!("d/d{var_text} along the flow, ∂_τ + v^i ∂_i with v^i = u^i/u^τ (D/γ)"));
+                self.bind(
+                    frac_span,
+                    format!("d/d{var_text} along the flow, ∂_τ + v^i ∂_i with v^i = u^i/u^τ (D/γ on a scalar)"),
+                );
                 let span = frac_span.join(of.span);
                 return Ok(Expr::new(Kind::Deriv { wrt, of: Box::new(of), total }, span));
             }

@@ -109,6 +109,19 @@ fn displays(text: &str, file: &str, tex: bool, nt: &Notation) -> Result<Vec<Disp
                     message: format!("line {line}, column {col}: `{open}` is never closed by `{close}`"),
                 });
             };
+            // A display holds no blank line (LaTeX stops math mode at one, Markdown a
+            // paragraph): a `$$` left open mid-edit would otherwise take the next display's
+            // opening as its close, and the error would point at the last display.
+            if let Some(blank) = blank_line(&text[body_start..body_start + k]) {
+                let (line, col) = crate::read::line_col(text, i);
+                let (blank_line, _) = crate::read::line_col(text, body_start + blank);
+                return Err(DocumentError::Malformed {
+                    file: file.into(),
+                    message: format!(
+                        "line {line}, column {col}: `{open}` is not closed before the blank line at line {blank_line} (a display holds no blank line)"
+                    ),
+                });
+            }
             out.push(Display {
                 body: Span { start: body_start, end: body_start + k },
                 section: section.clone(),
@@ -124,6 +137,20 @@ fn displays(text: &str, file: &str, tex: bool, nt: &Notation) -> Result<Vec<Disp
         }
     }
     Ok(out)
+}
+
+/// The offset of the first blank line inside a display's body: a line between two line
+/// breaks that holds only spaces.
+fn blank_line(body: &str) -> Option<usize> {
+    let mut at = 0;
+    let pieces: Vec<&str> = body.split('\n').collect();
+    for (k, piece) in pieces.iter().enumerate() {
+        if k > 0 && k + 1 < pieces.len() && piece.trim().is_empty() {
+            return Some(at);
+        }
+        at += piece.len() + 1;
+    }
+    None
 }
 
 pub fn read(text: &str, file: &str, tex: bool, nt: &Notation) -> Result<Document, DocumentError> {
