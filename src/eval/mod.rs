@@ -479,7 +479,8 @@ impl<'a> Env<'a> {
                 // On a flow, along the flow (the reader reads d/dτ so only there): v^i = u^i/u^τ.
                 let along = match (*total, s.point_particle, &s.flow) {
                     (true, Some(a), _) => Some(s.particle(a).velocity),
-                    (true, None, Some(f)) if *wrt == 0 => {
+                    // (d/dx, d/dy are refused by the reader: a total derivative is in τ.)
+                    (true, None, Some(f)) => {
                         let u = f.u.map(|n| n.capped(self.current));
                         let inv = u[0].recip();
                         Some([u[1].mul(&inv), u[2].mul(&inv)])
@@ -730,10 +731,11 @@ pub fn beyond_order(e: &Expr, defs: &BTreeMap<String, Definition>) -> Option<Spa
 const COMOVING_INDEX: &str = "#comoving";
 
 /// An error inside a definition's body, placed at the use (a notation's definition has no
-/// place in the document; a document's is named by the symbol).
+/// place in the document; a document's is named by the symbol). The body's spans are the
+/// definition's, never inside the use.
 fn through_definition(err: EvalError, symbol: &str, at: Span) -> EvalError {
     match err {
-        EvalError::Unsupported { span, message } if !(at.start <= span.start && span.end <= at.end) => {
+        EvalError::Unsupported { message, .. } => {
             unsupported(at, format!("`{symbol}`, through its definition: {message}"))
         }
         other => other,
