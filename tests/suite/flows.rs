@@ -345,10 +345,14 @@ fn an_underflow_is_no_pass() {
         // Each factor a normal number, their product not: the product underflows.
         "$$10^{-200} T \\cdot 10^{-200} = 2 \\cdot 10^{-200} T \\cdot 10^{-200} \\tag{u3}$$\n\n",
         "$$T^{300} = 2 T^{300} \\tag{u4}$$\n\n",
-        "$$T^{100} T^{100} = T^{200} \\tag{u5}$$\n",
+        "$$T^{100} T^{100} = T^{200} \\tag{u5}$$\n\n",
+        // The boundary: the smallest normal number is a number; the one below it is not.
+        "$$2^{-1022} \\cdot 2 = 2^{-1021} \\tag{u6}$$\n\n",
+        "$$2^{-1023} \\cdot 2 = 2^{-1022} \\tag{u7}$$\n",
     );
     let report = crate::common::verify_text(doc, 4, 8);
-    for id in ["u1", "u2", "u3"] {
+    assert_eq!(report.equation("u6").unwrap().verdict.word(), "holds");
+    for id in ["u1", "u2", "u3", "u7"] {
         let e = report.equation(id).unwrap();
         assert_eq!(e.verdict.word(), "not-checkable", "{id}");
         let why = e.reason.clone().unwrap_or_default();
