@@ -348,11 +348,13 @@ fn an_underflow_is_no_pass() {
         "$$T^{100} T^{100} = T^{200} \\tag{u5}$$\n\n",
         // The boundary: the smallest normal number is a number; the one below it is not.
         "$$2^{-1022} \\cdot 2 = 2^{-1021} \\tag{u6}$$\n\n",
-        "$$2^{-1023} \\cdot 2 = 2^{-1022} \\tag{u7}$$\n",
+        "$$2^{-1023} \\cdot 2 = 2^{-1022} \\tag{u7}$$\n\n",
+        // An integer power small enough to be taken by multiplication, and below the normals.
+        "$$(10^{-6} T)^{60} = 2 (10^{-6} T)^{60} \\tag{u8}$$\n",
     );
     let report = crate::common::verify_text(doc, 4, 8);
     assert_eq!(report.equation("u6").unwrap().verdict.word(), "holds");
-    for id in ["u1", "u2", "u3", "u7"] {
+    for id in ["u1", "u2", "u3", "u7", "u8"] {
         let e = report.equation(id).unwrap();
         assert_eq!(e.verdict.word(), "not-checkable", "{id}");
         let why = e.reason.clone().unwrap_or_default();
@@ -447,4 +449,28 @@ fn a_constant_of_the_eos_is_a_constant_exponent() {
     assert!(x3.reason.as_ref().is_some_and(|r| r.contains("an exponent that varies")), "{:?}", x3.reason);
     let x4 = report.equation("x4").unwrap();
     assert!(x4.reason.as_ref().is_some_and(|r| r.contains("an exponent that varies")), "{:?}", x4.reason);
+}
+
+/// `Num::is_zero` (a Christoffel term skipped in D_μ adds nothing): zero only with every part
+/// and scale zero; a value, a part or a scale alone makes it nonzero; second parts count only
+/// where they are carried.
+#[test]
+fn a_number_is_zero_only_with_every_part_and_scale() {
+    use derivcheck::eval::Num;
+    let h = [[0.0; 3]; 3];
+    let mut one_h = h;
+    one_h[1][2] = 1.0;
+    assert!(Num::second_order(0.0, [0.0; 3], h, 0.0, [0.0; 3], h).is_zero());
+    for n in [
+        Num::second_order(1.0, [0.0; 3], h, 0.0, [0.0; 3], h),
+        Num::second_order(0.0, [0.0; 3], h, 1.0, [0.0; 3], h),
+        Num::second_order(0.0, [0.0, 1.0, 0.0], h, 0.0, [0.0; 3], h),
+        Num::second_order(0.0, [0.0; 3], h, 0.0, [0.0, 0.0, 1.0], h),
+        Num::second_order(0.0, [0.0; 3], one_h, 0.0, [0.0; 3], h),
+        Num::second_order(0.0, [0.0; 3], h, 0.0, [0.0; 3], one_h),
+    ] {
+        assert!(!n.is_zero(), "{n:?}");
+    }
+    // Known to first order: its second parts are not derivatives, and do not count.
+    assert!(Num::second_order(0.0, [0.0; 3], one_h, 0.0, [0.0; 3], one_h).capped(1).is_zero());
 }
