@@ -474,3 +474,16 @@ fn a_number_is_zero_only_with_every_part_and_scale() {
     // Known to first order: its second parts are not derivatives, and do not count.
     assert!(Num::second_order(0.0, [0.0; 3], one_h, 0.0, [0.0; 3], one_h).capped(1).is_zero());
 }
+
+/// An overlay's flow reading and an equation's own premise are checked when the notation
+/// loads: an unknown one is a named error.
+#[test]
+fn an_unknown_flow_reading_or_equation_premise_is_a_named_error() {
+    let ok = "extends = \"base\"\n[flow]\nalternative = \"comoving\"\n[equations.\"1\"]\npremise = \"bulk-hydro\"\n";
+    assert!(Notation::parse(ok, "ok.toml").is_ok());
+    let err = |text: &str| Notation::parse(text, "n.toml").err().map(|e| e.to_string()).unwrap_or_default();
+    let e = err("extends = \"base\"\n[flow]\nalternative = \"proper\"\n");
+    assert!(e.contains("flow.alternative: `proper` is not known (only comoving)"), "{e}");
+    let e = err("extends = \"base\"\n[equations.\"1\"]\npremise = \"wet\"\n");
+    assert!(e.contains("equations.\"1\".premise: unknown premise `wet`"), "{e}");
+}
