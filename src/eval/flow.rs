@@ -72,8 +72,8 @@ fn residuals(
 type Unknown = (usize, (usize, usize));
 const FIRST: (usize, usize) = (0, 3);
 
-fn set(flow: &mut Flow, (var, (k, l)): Unknown, x: f64) {
-    let jet = &mut flow.jets[var];
+/// The part of a jet an unknown names (both halves of a mixed second derivative).
+fn put(jet: &mut crate::model::flow::Jet, (k, l): (usize, usize), x: f64) {
     if l == 3 {
         jet.d[k] = x;
     } else {
@@ -82,14 +82,12 @@ fn set(flow: &mut Flow, (var, (k, l)): Unknown, x: f64) {
     }
 }
 
-fn set_scale(flow: &mut Flow, (var, (k, l)): Unknown, x: f64) {
-    let jet = &mut flow.scales[var];
-    if l == 3 {
-        jet.d[k] = x;
-    } else {
-        jet.h[k][l] = x;
-        jet.h[l][k] = x;
-    }
+fn set(flow: &mut Flow, (var, at): Unknown, x: f64) {
+    put(&mut flow.jets[var], at, x);
+}
+
+fn set_scale(flow: &mut Flow, (var, at): Unknown, x: f64) {
+    put(&mut flow.scales[var], at, x);
 }
 
 /// The scalar rows of one order: order 1, each residual's value; order 2, its three

@@ -427,18 +427,7 @@ pub fn symbol(
     g: &Metric,
     span: Span,
 ) -> Result<Val, EvalError> {
-    let mut fi = Vec::with_capacity(indices.len());
-    for ((name, up), range) in indices.iter().zip(ranges) {
-        let Some(range) = range else {
-            return Err(unsupported(
-                span,
-                format!(
-                    "`{name}` in `{symbol}` is not an index the notation's index notation declares (on the fields)"
-                ),
-            ));
-        };
-        fi.push(FieldIndex { name: name.clone(), up: *up, range: *range });
-    }
+    let fi = field_indices(symbol, indices, ranges, span)?;
     let work = working(&fi);
     let t = match kind {
         TensorKind::Metric => g.tensor(work.clone()),

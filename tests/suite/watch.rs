@@ -69,29 +69,28 @@ fn an_edit_re_decides_what_it_touches_and_the_report_is_a_full_runs() {
     assert_ne!(there.equation("5").unwrap().at, again.equation("5").unwrap().at);
 }
 
-/// The command: the first report, then one per save with what changed; `--runs` ends it.
-#[test]
-fn watch_reports_again_on_save_with_what_changed() {
+/// Runs `derivcheck watch FILES --runs 2`, waits for the first report to contain `ready`,
+/// saves `edit` into `file`, and returns what the second run printed. A guard, not a timing:
+/// a watcher that never sees the save must not hang the suite.
+fn watch_one_save(files: &[&std::path::Path], ready: &[&str], file: &std::path::Path, edit: &str) -> String {
     use std::io::{BufRead, BufReader};
-    let dir = std::env::temp_dir().join(format!("derivcheck-watch-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let file = dir.join("w.md");
-    std::fs::write(&file, DOC).unwrap();
+    let mut args = vec!["watch".to_string()];
+    args.extend(files.iter().map(|f| f.display().to_string()));
+    args.extend(["--runs", "2", "--scenes", "8"].map(String::from));
     let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_derivcheck"))
-        .args(["watch", file.to_str().unwrap(), "--runs", "2", "--scenes", "8"])
+        .args(&args)
         .stdout(std::process::Stdio::piped())
         .spawn()
         .unwrap();
     let mut out = BufReader::new(child.stdout.take().unwrap());
     let mut text = String::new();
     // The first report is printed once the files are watched: then the save.
-    while !text.contains("run 1") {
+    while !ready.iter().all(|r| text.contains(r)) {
         let mut line = String::new();
         assert!(out.read_line(&mut line).unwrap() > 0, "watch ended before its first report: {text}");
         text += &line;
     }
-    std::fs::write(&file, DOC.replace("= -s \\nabla T", "= s \\nabla T")).unwrap();
-    // A guard, not a timing: a watcher that never sees the save must not hang the suite.
+    std::fs::write(file, edit).unwrap();
     let (tx, rx) = std::sync::mpsc::channel();
     std::thread::spawn(move || {
         let mut rest = String::new();
@@ -106,6 +105,17 @@ fn watch_reports_again_on_save_with_what_changed() {
         }
     };
     assert!(child.wait().unwrap().success());
+    rest
+}
+
+/// The command: the first report, then one per save with what changed; `--runs` ends it.
+#[test]
+fn watch_reports_again_on_save_with_what_changed() {
+    let dir = std::env::temp_dir().join(format!("derivcheck-watch-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("w.md");
+    std::fs::write(&file, DOC).unwrap();
+    let rest = watch_one_save(&[&file], &["run 1"], &file, &DOC.replace("= -s \\nabla T", "= s \\nabla T"));
     std::fs::remove_dir_all(&dir).unwrap();
     assert!(rest.contains("run 2, ") && rest.contains("1 re-checked, 4 kept"), "{rest}");
     assert!(rest.contains("changed since the last run:\n  2: holds → fails (the error enters at line 1)"), "{rest}");
@@ -121,35 +131,8 @@ fn watch_reports_each_file_and_a_changed_residual() {
     let (a, b) = (dir.join("a.md"), dir.join("b.md"));
     std::fs::write(&a, DOC).unwrap();
     std::fs::write(&b, DOC.replace("= -s \\nabla T", "= s \\nabla T")).unwrap();
-    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_derivcheck"))
-        .args(["watch", a.to_str().unwrap(), b.to_str().unwrap(), "--runs", "2", "--scenes", "8"])
-        .stdout(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    use std::io::{BufRead, BufReader};
-    let mut out = BufReader::new(child.stdout.take().unwrap());
-    let mut text = String::new();
-    while !(text.contains("run 1, ") && text.contains("b.md: ")) {
-        let mut line = String::new();
-        assert!(out.read_line(&mut line).unwrap() > 0, "watch ended before its first reports: {text}");
-        text += &line;
-    }
     // Only b changes: 2 still fails, by another amount.
-    std::fs::write(&b, DOC.replace("= -s \\nabla T", "= 2 s \\nabla T")).unwrap();
-    let (tx, rx) = std::sync::mpsc::channel();
-    std::thread::spawn(move || {
-        let mut rest = String::new();
-        let _ = std::io::Read::read_to_string(&mut out, &mut rest);
-        let _ = tx.send(rest);
-    });
-    let rest = match rx.recv_timeout(std::time::Duration::from_secs(300)) {
-        Ok(rest) => rest,
-        Err(_) => {
-            let _ = child.kill();
-            panic!("no report after the save: {text}");
-        }
-    };
-    assert!(child.wait().unwrap().success());
+    let rest = watch_one_save(&[&a, &b], &["run 1, ", "b.md: "], &b, &DOC.replace("= -s \\nabla T", "= 2 s \\nabla T"));
     std::fs::remove_dir_all(&dir).unwrap();
     let a_part = &rest[rest.find("a.md: ").unwrap()..rest.find("b.md: ").unwrap()];
     assert!(a_part.contains("0 re-checked, 5 kept") && a_part.contains("nothing changed"), "{rest}");
