@@ -556,7 +556,15 @@ fn a_notation_declaring_the_unknown_is_named() {
         ("'\\kappa' = \"kappa\"", "'\\kappa' = \"kapa\"", "`kapa` is not a parameter of conformal"),
         ("particle = ['a', 'b']", "particle = ['a', 'bb']", "indices.particle: `bb` is not one letter"),
         ("latex = 'P \\equiv", "latex = 'P \\equi", "definitions:"),
+        // A definition may not take a field's or a tensor's name (mutant define.rs `&&` → `||`).
+        ("latex = 'P \\equiv", "latex = 'T \\equiv", "`T` is already a field in the notation"),
+        (
+            "latex = 'P \\equiv",
+            "latex = 'g_{\\mu\\nu} \\equiv",
+            "`g` is a tensor of the notation; a tensor is not defined in the text",
+        ),
         ("covariant = ['D']", "covariant = ['g']", "`g` is also a tensor"),
+        ("comoving = ['D']", "comoving = ['\\mathcal{D}']", "flow.comoving: `\\mathcal{D}` is not one Latin letter"),
     ] {
         assert!(text.contains(from), "{from}");
         let e = Notation::parse(&text.replacen(from, to, 1), "n.toml").unwrap_err().to_string();

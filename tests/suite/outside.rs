@@ -95,12 +95,17 @@ fn init_makes_a_paper_folder_ready_and_never_overwrites() {
     let dir = paper_folder("init");
     std::fs::write(dir.join("notes.md"), "Notes.\n\n$$\\sigma^* = \\sigma^* \\tag{n}$$\n").unwrap();
     std::fs::write(dir.join("README.md"), "No displays here.\n").unwrap();
+    // A document in a subfolder is found; one in a build folder is not the paper (mutant
+    // init.rs `delete !` before `SKIPPED`, pass 15).
+    std::fs::write(dir.join("sections/more.md"), "$$s = s \\tag{m}$$\n").unwrap();
+    std::fs::create_dir_all(dir.join("build")).unwrap();
+    std::fs::write(dir.join("build/copy.md"), "$$s = 2 s \\tag{c}$$\n").unwrap();
     let (code, out, err) = run_in(&dir, &["init", "--premise", "ideal"]);
     assert_eq!(code, 0, "{err}");
     for f in ["derivcheck.toml", "derivcheck-notation.toml", "derivcheck-errata.toml"] {
         assert!(out.contains(&format!("wrote   ./{f}")), "{out}");
     }
-    assert!(out.contains("documents: main.tex, notes.md"), "{out}");
+    assert!(out.contains("documents: main.tex, notes.md, sections/more.md\n"), "{out}");
 
     let (code, out, err) = run_in(&dir, &["verify", "--json"]);
     assert_eq!(code, 0, "{err}");
@@ -120,6 +125,11 @@ fn init_makes_a_paper_folder_ready_and_never_overwrites() {
 
     // The gate: the two planted errors are unlisted, then accepted.
     let (code, _, err) = run_in(&dir, &["verify", "--gate"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.ends_with("errata gate derivcheck-errata.toml failed: fails but not listed: 3, 8\n"), "{err}");
+    // A bare --gate takes the manifest's errata list even when the file and the notation are
+    // named (mutant cli/verify.rs `||` → `&&`, pass 15).
+    let (code, _, err) = run_in(&dir, &["verify", "main.tex", "--notation", "derivcheck-notation.toml", "--gate"]);
     assert_eq!(code, 1, "{err}");
     assert!(err.ends_with("errata gate derivcheck-errata.toml failed: fails but not listed: 3, 8\n"), "{err}");
     std::fs::write(dir.join("derivcheck-errata.toml"), "errata = [\"3\", \"8\"]\n").unwrap();
@@ -143,7 +153,7 @@ fn init_makes_a_paper_folder_ready_and_never_overwrites() {
     let (code, out, _) = run_in(&dir, &["init"]);
     assert_eq!(code, 0);
     assert_eq!(out.matches("kept    ").count(), 3, "{out}");
-    assert!(out.contains("documents: main.tex, notes.md\n"), "{out}");
+    assert!(out.contains("documents: main.tex, notes.md, sections/more.md\n"), "{out}");
     assert_eq!(std::fs::read_to_string(dir.join("derivcheck.toml")).unwrap(), manifest);
     assert_eq!(std::fs::read_to_string(dir.join("derivcheck-errata.toml")).unwrap(), "errata = [\"3\", \"8\"]\n");
 

@@ -254,6 +254,17 @@ fn errors_name_the_symbol_and_its_column() {
         assert!(m.contains("`\\nabla` with nothing to act on"), "{src}: {m}");
         assert_eq!(c, 5, "{src}");
     }
+    // A comoving D (no index) at the end of a side or before a dot (mutant `||` → `&&` in
+    // `comoving`, pass 15), and the comma derivative inside an operator's braced indices (its arm
+    // of `field_indices`).
+    for (src, col) in [("s + D", 5), ("D \\cdot s", 1)] {
+        let (m, c) = error(src);
+        assert!(m.contains("`D` with nothing to act on"), "{src}: {m}");
+        assert_eq!(c, col, "{src}");
+    }
+    let (m, c) = error("\\partial_{\\mu,\\nu} T");
+    assert!(m.contains("the comma notation for a derivative, X_{,\\mu}, is not read"), "{m}");
+    assert_eq!(c, 14);
     let (m, _) = error("\\sum_i \\nu_i W(|\\mathbf{r} - \\mathbf{r}_i|) \\sigma_{\\alpha}");
     assert!(m.contains("field point"), "{m}");
     let (m, _) = error("\\sqrt[3]{s}");

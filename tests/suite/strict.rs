@@ -196,7 +196,11 @@ fn constructs_physicists_write_are_read_or_refused_saying_what_to_write() {
         ("k13", "line 135, column 16", "a matrix is not read"),
         ("w5", "line 147, column 53", "`b` is not a particle index this equation is about"),
         ("w6", "line 149, column 35", "words in a display are read only as"),
-        ("w7", "line 153, column 37", "the field point is a particle's position"),
+        (
+            "w7",
+            "line 153, column 37",
+            "beside r_b: in an equation about every particle b (bound by no sum) the field point is a particle's position",
+        ),
         ("w9", "line 157, column 20", "the sides' free indices differ"),
     ] {
         let r = refusal(id);
@@ -214,6 +218,13 @@ fn a_size_command_with_no_bracket_is_refused() {
     for size in ["big", "Big", "bigg", "Bigg", "bigl", "Bigr", "biggm", "Biggl"] {
         let toks = derivcheck::read::lex::lex(&format!("\\{size}( s \\{size})"), 0).unwrap();
         let plain = derivcheck::read::lex::lex("( s )", 0).unwrap();
+        assert_eq!(toks.iter().map(|t| &t.tok).collect::<Vec<_>>(), plain.iter().map(|t| &t.tok).collect::<Vec<_>>());
+    }
+    // The brackets written as commands are sized too: \{ \} and the norm's \| (mutant of
+    // the lexer's `||` chain, pass 15).
+    for (sized, plain) in [("\\bigl\\{ s \\bigr\\}", "\\{ s \\}"), ("\\bigl\\| s \\bigr\\|", "\\| s \\|")] {
+        let toks = derivcheck::read::lex::lex(sized, 0).unwrap();
+        let plain = derivcheck::read::lex::lex(plain, 0).unwrap();
         assert_eq!(toks.iter().map(|t| &t.tok).collect::<Vec<_>>(), plain.iter().map(|t| &t.tok).collect::<Vec<_>>());
     }
 }
@@ -344,11 +355,22 @@ fn an_undeclared_tensor_an_exclusion_and_a_vector_kernel_are_said_plainly() {
     assert!(a.contains("line 1, column 3: `A` is not declared, and its superscript is an index"), "{a}");
     assert!(a.contains("`A^{\\mu} \\equiv …`") && !a.contains("unbound"), "{a}");
     // A declared symbol that is no tensor (a coordinate, an EOS constant) takes no index.
-    for (sym, id) in [("x", "ax"), ("\\kappa", "ak")] {
+    // So does a flow field (Π, declared by the base's flow section only) and a scalar the
+    // document defines (φ, known from the document's own definitions only): each declaration
+    // is asked on its own (mutants of `declares`' `||` chain, pass 15).
+    for (sym, id, before) in [
+        ("x", "ax", ""),
+        ("\\kappa", "ak", ""),
+        ("\\Pi", "ap", ""),
+        ("\\nu", "an", ""),
+        ("\\phi", "af", "$$\\phi \\equiv T^2 \\tag{def}$$\n\n"),
+    ] {
         let nt = Notation::base();
-        let doc = document::read(&format!("$${sym}^\\mu = 0 \\tag{{{id}}}$$\n"), "x.md", false, &nt).unwrap();
+        let text = format!("{before}$${sym}^\\mu = 0 \\tag{{{id}}}$$\n");
+        let doc = document::read(&text, "x.md", false, &nt).unwrap();
         let q = Program::new(doc, nt);
-        let e = q.equations[0].chains[0].lhs.as_ref().unwrap_err().message.clone();
+        let eq = q.equations.iter().find(|e| e.id == id).unwrap();
+        let e = eq.chains[0].lhs.as_ref().unwrap_err().message.clone();
         assert!(e.starts_with(&format!("`{sym}` takes no index, and its superscript is an index")), "{e}");
     }
     // A power of an undeclared symbol is still an unbound symbol, not a tensor.
@@ -436,7 +458,10 @@ fn what_is_printed_reads_back_and_read_names_what_verify_refuses() {
         "$$T = \\tag{p12}$$\n\n",
         "$$\\partial_\\mu T + \\partial_\\nu T = 0 \\tag{t1}$$\n\n",
         "$$\\sum_{i=1}^{N} \\nu_i W(|\\mathbf{r}-\\mathbf{r}_i|) = \\sigma^* \\tag{ps}$$\n\n",
-        "$$D_\\lambda g_{\\mu\\nu} = 0 \\tag{z}$$\n",
+        "$$D_\\lambda g_{\\mu\\nu} = 0 \\tag{z}$$\n\n",
+        "$$\\Gamma^x_{xx} = 0 \\tag{gxx}$$\n\n",
+        "$$D_\\mu D^\\mu T = \\Box T \\tag{bb}$$\n\n",
+        "$$M \\equiv T^2 = T T \\tag{ds}$$\n",
     );
     let nt = Notation::base();
     let p = Program::new(document::read(text, "f.md", false, &nt).unwrap(), nt.clone());
@@ -464,6 +489,16 @@ fn what_is_printed_reads_back_and_read_names_what_verify_refuses() {
     assert_eq!(r.equation("ps").unwrap().verdict, Verdict::Holds);
     let gx = p.equations.iter().find(|e| e.id == "gx").unwrap().chains[0].lhs.as_ref().unwrap().expr.canonical();
     assert!(gx.contains("_{\\mu x}"), "{gx}");
+    // Letters after letters are written close, as printed (mutant `write_indices` `&&` → `||`).
+    let gxx = p.equations.iter().find(|e| e.id == "gxx").unwrap().chains[0].lhs.as_ref().unwrap().expr.canonical();
+    assert_eq!(gxx.trim_end(), "\\Gamma^{x}_{xx}");
+    assert_eq!(r.equation("gxx").unwrap().verdict, Verdict::Holds);
+    // D_μ D^μ T is printed as written, \Box T as \Box (the guard of the \Box arm, pass 15).
+    let bb = &p.equations.iter().find(|e| e.id == "bb").unwrap().chains[0];
+    let (lhs, rhs) = (bb.lhs.as_ref().unwrap().expr.canonical(), bb.steps[0].2.as_ref().unwrap().expr.canonical());
+    assert!(lhs.starts_with("D_{\\mu}") && lhs.contains("D^{\\mu}") && !lhs.contains("\\Box"), "{lhs}");
+    assert!(rhs.starts_with("\\Box"), "{rhs}");
+    assert_eq!(r.equation("bb").unwrap().verdict, Verdict::Holds);
     // Γ^μ_{μx} = ∂_x ln √−g = 0 in Milne coordinates.
     assert_eq!(r.equation("gx").unwrap().verdict, Verdict::Holds);
     let why = |id: &str| r.equation(id).unwrap().reason.clone().unwrap_or_default();
@@ -491,6 +526,9 @@ fn what_is_printed_reads_back_and_read_names_what_verify_refuses() {
     assert_eq!(r.equation("z").unwrap().verdict, Verdict::Holds);
     assert_eq!(eq("display-4")["kind"], "definition");
     assert_eq!(eq("e2")["kind"], "chain");
+    // A definition with steps after it is a chain (mutant cli/read.rs `&&` → `||`, pass 15).
+    assert_eq!(eq("ds")["kind"], "chain");
+    assert_eq!(r.equation("ds").unwrap().verdict, Verdict::Holds);
 }
 
 /// Mutation pass 11's next misses, each a behaviour no test pinned: the semicolon's span is its
@@ -551,4 +589,25 @@ fn the_field_point_beside_a_summed_particle_is_read() {
     let r = verify_program(&p, &Samples::random(3, 6, 2), &fresh_samples(3, 6));
     assert_eq!(r.equation("a").unwrap().verdict, Verdict::Holds, "{:?}", r.equation("a").unwrap().reason);
     assert_eq!(r.equation("b").unwrap().verdict, Verdict::Fails);
+}
+
+/// Of two refusals of one equation the first found is said: a quantifier over a particle the
+/// equation is not about, even where the field point also sits beside a free particle's
+/// position (mutant `program.rs` `c.error.is_none() &&` → `||`, pass 15).
+#[test]
+fn an_earlier_refusal_is_not_replaced_by_the_field_point_beside_a_particle() {
+    let claim = "\\frac{\\partial}{\\partial \\tau} W(|\\mathbf{r} - \\mathbf{r}_b|) = \\vec{v}_b \\cdot \\nabla W(|\\mathbf{r} - \\mathbf{r}_b|)";
+    let text = format!("$${claim} \\tag{{p}}$$\n\n$${claim} \\quad \\text{{for every particle }} a \\tag{{q}}$$\n");
+    let nt = Notation::base();
+    let p = Program::new(document::read(&text, "f.md", false, &nt).unwrap(), nt);
+    let r = verify_program(&p, &Samples::random(3, 4, 2), &fresh_samples(3, 4));
+    let why = |id: &str| {
+        let e = r.equation(id).unwrap();
+        assert_eq!(e.verdict, Verdict::NotCheckable, "{id}");
+        e.reason.clone().unwrap_or_default()
+    };
+    assert!(why("p").contains("beside r_b: in an equation about every particle b"), "{}", why("p"));
+    let q = why("q");
+    assert!(q.contains("`a` is not a particle index this equation is about (its particle indices: b)"), "{q}");
+    assert!(!q.contains("beside r_b"), "{q}");
 }

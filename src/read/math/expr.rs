@@ -341,8 +341,9 @@ impl Expr {
                 wrap(s, of);
             }
             // \Box X is read as D_μ D^μ X with an index no document can print: printed as read.
+            // (`dalembertian` builds that pair only, the inner D^□ inside the outer D_□.)
             Kind::Covariant { of, index, op } if index.name == BOX_INDEX && !index.up => match &of.kind {
-                Kind::Covariant { of: inner, index: i, op: o } if i.name == BOX_INDEX && i.up && o == op => {
+                Kind::Covariant { of: inner, .. } => {
                     s.push_str(r"\Box ");
                     wrap(s, inner);
                 }

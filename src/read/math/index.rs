@@ -198,13 +198,13 @@ impl Parser<'_> {
         Ok(Expr::new(Kind::Comoving { of: Box::new(of), op }, span))
     }
 
-    /// Whether a comoving-derivative symbol without an index starts here (`D \epsilon`).
+    /// Whether a comoving-derivative symbol without an index starts here (`D \epsilon`): a
+    /// letter (the notation's check holds its entries to one).
     pub(super) fn comoving_ahead(&self) -> Option<String> {
-        let name = match self.toks.get(self.pos).map(|t| &t.tok) {
-            Some(Tok::Letter(c)) => c.to_string(),
-            Some(Tok::Cmd(c)) => format!("\\{c}"),
-            _ => return None,
+        let Some(Tok::Letter(c)) = self.toks.get(self.pos).map(|t| &t.tok) else {
+            return None;
         };
+        let name = c.to_string();
         let declared = self.nt.flow.comoving.iter().any(|c| *c == name);
         let scripted = matches!(self.toks.get(self.pos + 1).map(|t| &t.tok), Some(Tok::Under | Tok::Caret));
         (declared && !scripted).then_some(name)

@@ -527,6 +527,15 @@ impl Notation {
         if self.gradient.alternative.is_some_and(|a| a != GradientReading::ParticlePosition) {
             return Err("gradient.alternative: only particle-position is known".into());
         }
+        // D X is read where a letter stands (a command is never taken for one): say so here
+        // rather than leave a comoving `\mathcal{D}` unread.
+        if let Some(c) =
+            self.flow.comoving.iter().find(|c| !(c.len() == 1 && c.chars().all(|l| l.is_ascii_alphabetic())))
+        {
+            return Err(format!(
+                "flow.comoving: `{c}` is not one Latin letter (the derivative along the flow is written D X)"
+            ));
+        }
         if let Some(a) = self.flow.alternative.as_deref().filter(|a| *a != "comoving") {
             return Err(format!("flow.alternative: `{a}` is not known (only comoving)"));
         }
