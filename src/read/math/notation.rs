@@ -486,7 +486,7 @@ impl Notation {
             }
         }
         for p in self.indices.particle.iter().chain(&self.indices.summed) {
-            if p.chars().count() != 1 || !p.chars().all(|c| c.is_ascii_alphabetic()) {
+            if !one_latin_letter(p) {
                 return Err(format!("indices.particle: `{p}` is not one letter"));
             }
             if self.indices.point.contains(p) {
@@ -529,9 +529,7 @@ impl Notation {
         }
         // D X is read where a letter stands (a command is never taken for one): say so here
         // rather than leave a comoving `\mathcal{D}` unread.
-        if let Some(c) =
-            self.flow.comoving.iter().find(|c| !(c.len() == 1 && c.chars().all(|l| l.is_ascii_alphabetic())))
-        {
+        if let Some(c) = self.flow.comoving.iter().find(|c| !one_latin_letter(c)) {
             return Err(format!(
                 "flow.comoving: `{c}` is not one Latin letter (the derivative along the flow is written D X)"
             ));
@@ -624,4 +622,10 @@ impl Notation {
     pub fn note(&self, id: &str) -> EquationNote {
         self.equations.get(id).cloned().unwrap_or_default()
     }
+}
+
+/// A particle index's or a comoving derivative's name: one Latin letter, as the lexer reads it.
+fn one_latin_letter(name: &str) -> bool {
+    let mut chars = name.chars();
+    chars.next().is_some_and(|c| c.is_ascii_alphabetic()) && chars.next().is_none()
 }
