@@ -317,3 +317,25 @@ fn the_excerpt_is_exempt_only_for_its_named_lenient_readings() {
     let expected: BTreeMap<&str, usize> = [("indices.free_index_in_sum", 114)].into_iter().collect();
     assert_eq!(absorbed, expected, "of {probed} changes");
 }
+
+/// The lenient readings of the field point are recorded at their tokens, by the key that
+/// enables each: α by `indices.point`, any other subscript naming the point (ṽ_j in Eq. 310)
+/// by `indices.field_subscript_is_point` (mutants of `lenient_point`, pass 16: neither record
+/// changes a tree, so only this sees them).
+#[test]
+fn the_field_point_readings_are_recorded_at_their_tokens() {
+    let nt = crate::common::notation();
+    let mut seen: BTreeMap<&'static str, Vec<String>> = BTreeMap::new();
+    for path in ["derivations/excerpt.md", "derivations/ideal-case.md"] {
+        let text = std::fs::read_to_string(path).unwrap();
+        for (_, lenient) in trees(&text, path, &nt).unwrap() {
+            for (key, span) in lenient {
+                seen.entry(key).or_default().push(text[span.start..span.end].to_string());
+            }
+        }
+    }
+    let point = &seen["indices.point"];
+    assert!(!point.is_empty() && point.iter().all(|t| t == "\\alpha"), "{point:?}");
+    let sub = &seen["indices.field_subscript_is_point"];
+    assert!(!sub.is_empty() && sub.iter().all(|t| t != "\\alpha" && t.chars().all(|c| c.is_ascii_alphabetic())), "{sub:?}");
+}

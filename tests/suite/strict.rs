@@ -611,3 +611,43 @@ fn an_earlier_refusal_is_not_replaced_by_the_field_point_beside_a_particle() {
     assert!(q.contains("`a` is not a particle index this equation is about (its particle indices: b)"), "{q}");
     assert!(!q.contains("beside r_b"), "{q}");
 }
+
+/// Mutation pass 16's misses in the parser, each a reading no test pinned: a braced group that
+/// is no tensor's takes a power (`{\gamma}^2`); a group inside a root is not a tensor's spacing
+/// (`\sqrt{Γ^τ_{ηη} τ}^2`); `T^{\mu}` names its index; and where a field's letter is also a
+/// defined tensor (T, T^{μν}) a script that is no index of it falls back to the field at a
+/// particle (T_i in Σ_i), while a defined tensor's own error stands (V_i, i spatial and summed).
+#[test]
+fn pass_sixteen_misses_each_pinned() {
+    let text = concat!(
+        "$${\\gamma}^2 = \\gamma^2 \\tag{a}$$\n\n",
+        "$$\\sqrt{\\Gamma^\\tau_{\\eta\\eta} \\tau}^2 = \\tau^2 \\tag{b}$$\n\n",
+        "$$\\sqrt{\\Gamma^\\tau_{\\eta\\eta} \\tau}^2 = \\tau \\tag{c}$$\n\n",
+        "$$2 \\gamma + T^{\\mu} = 0 \\tag{d}$$\n",
+    );
+    let nt = Notation::base();
+    let p = Program::new(document::read(text, "m.md", false, &nt).unwrap(), nt);
+    let r = verify_program(&p, &Samples::random(3, 4, 2), &fresh_samples(3, 4));
+    let why = |r: &Report, id: &str| r.equation(id).unwrap().reason.clone().unwrap_or_default();
+    for id in ["a", "b"] {
+        assert_eq!(r.equation(id).unwrap().verdict, Verdict::Holds, "{id}: {}", why(&r, id));
+    }
+    assert_eq!(r.equation("c").unwrap().verdict, Verdict::Fails, "{}", why(&r, "c"));
+    let d = why(&r, "d");
+    assert!(d.contains("column 15") && d.contains("`T` is a scalar field (T) and takes no index: `\\mu` is an index"), "{d}");
+
+    // Through the excerpt's overlay, where i is a particle index and a spatial one.
+    let text = concat!(
+        "$$\\sum_i \\nu_i T_i = \\sum_i \\nu_i T_i \\tag{e}$$\n\n",
+        "$$\\sum_i \\nu_i T_i = 2 \\sum_i \\nu_i T_i \\tag{f}$$\n\n",
+        "$$V^\\mu \\equiv \\partial^\\mu T$$\n\n",
+        "$$\\sum_i V_i = 0 \\tag{g}$$\n",
+    );
+    let nt = crate::common::notation();
+    let p = Program::new(document::read(text, "m.md", false, &nt).unwrap(), nt);
+    let r = verify_program(&p, &Samples::random(3, 4, 2), &fresh_samples(3, 4));
+    assert_eq!(r.equation("e").unwrap().verdict, Verdict::Holds, "{}", why(&r, "e"));
+    assert_eq!(r.equation("f").unwrap().verdict, Verdict::Fails, "{}", why(&r, "f"));
+    let g = why(&r, "g");
+    assert!(g.contains("column 12: `i` is both a spatial index and the index of a sum around it"), "{g}");
+}
