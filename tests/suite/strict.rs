@@ -651,3 +651,163 @@ fn pass_sixteen_misses_each_pinned() {
     let g = why(&r, "g");
     assert!(g.contains("column 12: `i` is both a spatial index and the index of a sum around it"), "{g}");
 }
+
+/// Mutation pass 17's misses in a sum's reading, through the excerpt's overlay (where i is a
+/// spatial index and a particle one, and a bare sum over it is the particles'): limits 1 to 2
+/// make it a sum over (x, y); a bare Σ_i is the lenient reading, recorded at its index; an
+/// upper limit N_SPH makes it the particles' and says so; a particle letter's sum says nothing
+/// of a spatial index.
+#[test]
+fn a_sum_over_a_letter_both_spatial_and_a_particles_is_read_by_its_limits() {
+    let text = concat!(
+        "$$\\sum_{i=1}^{2} \\gamma = 2 \\gamma \\tag{a}$$\n\n",
+        "$$\\sum_{i=1}^{2} \\gamma = \\gamma \\tag{a2}$$\n\n",
+        "$$\\sum_i \\nu_i = \\sum_i \\nu_i \\tag{b}$$\n\n",
+        "$$\\sum_{b=1}^{N_{SPH}} \\nu_b = \\sum_{b=1}^{N_{SPH}} \\nu_b \\tag{c}$$\n\n",
+        "$$\\sum_{i=1}^{N_{SPH}} \\nu_i = \\sum_{i=1}^{N_{SPH}} \\nu_i \\tag{d}$$\n",
+    );
+    let nt = crate::common::notation();
+    let p = Program::new(document::read(text, "m.md", false, &nt).unwrap(), nt);
+    let r = verify_program(&p, &Samples::random(3, 4, 2), &fresh_samples(3, 4));
+    let why = |id: &str| r.equation(id).unwrap().reason.clone().unwrap_or_default();
+    assert_eq!(r.equation("a").unwrap().verdict, Verdict::Holds, "{}", why("a"));
+    assert_eq!(r.equation("a2").unwrap().verdict, Verdict::Fails, "{}", why("a2"));
+    let eq = |id: &str| p.equations.iter().find(|c| c.id == id).unwrap();
+    let says = |id: &str, what: &str| eq(id).bindings.iter().any(|b| b.meaning.contains(what));
+    assert!(says("b", "lenient reading bare-sum-particles: `i` is also a spatial index"), "{:?}", eq("b").bindings);
+    let at: Vec<&str> = eq("b").lenient.iter().map(|(k, s)| { assert_eq!(*k, "indices.bare_sum_particles"); &text[s.start..s.end] }).collect();
+    assert_eq!(at, ["i", "i"]);
+    assert!(!says("c", "is also a spatial index"), "{:?}", eq("c").bindings);
+    assert!(says("d", "its upper limit makes it the particles'") && eq("d").lenient.is_empty(), "{:?}", eq("d").bindings);
+}
+
+/// Pass 17's misses in the operators: `\Box` takes no script and needs something to act on;
+/// the operator ∂/∂x^μ with no numerator acts on the next factor, or is refused with nothing
+/// after it.
+#[test]
+fn the_box_and_the_coordinate_derivative_operator_are_read_or_refused() {
+    let text = concat!(
+        "$$\\Box = T \\tag{a}$$\n\n",
+        "$$\\Box_\\mu T = T \\tag{b}$$\n\n",
+        "$$\\Box^2 T = T \\tag{c}$$\n\n",
+        "$$\\frac{\\partial}{\\partial x^\\mu} T = \\partial_\\mu T \\tag{d}$$\n\n",
+        "$$\\frac{\\partial}{\\partial x^\\mu} T = \\partial_\\mu \\gamma \\tag{e}$$\n\n",
+        "$$T + \\frac{\\partial}{\\partial x^\\mu} = T \\tag{f}$$\n",
+    );
+    let nt = Notation::base();
+    let p = Program::new(document::read(text, "m.md", false, &nt).unwrap(), nt);
+    let r = verify_program(&p, &Samples::random(3, 4, 2), &fresh_samples(3, 4));
+    let why = |id: &str| r.equation(id).unwrap().reason.clone().unwrap_or_default();
+    for (id, at) in [("a", "line 1, column 3"), ("b", "line 3, column 3"), ("c", "line 5, column 3")] {
+        assert!(why(id).contains(at) && why(id).contains("`\\Box` takes no scripts and acts on the next factor"), "{id}: {}", why(id));
+    }
+    assert_eq!(r.equation("d").unwrap().verdict, Verdict::Holds, "{}", why("d"));
+    assert_eq!(r.equation("e").unwrap().verdict, Verdict::Fails, "{}", why("e"));
+    assert!(why("f").contains("line 11, column 7: a derivative operator with nothing to act on"), "{}", why("f"));
+}
+
+/// A notation tensor's definitions are told apart by rank as well as by symbol: Δ^{μν} and
+/// the rank-4 projector Δ^{μν}_{αβ} in one equation are each their own (traces 3 and 5). On
+/// the fields only the ranks whose indices field index notation declares are defined (Δ^{μν},
+/// not the projector over α, β): a rank-4 Δ times a field is refused by its rank, not read
+/// through the rank-2 definition (mutants of `defined_tensor_key`, pass 17, did that, and
+/// panicked at its missing indices).
+#[test]
+fn a_notation_tensor_of_two_ranks_is_two_tensors() {
+    let text = concat!(
+        "<!-- derivcheck: premise = ideal-hydro -->\n\n",
+        "$$\\Delta^{\\mu\\nu}_{\\alpha\\beta} \\Delta^{\\alpha\\beta} = 0 \\tag{a}$$\n\n",
+        "$$\\Delta^{\\mu\\nu}_{\\mu\\nu} + \\Delta^{\\mu}_{\\mu} = 8 \\tag{b}$$\n\n",
+        "$$\\Delta^{\\mu\\nu}_{\\mu\\nu} + \\Delta^{\\mu}_{\\mu} = 9 \\tag{c}$$\n\n",
+        "$$\\Delta^{\\mu}_{\\mu} T = 3 T \\tag{d}$$\n\n",
+        "$$\\Delta^{\\mu}_{\\mu} T = 4 T \\tag{e}$$\n\n",
+        "$$\\Delta^{\\mu\\nu}_{\\mu\\nu} T = 5 T \\tag{f}$$\n",
+    );
+    let nt = Notation::base();
+    let p = Program::new(document::read(text, "m.md", false, &nt).unwrap(), nt);
+    let r = verify_program(&p, &Samples::random(2, 4, 2), &fresh_samples(2, 4));
+    let why = |id: &str| r.equation(id).unwrap().reason.clone().unwrap_or_default();
+    for (id, v) in [("a", Verdict::Holds), ("b", Verdict::Holds), ("c", Verdict::Fails), ("d", Verdict::Holds), ("e", Verdict::Fails)] {
+        assert_eq!(r.equation(id).unwrap().verdict, v, "{id}: {}", why(id));
+    }
+    let f = why("f");
+    assert!(f.contains("`\\Delta` with 4 indices: the notation defines it on the fields with no such rank"), "{f}");
+}
+
+/// A definition's right side is checked for the left side's free indices where it is defined,
+/// through a defined tensor (Y^μ ≡ 2V^μ) and through a sum over an index (Z^ν ≡ Σ_μ g^{νμ}∂_μT);
+/// a sum whose terms disagree is named by that rule at its use (mutants of `free_indices`,
+/// pass 17).
+#[test]
+fn a_definitions_free_indices_are_read_through_tensors_and_index_sums() {
+    let text = concat!(
+        "$$V^\\mu \\equiv \\partial^\\mu T$$\n\n",
+        "$$Y^\\mu \\equiv 2 V^\\mu$$\n\n",
+        "$$Y^\\mu = 2 \\partial^\\mu T \\tag{a}$$\n\n",
+        "$$Y^\\mu = 3 \\partial^\\mu T \\tag{a2}$$\n\n",
+        "$$Z^\\nu \\equiv \\sum_{\\mu} g^{\\nu\\mu} \\partial_\\mu T$$\n\n",
+        "$$Z^\\nu = \\partial^\\nu T \\tag{b}$$\n\n",
+        "$$Q^\\mu \\equiv T + \\partial^\\mu T$$\n\n",
+        "$$Q^\\mu = \\partial^\\mu T \\tag{c}$$\n",
+    );
+    let nt = Notation::base();
+    let p = Program::new(document::read(text, "m.md", false, &nt).unwrap(), nt);
+    let r = verify_program(&p, &Samples::random(2, 4, 2), &fresh_samples(2, 4));
+    let why = |id: &str| r.equation(id).unwrap().reason.clone().unwrap_or_default();
+    for (id, v) in [("a", Verdict::Holds), ("a2", Verdict::Fails), ("b", Verdict::Holds)] {
+        assert_eq!(r.equation(id).unwrap().verdict, v, "{id}: {}", why(id));
+    }
+    assert!(
+        why("c").contains("the terms' free indices differ: {} in the first, {\\mu↑} in the second (line 15, column 3)"),
+        "{}",
+        why("c")
+    );
+}
+
+/// A trailing quantifier is a quantifier's words before a particle letter, in its plural and
+/// its variants; other words before a letter are refused where they stand (mutants of
+/// `quantifier` and of the clause's quantifier test, pass 17).
+#[test]
+fn only_a_quantifiers_words_before_a_particle_letter_quantify() {
+    let body = "T_a = \\left(\\frac{s_a}{\\kappa}\\right)^{1/3}";
+    let text = format!(
+        "$${body} \\quad \\text{{near particle }} a \\tag{{a}}$$\n\n$${body} \\quad \\text{{for all particles }} a \\tag{{b}}$$\n\n$${body}, \\quad \\text{{for each }} a \\tag{{c}}$$\n\n$$2 {body} \\quad \\text{{for any particle }} a \\tag{{d}}$$\n"
+    );
+    let nt = Notation::base();
+    let p = Program::new(document::read(&text, "m.md", false, &nt).unwrap(), nt);
+    let r = verify_program(&p, &Samples::random(2, 4, 2), &fresh_samples(2, 4));
+    let why = |id: &str| r.equation(id).unwrap().reason.clone().unwrap_or_default();
+    assert!(why("a").contains("line 1, column 53: `\\text{near particle }`: words in a display are read only as"), "{}", why("a"));
+    for (id, v) in [("b", Verdict::Holds), ("c", Verdict::Holds), ("d", Verdict::Fails)] {
+        assert_eq!(r.equation(id).unwrap().verdict, v, "{id}: {}", why(id));
+    }
+}
+
+/// Markdown's displays are `$$` only, `\begin{equation}` in its prose included; in LaTeX an
+/// `equation` environment is a display, read by the LaTeX reader (pass 17: the Markdown
+/// reader's own LaTeX branches, which no caller reached, are removed).
+#[test]
+fn an_equation_environment_is_a_display_in_latex_only() {
+    let nt = Notation::base();
+    let md = "Prose \\begin{equation} T = 2 T \\end{equation} and\n\n$$T = T \\tag{a}$$\n";
+    let doc = document::read(md, "m.md", false, &nt).unwrap();
+    assert_eq!(doc.equations.iter().map(|e| e.id.as_str()).collect::<Vec<_>>(), ["a"]);
+    let tex = "Prose\n\\begin{equation} T = 2 T \\end{equation}\nand\n\\begin{align*} T = T \\end{align*}\n";
+    let doc = document::read(tex, "m.tex", true, &nt).unwrap();
+    let printed: Vec<&str> = doc.equations.iter().map(|e| e.latex.trim()).collect();
+    assert_eq!(printed, ["T = 2 T", "T = T"]);
+}
+
+/// An `align` row that holds no mathematics (`\\ \\`) takes LaTeX's number and is no equation;
+/// the rows around it keep theirs (mutants of the rows' token spans, pass 17).
+#[test]
+fn an_empty_align_row_is_numbered_and_no_equation() {
+    let tex = "\\begin{align}\nT &= T \\\\\n\\\\\n\\gamma &= 2 \\gamma \\\\\ns &= s\n\\end{align}\n";
+    let nt = Notation::base();
+    let p = Program::new(document::read(tex, "m.tex", true, &nt).unwrap(), nt);
+    let r = verify_program(&p, &Samples::random(2, 4, 2), &fresh_samples(2, 4));
+    let got: Vec<(&str, Verdict)> = r.equations.iter().map(|e| (e.id.as_str(), e.verdict)).collect();
+    assert_eq!(got, [("1", Verdict::Holds), ("3", Verdict::Fails), ("4", Verdict::Holds)]);
+    let canon: Vec<String> = p.equations.iter().map(|c| c.chains.iter().map(|ch| ch.lhs.as_ref().unwrap().expr.canonical()).collect()).collect();
+    assert_eq!(canon, ["T", "\\gamma", "s"]);
+}

@@ -1460,8 +1460,9 @@ impl<'a> Parser<'a> {
             .presentation(false)?
             .ok_or_else(|| ReadError::new(self.here(), "a derivative with respect to nothing"))?;
         // ∂X/∂x^μ: the coordinate x^μ, so ∂_μ X (a lower index).
-        // (A presentation read without powers stops past the `^` it finds.)
-        if var.key == "x" && var.sub.is_none() && self.pos > 0 && self.toks[self.pos - 1].tok == Tok::Caret {
+        // (A presentation read without powers stops past the `^` it finds. It read at least
+        // the variable's letter, after the `\frac{…}{`, so pos - 1 is a token of the variable.)
+        if var.key == "x" && var.sub.is_none() && self.toks[self.pos - 1].tok == Tok::Caret {
             self.pos -= 1;
         }
         if var.key == "x" && var.sub.is_none() && self.is(&Tok::Caret) && self.index_scripts_ahead(true) {

@@ -30,25 +30,21 @@ struct Display {
     premise: Option<String>,
 }
 
-/// Finds the displays and the section/premise in force at each.
-fn displays(text: &str, file: &str, tex: bool, nt: &Notation) -> Result<Vec<Display>, DocumentError> {
+/// Finds the displays of a Markdown document and the section/premise in force at each (a
+/// LaTeX document is read by `latex::read`).
+fn displays(text: &str, file: &str, nt: &Notation) -> Result<Vec<Display>, DocumentError> {
     let mut out = Vec::new();
     let mut section: Option<String> = None;
     let mut premise: Option<String> = None;
     let mut i = 0;
-    let comment = if tex { "%" } else { "<!--" };
+    let comment = "<!--";
     let mut line_start = 0;
     while i <= text.len() {
         // At each line start: headings and premise comments.
         if i == line_start {
             let line_end = text[i..].find('\n').map_or(text.len(), |k| i + k);
             let line = text[i..line_end].trim();
-            let heading = if tex {
-                ["\\section{", "\\subsection{", "\\section*{", "\\subsection*{", "\\appendix{"]
-                    .iter()
-                    .find_map(|p| line.strip_prefix(p))
-                    .map(|r| r.trim_end_matches('}').trim().to_string())
-            } else if line.starts_with('#') {
+            let heading = if line.starts_with('#') {
                 Some(line.trim_start_matches('#').trim().to_string())
             } else if nt.sections.contains_key(line) {
                 Some(line.to_string())
@@ -87,19 +83,7 @@ fn displays(text: &str, file: &str, tex: bool, nt: &Notation) -> Result<Vec<Disp
             break;
         }
         let rest = &text[i..];
-        let open_close: Option<(&str, String)> = if rest.starts_with("$$") {
-            Some(("$$", "$$".to_string()))
-        } else if tex && rest.starts_with("\\[") {
-            Some(("\\[", "\\]".to_string()))
-        } else if tex && rest.starts_with("\\begin{") {
-            let name: String = rest["\\begin{".len()..].chars().take_while(|c| *c != '}').collect();
-            ["equation", "equation*", "align", "align*"]
-                .contains(&name.as_str())
-                .then(|| ("", format!("\\end{{{name}}}")))
-                .map(|(_, close)| (&rest[..format!("\\begin{{{name}}}").len()], close))
-        } else {
-            None
-        };
+        let open_close: Option<(&str, String)> = rest.starts_with("$$").then(|| ("$$", "$$".to_string()));
         if let Some((open, close)) = open_close {
             let body_start = i + open.len();
             let Some(k) = text[body_start..].find(close.as_str()) else {
@@ -158,7 +142,7 @@ pub fn read(text: &str, file: &str, tex: bool, nt: &Notation) -> Result<Document
         return super::latex::read(text, file, nt);
     }
     let mut equations = Vec::new();
-    for (k, d) in displays(text, file, tex, nt)?.into_iter().enumerate() {
+    for (k, d) in displays(text, file, nt)?.into_iter().enumerate() {
         equations.push(equation(text, d, k + 1));
     }
     let mut seen = std::collections::BTreeSet::new();
