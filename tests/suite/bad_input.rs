@@ -566,13 +566,33 @@ fn a_notation_declaring_the_unknown_is_named() {
         ("covariant = ['D']", "covariant = ['g']", "`g` is also a tensor"),
         ("comoving = ['D']", "comoving = ['\\mathcal{D}']", "flow.comoving: `\\mathcal{D}` is not one Latin letter"),
         // A flow premise's variables and a flow field's name (mutants of `validate`, pass 17).
-        ("evolves = [\"T\", \"u\", \"density\"]", "evolves = [\"T\", \"u\", \"pressure\"]", "`pressure` is not a flow variable"),
+        (
+            "evolves = [\"T\", \"u\", \"density\"]",
+            "evolves = [\"T\", \"u\", \"pressure\"]",
+            "`pressure` is not a flow variable",
+        ),
         ("evolves = [\"T\", \"u\", \"density\"]", "evolves = [\"u\", \"density\"]", "a flow evolves at least T and u"),
         ("evolves = [\"T\", \"u\", \"density\"]", "evolves = [\"T\", \"density\"]", "a flow evolves at least T and u"),
-        ("scenes = \"all\"\nprose = \"No", "scenes = \"all\"\nevolves = [\"T\", \"u\"]\nprose = \"No", "premises.general: `equations`, `evolves` and `symmetry` belong to scenes = \"flow\""),
-        ("scenes = \"all\"\nprose = \"No", "scenes = \"all\"\nsymmetry = \"bjorken\"\nprose = \"No", "premises.general: `equations`, `evolves` and `symmetry` belong to scenes = \"flow\""),
-        ("scenes = \"all\"\nprose = \"No", "scenes = \"all\"\nequations = ['T = 0']\nprose = \"No", "premises.general: `equations`, `evolves` and `symmetry` belong to scenes = \"flow\""),
-        ("'\\sigma' = \"density\" }", "'\\sigma' = \"entropy\" }", "flow.fields.\"\\sigma\": `entropy` is not a flow field"),
+        (
+            "scenes = \"all\"\nprose = \"No",
+            "scenes = \"all\"\nevolves = [\"T\", \"u\"]\nprose = \"No",
+            "premises.general: `equations`, `evolves` and `symmetry` belong to scenes = \"flow\"",
+        ),
+        (
+            "scenes = \"all\"\nprose = \"No",
+            "scenes = \"all\"\nsymmetry = \"bjorken\"\nprose = \"No",
+            "premises.general: `equations`, `evolves` and `symmetry` belong to scenes = \"flow\"",
+        ),
+        (
+            "scenes = \"all\"\nprose = \"No",
+            "scenes = \"all\"\nequations = ['T = 0']\nprose = \"No",
+            "premises.general: `equations`, `evolves` and `symmetry` belong to scenes = \"flow\"",
+        ),
+        (
+            "'\\sigma' = \"density\" }",
+            "'\\sigma' = \"entropy\" }",
+            "flow.fields.\"\\sigma\": `entropy` is not a flow field",
+        ),
         ("'\\Pi' = \"bulk_pressure\"", "'T' = \"bulk_pressure\"", "`T` is already a field, tensor or coordinate"),
         ("'\\Pi' = \"bulk_pressure\"", "'g' = \"bulk_pressure\"", "`g` is already a field, tensor or coordinate"),
         ("'\\Pi' = \"bulk_pressure\"", "'x' = \"bulk_pressure\"", "`x` is already a field, tensor or coordinate"),

@@ -337,5 +337,8 @@ fn the_field_point_readings_are_recorded_at_their_tokens() {
     let point = &seen["indices.point"];
     assert!(!point.is_empty() && point.iter().all(|t| t == "\\alpha"), "{point:?}");
     let sub = &seen["indices.field_subscript_is_point"];
-    assert!(!sub.is_empty() && sub.iter().all(|t| t != "\\alpha" && t.chars().all(|c| c.is_ascii_alphabetic())), "{sub:?}");
+    assert!(
+        !sub.is_empty() && sub.iter().all(|t| t != "\\alpha" && t.chars().all(|c| c.is_ascii_alphabetic())),
+        "{sub:?}"
+    );
 }

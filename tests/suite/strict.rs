@@ -35,6 +35,18 @@ fn refusal(id: &str) -> String {
     e.reason.clone().unwrap_or_default()
 }
 
+/// A document's text read through `nt` and verified on a few scenes: its program and report.
+fn verify_text(text: &str, file: &str, nt: Notation) -> (Program, Report) {
+    let p = Program::new(document::read(text, file, file.ends_with(".tex"), &nt).unwrap(), nt);
+    let r = verify_program(&p, &Samples::random(3, 4, 2), &fresh_samples(3, 4));
+    (p, r)
+}
+
+/// Why an equation of `r` is refused or fails ("" where it holds).
+fn reason_in(r: &Report, id: &str) -> String {
+    r.equation(id).unwrap_or_else(|| panic!("no equation {id}")).reason.clone().unwrap_or_default()
+}
+
 #[test]
 fn nabla_with_a_subscript_is_a_component_of_the_gradient() {
     for id in ["n1", "n2", "n4", "n6"] {
@@ -625,16 +637,16 @@ fn pass_sixteen_misses_each_pinned() {
         "$$\\sqrt{\\Gamma^\\tau_{\\eta\\eta} \\tau}^2 = \\tau \\tag{c}$$\n\n",
         "$$2 \\gamma + T^{\\mu} = 0 \\tag{d}$$\n",
     );
-    let nt = Notation::base();
-    let p = Program::new(document::read(text, "m.md", false, &nt).unwrap(), nt);
-    let r = verify_program(&p, &Samples::random(3, 4, 2), &fresh_samples(3, 4));
-    let why = |r: &Report, id: &str| r.equation(id).unwrap().reason.clone().unwrap_or_default();
+    let (_, r) = verify_text(text, "m.md", Notation::base());
     for id in ["a", "b"] {
-        assert_eq!(r.equation(id).unwrap().verdict, Verdict::Holds, "{id}: {}", why(&r, id));
+        assert_eq!(r.equation(id).unwrap().verdict, Verdict::Holds, "{id}: {}", reason_in(&r, id));
     }
-    assert_eq!(r.equation("c").unwrap().verdict, Verdict::Fails, "{}", why(&r, "c"));
-    let d = why(&r, "d");
-    assert!(d.contains("column 15") && d.contains("`T` is a scalar field (T) and takes no index: `\\mu` is an index"), "{d}");
+    assert_eq!(r.equation("c").unwrap().verdict, Verdict::Fails, "{}", reason_in(&r, "c"));
+    let d = reason_in(&r, "d");
+    assert!(
+        d.contains("column 15") && d.contains("`T` is a scalar field (T) and takes no index: `\\mu` is an index"),
+        "{d}"
+    );
 
     // Through the excerpt's overlay, where i is a particle index and a spatial one.
     let text = concat!(
@@ -643,12 +655,10 @@ fn pass_sixteen_misses_each_pinned() {
         "$$V^\\mu \\equiv \\partial^\\mu T$$\n\n",
         "$$\\sum_i V_i = 0 \\tag{g}$$\n",
     );
-    let nt = crate::common::notation();
-    let p = Program::new(document::read(text, "m.md", false, &nt).unwrap(), nt);
-    let r = verify_program(&p, &Samples::random(3, 4, 2), &fresh_samples(3, 4));
-    assert_eq!(r.equation("e").unwrap().verdict, Verdict::Holds, "{}", why(&r, "e"));
-    assert_eq!(r.equation("f").unwrap().verdict, Verdict::Fails, "{}", why(&r, "f"));
-    let g = why(&r, "g");
+    let (_, r) = verify_text(text, "m.md", crate::common::notation());
+    assert_eq!(r.equation("e").unwrap().verdict, Verdict::Holds, "{}", reason_in(&r, "e"));
+    assert_eq!(r.equation("f").unwrap().verdict, Verdict::Fails, "{}", reason_in(&r, "f"));
+    let g = reason_in(&r, "g");
     assert!(g.contains("column 12: `i` is both a spatial index and the index of a sum around it"), "{g}");
 }
 
@@ -666,19 +676,28 @@ fn a_sum_over_a_letter_both_spatial_and_a_particles_is_read_by_its_limits() {
         "$$\\sum_{b=1}^{N_{SPH}} \\nu_b = \\sum_{b=1}^{N_{SPH}} \\nu_b \\tag{c}$$\n\n",
         "$$\\sum_{i=1}^{N_{SPH}} \\nu_i = \\sum_{i=1}^{N_{SPH}} \\nu_i \\tag{d}$$\n",
     );
-    let nt = crate::common::notation();
-    let p = Program::new(document::read(text, "m.md", false, &nt).unwrap(), nt);
-    let r = verify_program(&p, &Samples::random(3, 4, 2), &fresh_samples(3, 4));
-    let why = |id: &str| r.equation(id).unwrap().reason.clone().unwrap_or_default();
+    let (p, r) = verify_text(text, "m.md", crate::common::notation());
+    let why = |id: &str| reason_in(&r, id);
     assert_eq!(r.equation("a").unwrap().verdict, Verdict::Holds, "{}", why("a"));
     assert_eq!(r.equation("a2").unwrap().verdict, Verdict::Fails, "{}", why("a2"));
     let eq = |id: &str| p.equations.iter().find(|c| c.id == id).unwrap();
     let says = |id: &str, what: &str| eq(id).bindings.iter().any(|b| b.meaning.contains(what));
     assert!(says("b", "lenient reading bare-sum-particles: `i` is also a spatial index"), "{:?}", eq("b").bindings);
-    let at: Vec<&str> = eq("b").lenient.iter().map(|(k, s)| { assert_eq!(*k, "indices.bare_sum_particles"); &text[s.start..s.end] }).collect();
+    let at: Vec<&str> = eq("b")
+        .lenient
+        .iter()
+        .map(|(k, s)| {
+            assert_eq!(*k, "indices.bare_sum_particles");
+            &text[s.start..s.end]
+        })
+        .collect();
     assert_eq!(at, ["i", "i"]);
     assert!(!says("c", "is also a spatial index"), "{:?}", eq("c").bindings);
-    assert!(says("d", "its upper limit makes it the particles'") && eq("d").lenient.is_empty(), "{:?}", eq("d").bindings);
+    assert!(
+        says("d", "its upper limit makes it the particles'") && eq("d").lenient.is_empty(),
+        "{:?}",
+        eq("d").bindings
+    );
 }
 
 /// Pass 17's misses in the operators: `\Box` takes no script and needs something to act on;
@@ -694,12 +713,14 @@ fn the_box_and_the_coordinate_derivative_operator_are_read_or_refused() {
         "$$\\frac{\\partial}{\\partial x^\\mu} T = \\partial_\\mu \\gamma \\tag{e}$$\n\n",
         "$$T + \\frac{\\partial}{\\partial x^\\mu} = T \\tag{f}$$\n",
     );
-    let nt = Notation::base();
-    let p = Program::new(document::read(text, "m.md", false, &nt).unwrap(), nt);
-    let r = verify_program(&p, &Samples::random(3, 4, 2), &fresh_samples(3, 4));
-    let why = |id: &str| r.equation(id).unwrap().reason.clone().unwrap_or_default();
+    let (_, r) = verify_text(text, "m.md", Notation::base());
+    let why = |id: &str| reason_in(&r, id);
     for (id, at) in [("a", "line 1, column 3"), ("b", "line 3, column 3"), ("c", "line 5, column 3")] {
-        assert!(why(id).contains(at) && why(id).contains("`\\Box` takes no scripts and acts on the next factor"), "{id}: {}", why(id));
+        assert!(
+            why(id).contains(at) && why(id).contains("`\\Box` takes no scripts and acts on the next factor"),
+            "{id}: {}",
+            why(id)
+        );
     }
     assert_eq!(r.equation("d").unwrap().verdict, Verdict::Holds, "{}", why("d"));
     assert_eq!(r.equation("e").unwrap().verdict, Verdict::Fails, "{}", why("e"));
@@ -723,11 +744,15 @@ fn a_notation_tensor_of_two_ranks_is_two_tensors() {
         "$$\\Delta^{\\mu}_{\\mu} T = 4 T \\tag{e}$$\n\n",
         "$$\\Delta^{\\mu\\nu}_{\\mu\\nu} T = 5 T \\tag{f}$$\n",
     );
-    let nt = Notation::base();
-    let p = Program::new(document::read(text, "m.md", false, &nt).unwrap(), nt);
-    let r = verify_program(&p, &Samples::random(2, 4, 2), &fresh_samples(2, 4));
-    let why = |id: &str| r.equation(id).unwrap().reason.clone().unwrap_or_default();
-    for (id, v) in [("a", Verdict::Holds), ("b", Verdict::Holds), ("c", Verdict::Fails), ("d", Verdict::Holds), ("e", Verdict::Fails)] {
+    let (_, r) = verify_text(text, "m.md", Notation::base());
+    let why = |id: &str| reason_in(&r, id);
+    for (id, v) in [
+        ("a", Verdict::Holds),
+        ("b", Verdict::Holds),
+        ("c", Verdict::Fails),
+        ("d", Verdict::Holds),
+        ("e", Verdict::Fails),
+    ] {
         assert_eq!(r.equation(id).unwrap().verdict, v, "{id}: {}", why(id));
     }
     let f = why("f");
@@ -750,10 +775,8 @@ fn a_definitions_free_indices_are_read_through_tensors_and_index_sums() {
         "$$Q^\\mu \\equiv T + \\partial^\\mu T$$\n\n",
         "$$Q^\\mu = \\partial^\\mu T \\tag{c}$$\n",
     );
-    let nt = Notation::base();
-    let p = Program::new(document::read(text, "m.md", false, &nt).unwrap(), nt);
-    let r = verify_program(&p, &Samples::random(2, 4, 2), &fresh_samples(2, 4));
-    let why = |id: &str| r.equation(id).unwrap().reason.clone().unwrap_or_default();
+    let (_, r) = verify_text(text, "m.md", Notation::base());
+    let why = |id: &str| reason_in(&r, id);
     for (id, v) in [("a", Verdict::Holds), ("a2", Verdict::Fails), ("b", Verdict::Holds)] {
         assert_eq!(r.equation(id).unwrap().verdict, v, "{id}: {}", why(id));
     }
@@ -773,11 +796,13 @@ fn only_a_quantifiers_words_before_a_particle_letter_quantify() {
     let text = format!(
         "$${body} \\quad \\text{{near particle }} a \\tag{{a}}$$\n\n$${body} \\quad \\text{{for all particles }} a \\tag{{b}}$$\n\n$${body}, \\quad \\text{{for each }} a \\tag{{c}}$$\n\n$$2 {body} \\quad \\text{{for any particle }} a \\tag{{d}}$$\n"
     );
-    let nt = Notation::base();
-    let p = Program::new(document::read(&text, "m.md", false, &nt).unwrap(), nt);
-    let r = verify_program(&p, &Samples::random(2, 4, 2), &fresh_samples(2, 4));
-    let why = |id: &str| r.equation(id).unwrap().reason.clone().unwrap_or_default();
-    assert!(why("a").contains("line 1, column 53: `\\text{near particle }`: words in a display are read only as"), "{}", why("a"));
+    let (_, r) = verify_text(&text, "m.md", Notation::base());
+    let why = |id: &str| reason_in(&r, id);
+    assert!(
+        why("a").contains("line 1, column 53: `\\text{near particle }`: words in a display are read only as"),
+        "{}",
+        why("a")
+    );
     for (id, v) in [("b", Verdict::Holds), ("c", Verdict::Holds), ("d", Verdict::Fails)] {
         assert_eq!(r.equation(id).unwrap().verdict, v, "{id}: {}", why(id));
     }
@@ -803,11 +828,13 @@ fn an_equation_environment_is_a_display_in_latex_only() {
 #[test]
 fn an_empty_align_row_is_numbered_and_no_equation() {
     let tex = "\\begin{align}\nT &= T \\\\\n\\\\\n\\gamma &= 2 \\gamma \\\\\ns &= s\n\\end{align}\n";
-    let nt = Notation::base();
-    let p = Program::new(document::read(tex, "m.tex", true, &nt).unwrap(), nt);
-    let r = verify_program(&p, &Samples::random(2, 4, 2), &fresh_samples(2, 4));
+    let (p, r) = verify_text(tex, "m.tex", Notation::base());
     let got: Vec<(&str, Verdict)> = r.equations.iter().map(|e| (e.id.as_str(), e.verdict)).collect();
     assert_eq!(got, [("1", Verdict::Holds), ("3", Verdict::Fails), ("4", Verdict::Holds)]);
-    let canon: Vec<String> = p.equations.iter().map(|c| c.chains.iter().map(|ch| ch.lhs.as_ref().unwrap().expr.canonical()).collect()).collect();
+    let canon: Vec<String> = p
+        .equations
+        .iter()
+        .map(|c| c.chains.iter().map(|ch| ch.lhs.as_ref().unwrap().expr.canonical()).collect())
+        .collect();
     assert_eq!(canon, ["T", "\\gamma", "s"]);
 }

@@ -83,10 +83,10 @@ fn displays(text: &str, file: &str, nt: &Notation) -> Result<Vec<Display>, Docum
             break;
         }
         let rest = &text[i..];
-        let open_close: Option<(&str, String)> = rest.starts_with("$$").then(|| ("$$", "$$".to_string()));
-        if let Some((open, close)) = open_close {
+        if rest.starts_with("$$") {
+            let (open, close) = ("$$", "$$");
             let body_start = i + open.len();
-            let Some(k) = text[body_start..].find(close.as_str()) else {
+            let Some(k) = text[body_start..].find(close) else {
                 let (line, col) = crate::read::line_col(text, i);
                 return Err(DocumentError::Malformed {
                     file: file.into(),
